@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.21)  # PROJECT_IS_TOP_LEVEL
+project(vpc VERSION 0.1.0 DESCRIPTION "Visual Predictive Control of several robot arms" LANGUAGES CXX)
+
+option(VPC_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
+option(VPC_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
+option(VPC_BUILD_BENCHMARKS "Build vpc_bench (Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(VPC_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets" OFF)
+option(VPC_SANITIZE "Build the project's own targets with ASan+UBSan" OFF)
+
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(NLopt CONFIG REQUIRED)    # NLopt::nlopt; nlopt.hpp needs only the C library
+find_package(urdfdom CONFIG REQUIRED)  # urdfdom::urdfdom_model
+find_package(fcl CONFIG REQUIRED)      # fcl (0.7 exports no namespace)
+
+add_library(vpc INTERFACE)
+add_library(vpc::vpc ALIAS vpc)
+target_compile_features(vpc INTERFACE cxx_std_17)
+target_include_directories(vpc INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vpc INTERFACE Eigen3::Eigen NLopt::nlopt urdfdom::urdfdom_model fcl)
+
+# Warnings and sanitizers for the project's own targets only: never exported to consumers.
+add_library(vpc_warnings INTERFACE)
+target_compile_options(
+  vpc_warnings
+  INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion
+            -Wnon-virtual-dtor> $<$<BOOL:${VPC_WARNINGS_AS_ERRORS}>:-Werror>)
+if(VPC_SANITIZE)
+  target_compile_options(vpc_warnings INTERFACE -fsanitize=address,undefined
+                                                -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(vpc_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+set(VPC_MODELS_DIR "${PROJECT_SOURCE_DIR}/models")
+
+if(VPC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VPC_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+set(VPC_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/vpc/cmake)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES models/pr2_arms.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/vpc/models OPTIONAL)
+install(TARGETS vpc EXPORT vpcTargets)
+install(EXPORT vpcTargets NAMESPACE vpc:: DESTINATION ${VPC_CMAKE_DIR})
+configure_package_config_file(cmake/vpcConfig.cmake.in ${PROJECT_BINARY_DIR}/vpcConfig.cmake
+                              INSTALL_DESTINATION ${VPC_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/vpcConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/vpcConfig.cmake ${PROJECT_BINARY_DIR}/vpcConfigVersion.cmake
+        DESTINATION ${VPC_CMAKE_DIR})

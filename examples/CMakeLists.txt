@@ -1,0 +1,12 @@
+# Numbered examples, each showing one idea; every example also runs as a ctest test.
+file(GLOB _vpc_examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
+foreach(_src ${_vpc_examples})
+  get_filename_component(_name ${_src} NAME_WE)
+  add_executable(${_name} ${_src})
+  target_link_libraries(${_name} PRIVATE vpc::vpc vpc_warnings)
+  target_compile_definitions(${_name} PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")
+  if(VPC_BUILD_TESTS)
+    add_test(NAME example_${_name} COMMAND ${_name})
+    set_tests_properties(example_${_name} PROPERTIES TIMEOUT 300)
+  endif()
+endforeach()

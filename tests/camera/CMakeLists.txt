@@ -1,0 +1,2 @@
+vpc_add_test(test_pinhole_camera test_pinhole_camera.cpp)
+vpc_add_test(test_interaction_matrix test_interaction_matrix.cpp)
