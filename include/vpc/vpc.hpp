@@ -6,3 +6,6 @@
 #include <vpc/camera/pinhole_camera.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/kinematics/arm_kinematics.hpp>
+#include <vpc/kinematics/pr2_convention.hpp>
+#include <vpc/kinematics/urdf_chain.hpp>

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+
 #include <vpc/camera/interaction_matrix.hpp>
 #include <vpc/camera/pinhole_camera.hpp>
 
@@ -16,7 +17,7 @@ vpc::Vec3 point_after_motion(const vpc::Vec3& c0_p, const vpc::Vec6& T, double h
   const vpc::Vec3 w = T.tail<3>();
   const double angle = w.norm() * h;
   const vpc::Mat3 R = angle != 0 ? Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix()
-                                : vpc::Mat3::Identity();
+                                 : vpc::Mat3::Identity();
   const vpc::Vec3 t = h * T.head<3>();
   return R.transpose() * (c0_p - t);
 }

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+
 #include <vpc/camera/pinhole_camera.hpp>
 
 #include "support/matrix_compare.hpp"
@@ -91,8 +92,7 @@ TEST(PinholeCamera, PointAtOrBehindCameraIsAStatus) {
   EXPECT_THROW(vpc::back_project(vpc::Vec2(nan, 0), 1.0), vpc::InvalidArgument);
   // Float overflows much earlier than double: still a status.
   vpc::Vector2<float> sf;
-  EXPECT_EQ(vpc::project(vpc::Vector3<float>(1e20f, 0.f, 1e-20f), &sf),
-            ProjectionStatus::TooClose);
+  EXPECT_EQ(vpc::project(vpc::Vector3<float>(1e20f, 0.f, 1e-20f), &sf), ProjectionStatus::TooClose);
 }
 
 TEST(PinholeCamera, ErrorMessageNamesTheDepth) {

@@ -14,8 +14,10 @@ namespace vpc::test {
 /// Passes when a and b have the same shape and |a_ij - b_ij| <= tol (1 + |b_ij|) if `relative`,
 /// else |a_ij - b_ij| <= tol, for every entry.
 template <typename A, typename B>
-::testing::AssertionResult matrix_near(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b,
-                                       double tol, bool relative = false) {
+::testing::AssertionResult matrix_near(const Eigen::MatrixBase<A>& a,
+                                       const Eigen::MatrixBase<B>& b,
+                                       double tol,
+                                       bool relative = false) {
   if (a.rows() != b.rows() || a.cols() != b.cols()) {
     return ::testing::AssertionFailure() << "size mismatch: " << a.rows() << "x" << a.cols()
                                          << " vs " << b.rows() << "x" << b.cols();

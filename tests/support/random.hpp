@@ -25,7 +25,9 @@ inline int test_trials(int fallback) {
 class Random {
  public:
   explicit Random(unsigned seed = test_seed()) : gen_(seed) {}
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen_); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(gen_);
+  }
   int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(gen_); }
   Eigen::VectorXd vector(Eigen::Index n, double lo, double hi) {
     Eigen::VectorXd v(n);

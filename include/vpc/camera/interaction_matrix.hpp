@@ -48,7 +48,8 @@ Matrix26<Scalar> interaction_matrix(const Vector2<Scalar>& s, Scalar z) {
 /// @throws vpc::InvalidArgument on a size mismatch or a bad depth.
 template <typename Scalar, typename DerivedS, typename DerivedZ>
 void stacked_interaction_matrix(const Eigen::MatrixBase<DerivedS>& S,
-                                const Eigen::MatrixBase<DerivedZ>& depths, MatrixX<Scalar>& L) {
+                                const Eigen::MatrixBase<DerivedZ>& depths,
+                                MatrixX<Scalar>& L) {
   VPC_CHECK_SIZE("stacked_interaction_matrix", "features", 2 * depths.size(), S.size());
   L.resize(S.size(), 6);
   for (Index i = 0; i < depths.size(); ++i) {
@@ -59,7 +60,8 @@ void stacked_interaction_matrix(const Eigen::MatrixBase<DerivedS>& S,
 
 /// Returning form of stacked_interaction_matrix().
 template <typename Scalar>
-MatrixX<Scalar> stacked_interaction_matrix(const VectorX<Scalar>& S, const VectorX<Scalar>& depths) {
+MatrixX<Scalar> stacked_interaction_matrix(const VectorX<Scalar>& S,
+                                           const VectorX<Scalar>& depths) {
   MatrixX<Scalar> L;
   stacked_interaction_matrix<Scalar>(S, depths, L);
   return L;
@@ -73,7 +75,9 @@ MatrixX<Scalar> stacked_interaction_matrix(const VectorX<Scalar>& S, const Vecto
 /// @param[out] J_sd_z    optional 2x1 d(s_dot)/dz at fixed T and s.
 /// @note Paper eq. (6)-(7).
 template <typename Scalar>
-Vector2<Scalar> feature_velocity(const Vector2<Scalar>& s, Scalar z, const Vector6<Scalar>& T,
+Vector2<Scalar> feature_velocity(const Vector2<Scalar>& s,
+                                 Scalar z,
+                                 const Vector6<Scalar>& T,
                                  Matrix2<Scalar>* J_sd_s = nullptr,
                                  Vector2<Scalar>* J_sd_z = nullptr) {
   detail::check_depth(z, "feature_velocity");
@@ -95,12 +99,16 @@ Vector2<Scalar> feature_velocity(const Vector2<Scalar>& s, Scalar z, const Vecto
   return sd;
 }
 
-/// @brief Depth velocity of a static point seen by a moving camera: z_dot = -v_z - z (w_x Y - w_y X).
+/// @brief Depth velocity of a static point seen by a moving camera: z_dot = -v_z - z (w_x Y - w_y
+/// X).
 /// @param[out] J_zd_s  optional 1x2 d(z_dot)/ds.
 /// @param[out] J_zd_z  optional d(z_dot)/dz.
 template <typename Scalar>
-Scalar depth_velocity(const Vector2<Scalar>& s, Scalar z, const Vector6<Scalar>& T,
-                      Eigen::Matrix<Scalar, 1, 2>* J_zd_s = nullptr, Scalar* J_zd_z = nullptr) {
+Scalar depth_velocity(const Vector2<Scalar>& s,
+                      Scalar z,
+                      const Vector6<Scalar>& T,
+                      Eigen::Matrix<Scalar, 1, 2>* J_zd_s = nullptr,
+                      Scalar* J_zd_z = nullptr) {
   const Scalar X = s.x();
   const Scalar Y = s.y();
   if (J_zd_s != nullptr) *J_zd_s << z * T(4), -z * T(3);

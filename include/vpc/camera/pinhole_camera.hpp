@@ -40,13 +40,16 @@ inline const char* to_string(ProjectionStatus status) {
 /// @param[in]  cam_p      point in the camera frame (z along the optical axis), metres.
 /// @param[out] s          normalised image point; written only when the status is Ok.
 /// @param[out] J_s_p      optional 2x3 derivative ds/d(cam_p); written only when the status is Ok.
-/// @param[in]  min_depth  smallest accepted depth (>= 0); 0 accepts any z > 0 whose image is finite.
+/// @param[in]  min_depth  smallest accepted depth (>= 0); 0 accepts any z > 0 whose image is
+/// finite.
 /// @return Ok, or the reason why the point has no image. Outputs are left untouched otherwise, so
 ///         no inf or NaN ever leaves this function.
 /// @note Paper eq. (1).
 template <typename Scalar>
-ProjectionStatus project(const Vector3<Scalar>& cam_p, Vector2<Scalar>* s,
-                         Matrix23<Scalar>* J_s_p = nullptr, Scalar min_depth = Scalar(0)) {
+ProjectionStatus project(const Vector3<Scalar>& cam_p,
+                         Vector2<Scalar>* s,
+                         Matrix23<Scalar>* J_s_p = nullptr,
+                         Scalar min_depth = Scalar(0)) {
   using std::isfinite;
   if (!isfinite(cam_p.x()) || !isfinite(cam_p.y()) || !isfinite(cam_p.z())) {
     return ProjectionStatus::NonFiniteInput;
@@ -72,7 +75,8 @@ ProjectionStatus project(const Vector3<Scalar>& cam_p, Vector2<Scalar>* s,
 /// @brief Projection that throws vpc::GeometryError when the point has no image.
 /// @see project()
 template <typename Scalar>
-Vector2<Scalar> project_or_throw(const Vector3<Scalar>& cam_p, Matrix23<Scalar>* J_s_p = nullptr,
+Vector2<Scalar> project_or_throw(const Vector3<Scalar>& cam_p,
+                                 Matrix23<Scalar>* J_s_p = nullptr,
                                  Scalar min_depth = Scalar(0)) {
   Vector2<Scalar> s;
   const ProjectionStatus status = project(cam_p, &s, J_s_p, min_depth);
@@ -91,7 +95,8 @@ Vector2<Scalar> project_or_throw(const Vector3<Scalar>& cam_p, Matrix23<Scalar>*
 /// @param[out] J_p_z  optional 3x1 derivative d(cam_p)/dz.
 /// @throws vpc::InvalidArgument if z is not finite and positive, or s is not finite.
 template <typename Scalar>
-Vector3<Scalar> back_project(const Vector2<Scalar>& s, Scalar z,
+Vector3<Scalar> back_project(const Vector2<Scalar>& s,
+                             Scalar z,
                              Eigen::Matrix<Scalar, 3, 2>* J_p_s = nullptr,
                              Vector3<Scalar>* J_p_z = nullptr) {
   using std::isfinite;
@@ -143,7 +148,8 @@ struct PixelIntrinsics {
   }
 
   /// Projects a camera-frame point straight to pixels. Same status contract as project().
-  ProjectionStatus project_to_pixels(const Vector3<Scalar>& cam_p, Vector2<Scalar>* px,
+  ProjectionStatus project_to_pixels(const Vector3<Scalar>& cam_p,
+                                     Vector2<Scalar>* px,
                                      Matrix23<Scalar>* J_px_p = nullptr) const {
     Vector2<Scalar> s;
     Matrix23<Scalar> J_s_p;

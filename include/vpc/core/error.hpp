@@ -2,8 +2,8 @@
 /// @brief The exception hierarchy and the checking macros of the library.
 ///
 /// Policy: construction and configuration errors throw a class derived from vpc::Error; the control
-/// cycle (controller step, solver) never throws for an expected outcome and returns a status instead.
-/// Every message starts with "[vpc] <where>: ", and size errors read "expected N, got M".
+/// cycle (controller step, solver) never throws for an expected outcome and returns a status
+/// instead. Every message starts with "[vpc] <where>: ", and size errors read "expected N, got M".
 #pragma once
 
 #include <sstream>
@@ -48,7 +48,7 @@ inline std::string format_message(const char* where, const std::string& message)
 /// Throws `Exception` with a formatted message. Kept out of line so that the checks stay cheap.
 template <typename Exception = InvalidArgument>
 [[noreturn]] __attribute__((noinline, cold)) void raise(const char* where,
-                                                         const std::string& message) {
+                                                        const std::string& message) {
   throw Exception(format_message(where, message));
 }
 
@@ -70,9 +70,9 @@ inline std::string size_message(const char* what, long expected, long got) {
   } while (false)
 
 /// Size check: throws vpc::InvalidArgument "what: expected size N, got M".
-#define VPC_CHECK_SIZE(where, what, expected, got)                                     \
-  do {                                                                                 \
-    if (static_cast<long>(expected) != static_cast<long>(got))                         \
+#define VPC_CHECK_SIZE(where, what, expected, got)                                           \
+  do {                                                                                       \
+    if (static_cast<long>(expected) != static_cast<long>(got))                               \
       ::vpc::detail::raise((where), ::vpc::detail::size_message((what), (expected), (got))); \
   } while (false)
 

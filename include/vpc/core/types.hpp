@@ -3,13 +3,16 @@
 ///
 /// Conventions (stated once, here):
 /// - Units are SI: metres, seconds, radians, rad/s.
-/// - Image points are *normalised* coordinates (X, Y) = (x/z, y/z) (paper eq. 1 with f = 1) unless a
+/// - Image points are *normalised* coordinates (X, Y) = (x/z, y/z) (paper eq. 1 with f = 1) unless
+/// a
 ///   type says pixels (see PixelIntrinsics).
-/// - A camera twist is (v_x, v_y, v_z, w_x, w_y, w_z): linear velocity first, expressed in the camera
+/// - A camera twist is (v_x, v_y, v_z, w_x, w_y, w_z): linear velocity first, expressed in the
+/// camera
 ///   frame (paper eq. 5-7).
 /// - Frames and transforms are named `a_T_b` (maps points of frame b into frame a); points `a_p`.
 /// - Jacobians are named `J_<out>_<in>` (= d out / d in).
-/// - Joint vectors are in the URDF convention of the model file; see kinematics/pr2_convention.hpp for
+/// - Joint vectors are in the URDF convention of the model file; see kinematics/pr2_convention.hpp
+/// for
 ///   the paper's convention.
 #pragma once
 

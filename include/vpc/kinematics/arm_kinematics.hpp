@@ -1,0 +1,195 @@
+/// @file
+/// @brief Forward kinematics of one arm, the camera Jacobian and point Jacobians.
+/// @note Paper eq. (2)-(3) (camera pose from the joints) and eq. (5) (T_c = J q_dot).
+///
+/// Model/Data split, as in pinocchio: ArmModel is immutable and built once from a URDF chain;
+/// ArmData holds every result of forward_kinematics() and is sized once, so that a control loop
+/// reuses it without allocating.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <vpc/core/error.hpp>
+#include <vpc/core/types.hpp>
+#include <vpc/kinematics/urdf_chain.hpp>
+
+namespace vpc {
+
+/// @brief Immutable kinematic model of one serial arm, from its base link to its camera link.
+///
+/// Invariants: dof() >= 0 variable joints in chain order; unit axes; lower <= upper, with
+/// -inf/+inf for continuous joints; velocity limits > 0 (inf when the URDF gives none).
+template <typename Scalar = double>
+class ArmModel {
+ public:
+  /// Builds the model from a chain read by parse_urdf_chain_file() or parse_urdf_chain_string().
+  explicit ArmModel(ChainDescription chain) : chain_(std::move(chain)) {
+    const Index n = static_cast<Index>(chain_.joints.size());
+    lower_.resize(n);
+    upper_.resize(n);
+    velocity_.resize(n);
+    parent_T_joint_.reserve(static_cast<std::size_t>(n));
+    axis_.resize(3, n);
+    for (Index i = 0; i < n; ++i) {
+      const ChainJoint& j = chain_.joints[static_cast<std::size_t>(i)];
+      lower_(i) = static_cast<Scalar>(j.lower);
+      upper_(i) = static_cast<Scalar>(j.upper);
+      velocity_(i) = static_cast<Scalar>(j.velocity_limit);
+      parent_T_joint_.push_back(j.parent_T_joint.template cast<Scalar>());
+      axis_.col(i) = j.axis.template cast<Scalar>();
+    }
+    last_T_tip_ = chain_.last_T_tip.template cast<Scalar>();
+  }
+
+  /// Reads the chain base_link -> tip_link from a URDF file. @throws vpc::ModelError.
+  static ArmModel from_urdf_file(const std::string& path,
+                                 const std::string& base_link,
+                                 const std::string& tip_link) {
+    return ArmModel(parse_urdf_chain_file(path, base_link, tip_link));
+  }
+  /// Reads the chain base_link -> tip_link from a URDF in memory. @throws vpc::ModelError.
+  static ArmModel from_urdf_string(const std::string& xml,
+                                   const std::string& base_link,
+                                   const std::string& tip_link) {
+    return ArmModel(parse_urdf_chain_string(xml, base_link, tip_link));
+  }
+
+  /// Number of variable joints.
+  Index dof() const { return lower_.size(); }
+  /// The chain this model was built from (names, types, double-precision figures).
+  const ChainDescription& chain() const { return chain_; }
+  const std::string& base_link() const { return chain_.base_link; }
+  const std::string& tip_link() const { return chain_.tip_link; }
+  const std::string& joint_name(Index i) const { return joint(i).name; }
+  JointType joint_type(Index i) const { return joint(i).type; }
+  /// True for a continuous joint, which has no position limits.
+  bool is_continuous(Index i) const { return joint(i).type == JointType::Continuous; }
+  /// Lower position limits (-inf for continuous joints).
+  const VectorX<Scalar>& lower_limits() const { return lower_; }
+  /// Upper position limits (+inf for continuous joints).
+  const VectorX<Scalar>& upper_limits() const { return upper_; }
+  /// Velocity limits from the URDF (+inf where none is given).
+  const VectorX<Scalar>& velocity_limits() const { return velocity_; }
+  /// Previous joint frame (or base) to joint i's frame at q_i = 0.
+  const Isometry3<Scalar>& parent_T_joint(Index i) const {
+    return parent_T_joint_[static_cast<std::size_t>(i)];
+  }
+  /// Unit axis of joint i in its own frame.
+  Vector3<Scalar> axis(Index i) const { return axis_.col(i); }
+  /// Last joint frame to the tip (camera) frame.
+  const Isometry3<Scalar>& last_T_tip() const { return last_T_tip_; }
+
+ private:
+  const ChainJoint& joint(Index i) const { return chain_.joints[static_cast<std::size_t>(i)]; }
+
+  ChainDescription chain_;
+  VectorX<Scalar> lower_, upper_, velocity_;
+  std::vector<Isometry3<Scalar>> parent_T_joint_;
+  Matrix3X<Scalar> axis_;
+  Isometry3<Scalar> last_T_tip_;
+};
+
+/// @brief Results of forward_kinematics() for one ArmModel, sized once at construction.
+///
+/// base_T_joint[i] is joint i's frame in the base frame *after* its own motion q_i; its origin is
+/// the joint's origin and its rotation maps the joint axis to axes.col(i).
+template <typename Scalar = double>
+struct ArmData {
+  explicit ArmData(const ArmModel<Scalar>& model)
+      : q(VectorX<Scalar>::Zero(model.dof())),
+        base_T_joint(static_cast<std::size_t>(model.dof()), Isometry3<Scalar>::Identity()),
+        base_T_tip(Isometry3<Scalar>::Identity()),
+        axes(Matrix3X<Scalar>::Zero(3, model.dof())),
+        origins(Matrix3X<Scalar>::Zero(3, model.dof())) {}
+
+  VectorX<Scalar> q;                            ///< configuration of the last FK call.
+  std::vector<Isometry3<Scalar>> base_T_joint;  ///< every joint frame in F_b (eq. 3).
+  Isometry3<Scalar> base_T_tip;                 ///< tip (camera) frame in F_b.
+  Matrix3X<Scalar> axes;                        ///< joint axes in F_b, one column per joint.
+  Matrix3X<Scalar> origins;                     ///< joint origins in F_b, one column per joint.
+};
+
+/// @brief Forward kinematics: every joint frame and the tip frame in the base frame.
+/// @param[in]  model  the arm.
+/// @param[in]  q      joint vector (URDF convention), size dof().
+/// @param[out] data   results; must have been built for `model`.
+/// @throws vpc::InvalidArgument on a size mismatch.
+/// @note Paper eq. (3): H_{b/c}(q).
+template <typename Scalar, typename Derived>
+void forward_kinematics(const ArmModel<Scalar>& model,
+                        const Eigen::MatrixBase<Derived>& q,
+                        ArmData<Scalar>& data) {
+  VPC_CHECK_SIZE("forward_kinematics", "joint vector q", model.dof(), q.size());
+  VPC_CHECK_SIZE("forward_kinematics", "ArmData (built for another model?)", model.dof(),
+                 data.q.size());
+  data.q = q;
+  Isometry3<Scalar> T = Isometry3<Scalar>::Identity();
+  for (Index i = 0; i < model.dof(); ++i) {
+    T = T * model.parent_T_joint(i);
+    const Vector3<Scalar> axis = model.axis(i);
+    if (model.joint_type(i) == JointType::Prismatic) {
+      T.translation() += T.linear() * (axis * q(i));
+    } else {
+      T.linear() = T.linear() * Eigen::AngleAxis<Scalar>(q(i), axis).toRotationMatrix();
+    }
+    data.base_T_joint[static_cast<std::size_t>(i)] = T;
+    data.axes.col(i) = T.linear() * axis;
+    data.origins.col(i) = T.translation();
+  }
+  data.base_T_tip = T * model.last_T_tip();
+}
+
+/// @brief Linear-velocity Jacobian of a point rigidly attached to the body moved by joints
+/// 0..body: base_p_dot = J q_dot, in the base frame.
+/// @param[in]  body    index of the last joint that moves the point, in [-1, dof-1] (-1: the base;
+///                     dof-1: the last link, e.g. a point of the wrist-to-tool segment).
+/// @param[in]  base_p  the point in F_b, at the configuration of the last FK call.
+/// @param[out] J       resized to 3 x dof; columns after `body` are zero.
+/// @throws vpc::InvalidArgument if body is out of range.
+template <typename Scalar>
+void point_jacobian(const ArmModel<Scalar>& model,
+                    const ArmData<Scalar>& data,
+                    Index body,
+                    const Vector3<Scalar>& base_p,
+                    Matrix3X<Scalar>& J) {
+  VPC_CHECK(body >= -1 && body < model.dof(), "point_jacobian",
+            "body " + std::to_string(body) + " out of range; expected -1 .. " +
+                std::to_string(model.dof() - 1));
+  J.setZero(3, model.dof());
+  for (Index i = 0; i <= body; ++i) {
+    if (model.joint_type(i) == JointType::Prismatic) {
+      J.col(i) = data.axes.col(i);
+    } else {
+      J.col(i) = data.axes.col(i).cross(base_p - data.origins.col(i));
+    }
+  }
+}
+
+/// @brief Geometric Jacobian of the camera (tip) frame, T_c = J q_dot, with the twist
+/// T_c = (v, w) of the camera expressed in the camera frame: the form that the interaction matrix
+/// multiplies (s_dot = L J q_dot, paper eq. 8).
+/// @param[out] J  resized to 6 x dof.
+/// @note Paper eq. (5).
+template <typename Scalar>
+void camera_jacobian(const ArmModel<Scalar>& model,
+                     const ArmData<Scalar>& data,
+                     Matrix6X<Scalar>& J) {
+  J.resize(6, model.dof());
+  const Matrix3<Scalar> tip_R_base = data.base_T_tip.linear().transpose();
+  const Vector3<Scalar> p = data.base_T_tip.translation();
+  for (Index i = 0; i < model.dof(); ++i) {
+    const Vector3<Scalar> a = data.axes.col(i);
+    if (model.joint_type(i) == JointType::Prismatic) {
+      J.col(i).template head<3>() = tip_R_base * a;
+      J.col(i).template tail<3>().setZero();
+    } else {
+      J.col(i).template head<3>() = tip_R_base * a.cross(p - data.origins.col(i));
+      J.col(i).template tail<3>() = tip_R_base * a;
+    }
+  }
+}
+
+}  // namespace vpc

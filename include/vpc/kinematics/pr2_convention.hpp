@@ -1,0 +1,184 @@
+/// @file
+/// @brief The paper's joint convention for the PR2 arms, its mapping to the URDF convention of
+/// models/pr2_arms.urdf, and the joint configurations of the paper's simulations (§5).
+///
+/// The paper (§5) gives its configurations in a convention that differs from the PR2 description:
+/// taken literally, the lift value pi/2 violates the URDF lift limit 1.3963 and the positive elbow
+/// and wrist flexions violate their URDF upper limit 0. PR2_ARMS.md ("Proposed mapping") derives
+/// the only sign/offset combination that puts every paper configuration inside the hard URDF limits
+/// and matches every scenario description:
+///
+///     q_urdf = s ⊙ q_paper + o,  s = (+1, -1, +1, -1, +1, -1, +1),  o = (0, pi/2, 0, 0, 0, 0, 0),
+///
+/// the same for both arms. In the paper's terms the lift is measured from the arm hanging straight
+/// down and is positive when raising (pi/2 = horizontal, forward), elbow and wrist flexions are
+/// positive, and pan and rolls keep the URDF sign. The signs of joints 5 and 7 cannot be told apart
+/// from the paper (continuous joints, only 0 or pi appear); +1 is used.
+///
+/// Joint vectors of several arms are stacked arm after arm, 7 values each. In the paper,
+/// Q = [Q_1; Q_2] with arm 1 = the **right** arm (prefix r_) and arm 2 = the left arm (l_), see
+/// PR2_ARMS.md ("Which arm is arm 1").
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include <vpc/core/error.hpp>
+#include <vpc/core/types.hpp>
+
+namespace vpc {
+
+/// Number of joints of one PR2 arm (pan, lift, upper-arm roll, elbow flex, forearm roll, wrist
+/// flex, wrist roll).
+inline constexpr Index kPr2ArmDof = 7;
+
+/// Sign s of the paper-to-URDF mapping q_urdf = s ⊙ q_paper + o (PR2_ARMS.md, "Proposed mapping").
+inline constexpr std::array<double, 7> kPr2PaperSign = {+1.0, -1.0, +1.0, -1.0, +1.0, -1.0, +1.0};
+
+/// Offset o of the paper-to-URDF mapping: the lift is offset by pi/2 (PR2_ARMS.md).
+inline constexpr std::array<double, 7> kPr2PaperOffset = {
+    0.0, 1.5707963267948966, 0.0, 0.0, 0.0, 0.0, 0.0};
+
+/// The sign vector s = (+1, -1, +1, -1, +1, -1, +1) of one arm, as an Eigen 7-vector.
+inline Eigen::Matrix<double, 7, 1> pr2_paper_sign() {
+  return Eigen::Map<const Eigen::Matrix<double, 7, 1>>(kPr2PaperSign.data());
+}
+
+/// The offset vector o = (0, pi/2, 0, 0, 0, 0, 0) of one arm, as an Eigen 7-vector.
+inline Eigen::Matrix<double, 7, 1> pr2_paper_offset() {
+  return Eigen::Map<const Eigen::Matrix<double, 7, 1>>(kPr2PaperOffset.data());
+}
+
+namespace detail {
+
+/// Checks that `q` holds a positive multiple of 7 finite values; throws vpc::InvalidArgument.
+inline void check_pr2_joint_vector(const char* where, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (q.size() == 0 || q.size() % kPr2ArmDof != 0) {
+    raise(where, "joint vector: expected a multiple of 7 values (7 per PR2 arm), got " +
+                     std::to_string(q.size()));
+  }
+  for (Index i = 0; i < q.size(); ++i) {
+    if (!std::isfinite(q(i))) {
+      std::ostringstream os;
+      os << "joint vector: entry " << i << " is not finite (" << q(i) << ")";
+      raise(where, os.str());
+    }
+  }
+}
+
+}  // namespace detail
+
+/// @brief Maps a joint vector from the paper's convention to the URDF convention of
+/// models/pr2_arms.urdf: q_urdf = s ⊙ q_paper + o, arm by arm.
+/// @param[in] q_paper  7 values (one arm) or a multiple of 7 (several arms, arm 1 first), rad.
+/// @return the URDF joint vector, same size.
+/// @throws vpc::InvalidArgument if the size is not a positive multiple of 7 or a value is not
+///         finite (the message names the index).
+/// @note PR2_ARMS.md, "Proposed mapping"; paper §5.
+inline Eigen::VectorXd paper_to_urdf(const Eigen::Ref<const Eigen::VectorXd>& q_paper) {
+  detail::check_pr2_joint_vector("paper_to_urdf", q_paper);
+  const Eigen::Matrix<double, 7, 1> s = pr2_paper_sign();
+  const Eigen::Matrix<double, 7, 1> o = pr2_paper_offset();
+  Eigen::VectorXd q_urdf(q_paper.size());
+  for (Index arm = 0; arm < q_paper.size() / kPr2ArmDof; ++arm) {
+    q_urdf.segment<7>(arm * kPr2ArmDof) = s.cwiseProduct(q_paper.segment<7>(arm * kPr2ArmDof)) + o;
+  }
+  return q_urdf;
+}
+
+/// @brief Inverse of paper_to_urdf(): q_paper = s ⊙ (q_urdf - o), i.e. per arm
+/// (q1, pi/2 - q2, q3, -q4, q5, -q6, q7).
+/// @param[in] q_urdf  7 values (one arm) or a multiple of 7 (several arms, arm 1 first), rad.
+/// @return the joint vector in the paper's convention, same size.
+/// @throws vpc::InvalidArgument if the size is not a positive multiple of 7 or a value is not
+///         finite (the message names the index).
+/// @note PR2_ARMS.md, "Proposed mapping".
+inline Eigen::VectorXd urdf_to_paper(const Eigen::Ref<const Eigen::VectorXd>& q_urdf) {
+  detail::check_pr2_joint_vector("urdf_to_paper", q_urdf);
+  const Eigen::Matrix<double, 7, 1> s = pr2_paper_sign();  // s ⊙ s = 1, so s is its own inverse.
+  const Eigen::Matrix<double, 7, 1> o = pr2_paper_offset();
+  Eigen::VectorXd q_paper(q_urdf.size());
+  for (Index arm = 0; arm < q_urdf.size() / kPr2ArmDof; ++arm) {
+    q_paper.segment<7>(arm * kPr2ArmDof) = s.cwiseProduct(q_urdf.segment<7>(arm * kPr2ArmDof) - o);
+  }
+  return q_paper;
+}
+
+namespace detail {
+
+inline constexpr double kPr2Pi = 3.14159265358979323846;
+
+/// Builds the 14-vector [arm 1 (right) | arm 2 (left)].
+inline Eigen::VectorXd pr2_two_arms(const std::array<double, 14>& values) {
+  return Eigen::Map<const Eigen::Matrix<double, 14, 1>>(values.data());
+}
+
+}  // namespace detail
+
+/// @name The paper's configurations (paper convention, 14 values = [right arm | left arm])
+/// Map them with paper_to_urdf() before using them with models/pr2_arms.urdf. The readings,
+/// including the typo fixes, are those of PR2_ARMS.md ("The paper's configurations").
+/// @{
+
+/// @brief q_init of §5, the start of every simulation but §5.5:
+/// [0 pi/2 0 0 0 0 0 | 0 pi/2 0 0 0 0 0]. The paper prints only 12 values (typo); each arm is read
+/// as (0, pi/2, 0, 0, 0, 0, 0), which maps to the all-zero URDF configuration (both arms straight
+/// forward).
+inline Eigen::VectorXd pr2_paper_q_init() {
+  constexpr double pi = detail::kPr2Pi;
+  return detail::pr2_two_arms({0, pi / 2, 0, 0, 0, 0, 0,  //
+                               0, pi / 2, 0, 0, 0, 0, 0});
+}
+
+/// @brief q* of §5.1 (comparison of the prediction models):
+/// [-pi/8 pi/2 0 0 0 0 0 | 0 pi/2 0 0 0 0 0]. The paper prints only 12 values (typo), read as
+/// in PR2_ARMS.md: only the right pan moves.
+inline Eigen::VectorXd pr2_paper_q_star_5_1() {
+  constexpr double pi = detail::kPr2Pi;
+  return detail::pr2_two_arms({-pi / 8, pi / 2, 0, 0, 0, 0, 0,  //
+                               0, pi / 2, 0, 0, 0, 0, 0});
+}
+
+/// @brief q* of §5.2 (collision-free scenario):
+/// [-pi/16 3pi/8 0 pi/4 0 pi/8 0 | pi/16 pi/2 pi/4 pi/8 0 0 0].
+inline Eigen::VectorXd pr2_paper_q_star_5_2() {
+  constexpr double pi = detail::kPr2Pi;
+  return detail::pr2_two_arms({-pi / 16, 3 * pi / 8, 0, pi / 4, 0, pi / 8, 0,  //
+                               pi / 16, pi / 2, pi / 4, pi / 8, 0, 0, 0});
+}
+
+/// @brief q* of §5.3 (auto-collision scenario, the arms cross):
+/// [pi/16 3pi/8 0 pi/4 0 pi/8 0 | -pi/16 pi/2 pi/4 pi/8 0 0 0].
+inline Eigen::VectorXd pr2_paper_q_star_5_3() {
+  constexpr double pi = detail::kPr2Pi;
+  return detail::pr2_two_arms({pi / 16, 3 * pi / 8, 0, pi / 4, 0, pi / 8, 0,  //
+                               -pi / 16, pi / 2, pi / 4, pi / 8, 0, 0, 0});
+}
+
+/// @brief q* of §5.4 (external collision scenario, obstacle on the right-arm path): the same
+/// configuration as §5.2, [-pi/16 3pi/8 0 pi/4 0 pi/8 0 | pi/16 pi/2 pi/4 pi/8 0 0 0].
+inline Eigen::VectorXd pr2_paper_q_star_5_4() { return pr2_paper_q_star_5_2(); }
+
+/// @brief q_init of §5.5 (auto/external-collision scenario):
+/// [-pi/8 3pi/8 0 pi/4 0 pi/8 0 | pi/16 pi/2 pi/4 pi/8 0 0 0].
+inline Eigen::VectorXd pr2_paper_q_init_5_5() {
+  constexpr double pi = detail::kPr2Pi;
+  return detail::pr2_two_arms({-pi / 8, 3 * pi / 8, 0, pi / 4, 0, pi / 8, 0,  //
+                               pi / 16, pi / 2, pi / 4, pi / 8, 0, 0, 0});
+}
+
+/// @brief q* of §5.5 (auto/external-collision scenario):
+/// [pi/20 pi/2 -pi/2 pi/6 pi pi/4 0 | -pi/20 pi/2 pi/2 pi/6 0 0 0]. Arm 1's roll -pi/2 is only in
+/// the right arm's range [-3.9, 0.8], arm 2's +pi/2 only in the left arm's [-0.8, 3.9]. With the
+/// mapping, the two forearms intersect at this q*: the controller must keep away from it.
+inline Eigen::VectorXd pr2_paper_q_star_5_5() {
+  constexpr double pi = detail::kPr2Pi;
+  return detail::pr2_two_arms({pi / 20, pi / 2, -pi / 2, pi / 6, pi, pi / 4, 0,  //
+                               -pi / 20, pi / 2, pi / 2, pi / 6, 0, 0, 0});
+}
+
+/// @}
+
+}  // namespace vpc
