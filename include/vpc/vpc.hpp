@@ -9,3 +9,5 @@
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
 #include <vpc/kinematics/urdf_chain.hpp>
+#include <vpc/prediction/feature_predictor.hpp>
+#include <vpc/simulation/simulator.hpp>

@@ -1,0 +1,1 @@
+vpc_add_test(test_feature_predictor test_feature_predictor.cpp)

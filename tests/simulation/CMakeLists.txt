@@ -1,0 +1,1 @@
+vpc_add_test(test_simulator test_simulator.cpp)
