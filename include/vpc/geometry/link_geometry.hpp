@@ -1,0 +1,218 @@
+/// @file
+/// @brief The links of an arm as segments (capsules) between consecutive distinct joint-frame
+/// origins and the tip, as in the paper's Fig. 1, with the Jacobian of any point of a link.
+///
+/// For the PR2 arms of models/pr2_arms.urdf this gives four links per arm: shoulder pan → lift
+/// (0.1 m), lift → elbow (the upper arm, 0.4 m), elbow → wrist (the forearm, 0.321 m) and
+/// wrist → tool (0.18 m; the camera tip is at the tool frame). Joints whose origins coincide
+/// (lift and upper-arm roll, elbow flex and forearm roll, wrist flex and roll) start one link.
+/// These links are the L_{ij} of the distances d_{i,j|i',j'} of eq. (16).
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <vpc/core/error.hpp>
+#include <vpc/core/types.hpp>
+#include <vpc/kinematics/arm_kinematics.hpp>
+
+namespace vpc {
+
+/// @brief One link of an arm: the segment from P (origin of joint `start_joint`) to Q (origin of
+/// joint `end_joint`, or the tip when end_joint == dof), with a capsule radius.
+///
+/// Invariants: 0 <= start_joint < end_joint <= dof; P is fixed in the frame of joint start_body
+/// (= start_joint) and Q in the frame of joint end_body (= end_joint, or dof - 1 for the tip);
+/// radius >= 0 and finite. When `rigid`, every point of the segment moves with joint frame
+/// `body`, and point_jacobian(model, data, body, x, J) is the Jacobian of any point x of it.
+struct LinkSegment {
+  std::string name;       ///< label: the URDF child link of joint `body` without "_link".
+  Index start_joint = 0;  ///< joint whose origin is the start P of the segment.
+  Index end_joint = 0;    ///< joint whose origin is the end Q; dof for the tip frame.
+  Index start_body = 0;   ///< last joint that moves P (= start_joint).
+  Index end_body = 0;     ///< last joint that moves Q (= end_joint, dof - 1 for the tip).
+  Index body = 0;         ///< last joint that moves any point of the segment.
+  bool rigid = true;      ///< false if a prismatic joint between P and Q changes its length.
+  double radius = 0.0;    ///< capsule radius, metres (0: a bare segment).
+};
+
+/// @brief The link segments of one arm, generated from its ArmModel; radii and names overridable.
+///
+/// Invariant: links() in chain order; a link per pair of consecutive distinct origins, plus one
+/// from the last distinct origin to the tip when the tip is not at that origin. A joint's origin
+/// is the same as its predecessor's when its offset is at most `min_length` and it is not
+/// prismatic (a prismatic joint moves its own origin along its axis).
+template <typename Scalar = double>
+class LinkGeometry {
+ public:
+  /// @brief Builds the links of `model`.
+  /// @param[in] model       the arm (its chain gives the joint offsets and types).
+  /// @param[in] radius      radius of every link, metres (finite, >= 0).
+  /// @param[in] min_length  joint offsets at or below this length (metres) are not links.
+  /// @throws vpc::InvalidArgument if radius or min_length is negative or not finite.
+  explicit LinkGeometry(const ArmModel<Scalar>& model,
+                        double radius = 0.0,
+                        double min_length = 1e-9)
+      : dof_(model.dof()) {
+    check_radius("LinkGeometry", radius);
+    VPC_CHECK(std::isfinite(min_length) && min_length >= 0.0, "LinkGeometry",
+              "min_length = " + std::to_string(min_length) + "; expected a finite value >= 0");
+    const auto is_prismatic = [&](Index i) { return model.joint_type(i) == JointType::Prismatic; };
+    Index start = 0;
+    for (Index k = 1; k <= dof_; ++k) {
+      // Offset from the previous joint's origin to origin k (the tip when k == dof).
+      const double offset = k < dof_
+                                ? static_cast<double>(model.parent_T_joint(k).translation().norm())
+                                : static_cast<double>(model.last_T_tip().translation().norm());
+      // A prismatic joint k moves its own origin (FK reports origins after the joint's motion).
+      const bool distinct = offset > min_length || (k < dof_ && is_prismatic(k));
+      if (!distinct) continue;
+      LinkSegment link;
+      link.start_joint = start;
+      link.end_joint = k;
+      link.start_body = start;
+      link.end_body = k < dof_ ? k : dof_ - 1;
+      link.body = k < dof_ && is_prismatic(k) ? k : k - 1;
+      link.rigid = !(k < dof_ && is_prismatic(k));  // the joints in between are revolute
+      link.radius = radius;
+      link.name = link_name(model.chain().joints[static_cast<std::size_t>(link.body)].child_link);
+      links_.push_back(std::move(link));
+      start = k;
+    }
+  }
+
+  /// Number of links.
+  Index size() const { return static_cast<Index>(links_.size()); }
+  /// Number of joints of the arm the links were built for.
+  Index dof() const { return dof_; }
+  /// All links, in chain order.
+  const std::vector<LinkSegment>& links() const { return links_; }
+  /// @brief Link i. @throws vpc::InvalidArgument if i is out of range.
+  const LinkSegment& link(Index i) const {
+    check_index("LinkGeometry::link", i);
+    return links_[static_cast<std::size_t>(i)];
+  }
+  /// Index of the link with this name, or -1.
+  Index find(const std::string& name) const {
+    for (std::size_t i = 0; i < links_.size(); ++i) {
+      if (links_[i].name == name) return static_cast<Index>(i);
+    }
+    return -1;
+  }
+
+  /// @brief Sets the radius of link i. @throws vpc::InvalidArgument (index, radius < 0, NaN).
+  LinkGeometry& set_radius(Index i, double radius) {
+    check_index("LinkGeometry::set_radius", i);
+    check_radius("LinkGeometry::set_radius", radius);
+    links_[static_cast<std::size_t>(i)].radius = radius;
+    return *this;
+  }
+  /// @brief Sets the radius of the link called `name`. @throws vpc::InvalidArgument if absent.
+  LinkGeometry& set_radius(const std::string& name, double radius) {
+    const Index i = find(name);
+    VPC_CHECK(i >= 0, "LinkGeometry::set_radius",
+              "no link named '" + name + "'; expected one of " + names());
+    return set_radius(i, radius);
+  }
+  /// @brief Sets the radius of every link. @throws vpc::InvalidArgument if radius < 0 or NaN.
+  LinkGeometry& set_radius(double radius) {
+    check_radius("LinkGeometry::set_radius", radius);
+    for (LinkSegment& l : links_) l.radius = radius;
+    return *this;
+  }
+  /// @brief Renames link i (labels of the distance set). @throws vpc::InvalidArgument (index).
+  LinkGeometry& set_name(Index i, std::string name) {
+    check_index("LinkGeometry::set_name", i);
+    links_[static_cast<std::size_t>(i)].name = std::move(name);
+    return *this;
+  }
+
+  /// Start P of link i at the configuration of `data` (base frame).
+  Vector3<Scalar> start(const ArmData<Scalar>& data, Index i) const {
+    return data.origins.col(links_[static_cast<std::size_t>(i)].start_joint);
+  }
+  /// End Q of link i at the configuration of `data` (base frame).
+  Vector3<Scalar> end(const ArmData<Scalar>& data, Index i) const {
+    const Index k = links_[static_cast<std::size_t>(i)].end_joint;
+    return k < dof_ ? Vector3<Scalar>(data.origins.col(k))
+                    : Vector3<Scalar>(data.base_T_tip.translation());
+  }
+
+  /// Comma-separated link names, for messages.
+  std::string names() const {
+    std::string s;
+    for (const LinkSegment& l : links_) s += (s.empty() ? "'" : ", '") + l.name + "'";
+    return s.empty() ? "(none)" : s;
+  }
+
+ private:
+  static std::string link_name(const std::string& urdf_link) {
+    const std::string suffix = "_link";
+    if (urdf_link.size() > suffix.size() &&
+        urdf_link.compare(urdf_link.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      return urdf_link.substr(0, urdf_link.size() - suffix.size());
+    }
+    return urdf_link;
+  }
+  void check_index(const char* where, Index i) const {
+    VPC_CHECK(i >= 0 && i < size(), where,
+              "link index " + std::to_string(i) + " out of range; expected 0 .. " +
+                  std::to_string(size() - 1));
+  }
+  static void check_radius(const char* where, double radius) {
+    VPC_CHECK(std::isfinite(radius) && radius >= 0.0, where,
+              "radius = " + std::to_string(radius) + "; expected a finite value >= 0");
+  }
+
+  Index dof_ = 0;
+  std::vector<LinkSegment> links_;
+};
+
+/// @brief Adds sign * n^T J_x to `row`, where J_x (3 x dof, base frame) is the linear-velocity
+/// Jacobian of the point x = (1 - s) P + s Q of a link, s held fixed: J_x = (1 - s) J_P + s J_Q
+/// with J_P, J_Q the point Jacobians of the ends (exact also for links stretched by a prismatic
+/// joint; for a rigid link it equals point_jacobian() at x with the link's body).
+/// @param[in]     model  the arm.
+/// @param[in]     data   FK results at the configuration (axes, origins, tip).
+/// @param[in]     link   the link.
+/// @param[in]     s      parameter of the point on the link, in [0, 1].
+/// @param[in]     x      the point (1 - s) P + s Q, base frame.
+/// @param[in]     n      the direction (for a distance: its derivative with respect to x).
+/// @param[in]     sign   +1 or -1.
+/// @param[in,out] row    1 x dof row the product is added to (a block of the distance Jacobian).
+/// @note No allocation. The gradient of a distance: paper eq. (16) with the point Jacobians of the
+///       closest points (envelope theorem: the closest-point parameters are held fixed).
+template <typename Scalar, typename Derived>
+void add_link_point_gradient(const ArmModel<Scalar>& model,
+                             const ArmData<Scalar>& data,
+                             const LinkSegment& link,
+                             Scalar s,
+                             const Vector3<Scalar>& x,
+                             const Vector3<Scalar>& n,
+                             Scalar sign,
+                             Eigen::MatrixBase<Derived> const& row) {
+  auto& out = const_cast<Eigen::MatrixBase<Derived>&>(row);  // Eigen's writable-expression idiom
+  const Vector3<Scalar> q_end = link.end_joint < model.dof()
+                                    ? Vector3<Scalar>(data.origins.col(link.end_joint))
+                                    : Vector3<Scalar>(data.base_T_tip.translation());
+  // Joints up to start_body move P and Q alike: the column of point x itself.
+  for (Index j = 0; j <= link.start_body; ++j) {
+    const Vector3<Scalar> a = data.axes.col(j);
+    const Scalar v = model.joint_type(j) == JointType::Prismatic
+                         ? a.dot(n)
+                         : a.dot((x - data.origins.col(j)).cross(n));  // n . (a x (x - o))
+    out(0, j) += sign * v;
+  }
+  // Joints after start_body move Q only: weight s.
+  for (Index j = link.start_body + 1; j <= link.end_body; ++j) {
+    const Vector3<Scalar> a = data.axes.col(j);
+    const Scalar v = model.joint_type(j) == JointType::Prismatic
+                         ? a.dot(n)
+                         : a.dot((q_end - data.origins.col(j)).cross(n));
+    out(0, j) += sign * s * v;
+  }
+}
+
+}  // namespace vpc

@@ -1,0 +1,239 @@
+/// @file
+/// @brief Obstacles of the shared workspace (spheres, boxes, cylinders, capsules, possibly moving),
+/// and the native, FCL-free distance between a link capsule and a sphere obstacle.
+///
+/// The paper's obstacle is a point (Fig. 13, 16: a sphere of radius 0 here). Boxes, cylinders and
+/// capsules are measured by FCL in vpc/geometry/fcl_distance.hpp, the only header that includes
+/// FCL; this header describes them without FCL.
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <string>
+#include <utility>
+
+#include <vpc/core/error.hpp>
+#include <vpc/core/types.hpp>
+#include <vpc/geometry/segment_distance.hpp>
+
+namespace vpc {
+
+/// Shape of an Obstacle. Every shape is centred on the origin of its frame.
+enum class ObstacleShape {
+  Sphere,    ///< `radius` (>= 0; 0 is the paper's point obstacle).
+  Box,       ///< `half_extents` along the local x, y, z axes (each > 0).
+  Cylinder,  ///< `radius` (> 0) and total `length` (> 0) along the local z axis.
+  Capsule,   ///< `radius` (> 0) and `length` (>= 0) of its axis segment along local z, caps
+             ///< excluded.
+};
+
+/// Human-readable name of an ObstacleShape.
+inline const char* to_string(ObstacleShape shape) {
+  switch (shape) {
+    case ObstacleShape::Sphere:
+      return "sphere";
+    case ObstacleShape::Box:
+      return "box";
+    case ObstacleShape::Cylinder:
+      return "cylinder";
+    case ObstacleShape::Capsule:
+      return "capsule";
+  }
+  return "unknown";
+}
+
+/// @brief A convex obstacle of the workspace, possibly moving, in the common base frame of the
+/// arms.
+///
+/// Invariant when built by the factories: the dimensions of `shape` are finite and in the ranges
+/// of ObstacleShape, the other dimensions are 0, and base_T_obstacle is a finite rigid transform.
+/// `motion`, when set, gives base_T_obstacle at time t (seconds, the controller's clock) and
+/// replaces the static pose; the controller evaluates it at the times of its prediction horizon.
+struct Obstacle {
+  std::string name;                             ///< label used in the distance set and logs.
+  ObstacleShape shape = ObstacleShape::Sphere;  ///< which of the dimensions below are used.
+  double radius = 0.0;                          ///< sphere, cylinder, capsule radius, metres.
+  Vec3 half_extents = Vec3::Zero();             ///< box half sizes along local x, y, z, metres.
+  double length = 0.0;                          ///< cylinder or capsule-axis length along z, m.
+  Pose base_T_obstacle = Pose::Identity();      ///< static pose of the obstacle frame in the base.
+  std::function<Pose(double)> motion;           ///< optional base_T_obstacle(t); empty = static.
+
+  /// @brief Pose of the obstacle frame in the base frame at time t: motion(t) if set, else the
+  /// static base_T_obstacle.
+  /// @param[in] t  time, seconds.
+  Pose pose_at(double t) const { return motion ? motion(t) : base_T_obstacle; }
+
+  /// @brief A sphere (radius 0: a point obstacle, as in the paper).
+  /// @param[in] base_center  centre in the base frame, metres (finite).
+  /// @param[in] radius       radius, metres, finite and >= 0.
+  /// @param[in] name         label.
+  /// @throws vpc::InvalidArgument naming the bad field and its expected range.
+  static Obstacle sphere(const Vec3& base_center, double radius, std::string name = "sphere") {
+    check_finite_vector("Obstacle::sphere", "center", base_center);
+    check_dimension("Obstacle::sphere", "radius", radius, true);
+    Obstacle o;
+    o.name = std::move(name);
+    o.shape = ObstacleShape::Sphere;
+    o.radius = radius;
+    o.base_T_obstacle.translation() = base_center;
+    return o;
+  }
+
+  /// @brief A box centred on the origin of base_T_box, with the given half sizes along its axes.
+  /// @param[in] base_T_box    pose of the box frame in the base frame (finite rigid transform).
+  /// @param[in] half_extents  half sizes along local x, y, z, metres, each finite and > 0.
+  /// @param[in] name          label.
+  /// @throws vpc::InvalidArgument naming the bad field and its expected range.
+  static Obstacle box(const Pose& base_T_box, const Vec3& half_extents, std::string name = "box") {
+    check_pose("Obstacle::box", base_T_box);
+    check_dimension("Obstacle::box", "half_extents.x", half_extents.x(), false);
+    check_dimension("Obstacle::box", "half_extents.y", half_extents.y(), false);
+    check_dimension("Obstacle::box", "half_extents.z", half_extents.z(), false);
+    Obstacle o;
+    o.name = std::move(name);
+    o.shape = ObstacleShape::Box;
+    o.half_extents = half_extents;
+    o.base_T_obstacle = base_T_box;
+    return o;
+  }
+
+  /// @brief A cylinder centred on the origin of base_T_cylinder, axis along its local z.
+  /// @param[in] base_T_cylinder  pose of the cylinder frame in the base frame.
+  /// @param[in] radius           radius, metres, finite and > 0.
+  /// @param[in] length           total length along z, metres, finite and > 0.
+  /// @param[in] name             label.
+  /// @throws vpc::InvalidArgument naming the bad field and its expected range.
+  static Obstacle cylinder(const Pose& base_T_cylinder,
+                           double radius,
+                           double length,
+                           std::string name = "cylinder") {
+    check_pose("Obstacle::cylinder", base_T_cylinder);
+    check_dimension("Obstacle::cylinder", "radius", radius, false);
+    check_dimension("Obstacle::cylinder", "length", length, false);
+    Obstacle o;
+    o.name = std::move(name);
+    o.shape = ObstacleShape::Cylinder;
+    o.radius = radius;
+    o.length = length;
+    o.base_T_obstacle = base_T_cylinder;
+    return o;
+  }
+
+  /// @brief A capsule: the points within `radius` of the segment from (0, 0, -length/2) to
+  /// (0, 0, length/2) of the frame base_T_capsule (the FCL convention).
+  /// @param[in] base_T_capsule  pose of the capsule frame in the base frame.
+  /// @param[in] radius          radius, metres, finite and > 0.
+  /// @param[in] length          length of the axis segment, metres, finite and >= 0.
+  /// @param[in] name            label.
+  /// @throws vpc::InvalidArgument naming the bad field and its expected range.
+  static Obstacle capsule(const Pose& base_T_capsule,
+                          double radius,
+                          double length,
+                          std::string name = "capsule") {
+    check_pose("Obstacle::capsule", base_T_capsule);
+    check_dimension("Obstacle::capsule", "radius", radius, false);
+    check_dimension("Obstacle::capsule", "length", length, true);
+    Obstacle o;
+    o.name = std::move(name);
+    o.shape = ObstacleShape::Capsule;
+    o.radius = radius;
+    o.length = length;
+    o.base_T_obstacle = base_T_capsule;
+    return o;
+  }
+
+  /// @brief A copy of this obstacle that moves: pose_at(t) = base_T_obstacle_of_t(t).
+  /// @param[in] base_T_obstacle_of_t  pose of the obstacle frame in the base at time t; must be
+  ///                                   callable (non-empty).
+  /// @throws vpc::InvalidArgument if the function is empty.
+  Obstacle with_motion(std::function<Pose(double)> base_T_obstacle_of_t) const {
+    VPC_CHECK(static_cast<bool>(base_T_obstacle_of_t), "Obstacle::with_motion",
+              "motion is empty; expected a callable returning base_T_obstacle(t)");
+    Obstacle o = *this;
+    o.motion = std::move(base_T_obstacle_of_t);
+    return o;
+  }
+
+ private:
+  static void check_dimension(const char* where, const char* field, double value, bool zero_ok) {
+    VPC_CHECK(std::isfinite(value) && (zero_ok ? value >= 0.0 : value > 0.0), where,
+              std::string(field) + " = " + std::to_string(value) + "; expected a finite value " +
+                  (zero_ok ? ">= 0" : "> 0"));
+  }
+  static void check_finite_vector(const char* where, const char* field, const Vec3& v) {
+    VPC_CHECK(v.allFinite(), where, std::string(field) + " is not finite; expected finite metres");
+  }
+  static void check_pose(const char* where, const Pose& pose) {
+    VPC_CHECK(pose.matrix().allFinite(), where,
+              "base_T_obstacle is not finite; expected a finite rigid transform");
+    const double orthonormality =
+        (pose.linear().transpose() * pose.linear() - Mat3::Identity()).cwiseAbs().maxCoeff();
+    VPC_CHECK(orthonormality <= 1e-6 && pose.linear().determinant() > 0.0, where,
+              "base_T_obstacle rotation is not a rotation (|R^T R - I| = " +
+                  std::to_string(orthonormality) + "); expected an orthonormal R, det R = +1");
+  }
+};
+
+/// @brief Distance between a link (a capsule: a segment with a radius) and an obstacle, with the
+/// closest points in the base frame and the derivative of the distance.
+///
+/// Invariant: `distance` = |link_p - obstacle_p| - link_radius while the link axis is outside the
+/// obstacle; negative distances mean overlap. When the axis itself enters the obstacle, distance =
+/// -(penetration depth) - link_radius, and obstacle_p is the surface point that the axis must reach
+/// to leave (for boxes and cylinders, FCL's EPA estimate).
+struct LinkObstacleDistance {
+  double distance = 0.0;           ///< signed surface-to-surface distance, metres.
+  double t = 0.0;                  ///< parameter of link_p on the link segment, in [0, 1].
+  Vec3 link_p = Vec3::Zero();      ///< closest point on the link *axis*, base frame.
+  Vec3 obstacle_p = Vec3::Zero();  ///< closest point on the obstacle surface, base frame.
+  /// d(distance)/d(link_p) = normal^T (the obstacle held still), so that the gradient with respect
+  /// to the link ends is [(1 - t) normal^T, t normal^T]. A unit vector from obstacle_p to link_p
+  /// outside, the opposite way inside; for an axis deep in a box or cylinder whose deepest point
+  /// sits where two faces are equally near, the (non-unit) combination of the two face normals
+  /// that is the derivative there. Zero when undefined (axis on the surface, on a cylinder axis,
+  /// or through the centre of a sphere).
+  Vec3 normal = Vec3::Zero();
+  bool normal_defined = false;  ///< false when `normal` is undefined and set to zero.
+};
+
+/// @brief Native (FCL-free) distance between a link capsule and a sphere: the closed-form
+/// point–segment distance minus both radii.
+/// @param[in] a0, a1         ends of the link axis, base frame, metres.
+/// @param[in] link_radius    radius of the link capsule, metres (>= 0, 0 = a bare segment).
+/// @param[in] base_center    centre of the sphere, base frame, metres.
+/// @param[in] sphere_radius  radius of the sphere, metres (>= 0, 0 = the paper's point obstacle).
+/// @return the signed distance, closest points and normal; see LinkObstacleDistance.
+/// @note Paper Fig. 13 and 16: distance of the right arm links to the point obstacle.
+inline LinkObstacleDistance capsule_sphere_distance(const Vec3& a0,
+                                                    const Vec3& a1,
+                                                    double link_radius,
+                                                    const Vec3& base_center,
+                                                    double sphere_radius) {
+  const PointSegmentDistance<double> ps = point_segment_distance(base_center, a0, a1);
+  LinkObstacleDistance out;
+  out.t = ps.t;
+  out.link_p = ps.closest;
+  out.distance = ps.distance - sphere_radius - link_radius;
+  // d|link_p - c|/d(link_p) is the outward radial direction, inside the sphere as well.
+  out.normal_defined = distance_normal(out.link_p, base_center, &out.normal);
+  out.obstacle_p = base_center + sphere_radius * out.normal;
+  return out;
+}
+
+/// @brief Native distance between a link capsule and a sphere Obstacle at time t.
+/// @param[in] a0, a1       ends of the link axis, base frame, metres.
+/// @param[in] link_radius  radius of the link capsule, metres.
+/// @param[in] sphere       an obstacle of shape Sphere.
+/// @param[in] t            time at which the obstacle pose is evaluated, seconds.
+/// @throws vpc::InvalidArgument if the obstacle is not a sphere (use capsule_obstacle_distance()
+///         of vpc/geometry/fcl_distance.hpp for the other shapes).
+inline LinkObstacleDistance capsule_sphere_distance(
+    const Vec3& a0, const Vec3& a1, double link_radius, const Obstacle& sphere, double t = 0.0) {
+  VPC_CHECK(sphere.shape == ObstacleShape::Sphere, "capsule_sphere_distance",
+            "obstacle '" + sphere.name + "' is a " + to_string(sphere.shape) +
+                "; expected a sphere (other shapes need vpc/geometry/fcl_distance.hpp)");
+  return capsule_sphere_distance(a0, a1, link_radius, sphere.pose_at(t).translation(),
+                                 sphere.radius);
+}
+
+}  // namespace vpc
