@@ -43,6 +43,12 @@ endif()
 
 set(VPC_MODELS_DIR "${PROJECT_SOURCE_DIR}/models")
 
+# The runner programs (vpc_run, ...): application code with its own dependency (yaml-cpp).
+option(VPC_BUILD_APPS "Build the vpc_run scenario runner" ${PROJECT_IS_TOP_LEVEL})
+if(VPC_BUILD_APPS AND EXISTS ${PROJECT_SOURCE_DIR}/apps/CMakeLists.txt)
+  add_subdirectory(apps)
+endif()
+
 if(VPC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -11,7 +11,7 @@ function(vpc_add_test name)
 endfunction()
 
 # One folder per header group, mirroring include/vpc/.
-foreach(_dir core camera kinematics prediction geometry control simulation integration)
+foreach(_dir core camera kinematics prediction geometry control simulation integration apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
     add_subdirectory(${_dir})
   endif()

@@ -1,0 +1,246 @@
+/// @file
+/// @brief The NLopt adapter: one dense NLP, min f(x) s.t. c(x) <= 0 (one vector constraint) and
+/// box bounds, solved by NLopt (LD_SLSQP by default) through its C interface.
+///
+/// This is the only header that includes NLopt. It uses NLopt's C API, which reports every outcome
+/// as a return code (the C++ wrapper of NLopt 2.7.1 throws after overwriting x); every code maps to
+/// a SolverStatus, and exceptions thrown by the problem's callbacks are caught here, stop the
+/// solver and come back as SolverStatus::CallbackError with their message.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <nlopt.h>
+
+#include <vpc/core/error.hpp>
+#include <vpc/core/types.hpp>
+
+namespace vpc {
+
+/// Outcome of one NLopt run, one enumerator per family of NLopt return codes.
+enum class SolverStatus {
+  Converged,  ///< NLOPT_SUCCESS, FTOL/XTOL/STOPVAL reached: a local optimum (check feasibility).
+  MaxEvaluations,    ///< NLOPT_MAXEVAL_REACHED: the evaluation cap stopped the run.
+  MaxTime,           ///< NLOPT_MAXTIME_REACHED: the time budget stopped the run.
+  RoundoffLimited,   ///< NLOPT_ROUNDOFF_LIMITED: no further progress in floating point.
+  CallbackError,     ///< a callback threw or produced a non-finite value; the run was stopped.
+  InvalidArguments,  ///< NLOPT_INVALID_ARGS (e.g. x0 outside the bounds, reversed bounds).
+  OutOfMemory,       ///< NLOPT_OUT_OF_MEMORY.
+  Failure,           ///< NLOPT_FAILURE or NLOPT_FORCED_STOP without a callback error; also
+                     ///< SLSQP's "incompatible linearised constraints" and singular subproblems.
+};
+
+/// Human-readable name of a SolverStatus.
+inline const char* to_string(SolverStatus s) {
+  switch (s) {
+    case SolverStatus::Converged:
+      return "converged";
+    case SolverStatus::MaxEvaluations:
+      return "evaluation cap reached";
+    case SolverStatus::MaxTime:
+      return "time budget reached";
+    case SolverStatus::RoundoffLimited:
+      return "roundoff limited";
+    case SolverStatus::CallbackError:
+      return "callback error";
+    case SolverStatus::InvalidArguments:
+      return "invalid arguments";
+    case SolverStatus::OutOfMemory:
+      return "out of memory";
+    case SolverStatus::Failure:
+      return "solver failure";
+  }
+  return "unknown";
+}
+
+/// Options of the NLopt run. Tolerances are on the problem's own (scaled) quantities.
+struct SolverOptions {
+  nlopt_algorithm algorithm = NLOPT_LD_SLSQP;  ///< a gradient-based algorithm accepting inequality
+                                               ///< constraints: LD_SLSQP, LD_MMA or LD_CCSAQ.
+  double max_time_s = 0.04;                    ///< time budget of one run, seconds (> 0).
+  int max_evaluations = 100;                   ///< cap on objective evaluations (> 0).
+  double ftol_rel = 1e-6;                      ///< relative tolerance on f.
+  double ftol_abs = 1e-14;                     ///< absolute tolerance on f.
+  double xtol_rel = 1e-6;                      ///< relative tolerance on x.
+  double xtol_abs = 0.0;                       ///< absolute tolerance on every x_i (0: off).
+  double constraint_tolerance = 1e-9;          ///< NLopt tolerance on each scaled row.
+};
+
+/// What one run returned.
+struct SolverOutcome {
+  SolverStatus status = SolverStatus::Failure;  ///< mapped return code.
+  int nlopt_code = 0;                           ///< raw nlopt_result.
+  double f = 0.0;                               ///< objective at the returned x (as NLopt saw it).
+  int evaluations = 0;                          ///< objective evaluations of this run.
+  double time_s = 0.0;                          ///< wall time of the run.
+  std::string message;                          ///< callback error text, if any.
+};
+
+/// @brief RAII owner of an nlopt_opt for a problem of fixed size (n variables, m rows).
+///
+/// The problem type provides
+///   `double objective(const double* x, double* grad)`   (grad may be null), and
+///   `void constraints(const double* x, double* c, double* grad)`  (grad: m x n row-major, may be
+///   null).
+/// Both may throw; the adapter catches, stops the run and reports SolverStatus::CallbackError.
+class NloptSolver {
+ public:
+  /// @throws vpc::InvalidArgument for n = 0, or options out of range.
+  NloptSolver(unsigned n, unsigned m, const SolverOptions& options) : n_(n), m_(m) {
+    VPC_CHECK(n > 0, "NloptSolver", "number of variables: expected > 0, got 0");
+    VPC_CHECK(
+        options.max_time_s > 0 && std::isfinite(options.max_time_s), "NloptSolver",
+        "max_time_s = " + std::to_string(options.max_time_s) + "; expected a finite value > 0");
+    VPC_CHECK(options.max_evaluations > 0, "NloptSolver",
+              "max_evaluations = " + std::to_string(options.max_evaluations) + "; expected > 0");
+    opt_ = nlopt_create(options.algorithm, n);
+    VPC_CHECK(opt_ != nullptr, "NloptSolver", "nlopt_create failed for this algorithm");
+    options_ = options;
+    tol_.assign(m, options.constraint_tolerance);
+    lower_.assign(n, -HUGE_VAL);
+    upper_.assign(n, HUGE_VAL);
+  }
+  ~NloptSolver() {
+    if (opt_ != nullptr) nlopt_destroy(opt_);
+  }
+  NloptSolver(const NloptSolver&) = delete;
+  NloptSolver& operator=(const NloptSolver&) = delete;
+
+  unsigned variables() const { return n_; }
+  unsigned rows() const { return m_; }
+  const SolverOptions& options() const { return options_; }
+
+  /// Changes the time budget of the next runs (e.g. what is left of a control period).
+  void set_max_time(double seconds) { options_.max_time_s = seconds; }
+
+  /// @brief Runs the solver from x (overwritten with the returned point) within [lower, upper].
+  /// Never throws: every outcome is a status.
+  template <typename Problem>
+  SolverOutcome solve(Problem& problem,
+                      std::vector<double>& x,
+                      const std::vector<double>& lower,
+                      const std::vector<double>& upper) {
+    SolverOutcome out;
+    Context<Problem> ctx{&problem, this, 0, {}};
+    const auto start = std::chrono::steady_clock::now();
+    nlopt_result rc = configure(lower, upper);
+    if (rc > 0) rc = nlopt_set_min_objective(opt_, &Context<Problem>::objective, &ctx);
+    if (rc > 0 && m_ > 0) {
+      rc = nlopt_add_inequality_mconstraint(opt_, m_, &Context<Problem>::constraints, &ctx,
+                                            tol_.data());
+    }
+    double f = HUGE_VAL;
+    if (rc > 0) rc = nlopt_optimize(opt_, x.data(), &f);
+    nlopt_remove_inequality_constraints(opt_);
+    out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.nlopt_code = static_cast<int>(rc);
+    out.f = f;
+    out.evaluations = ctx.evaluations;
+    out.message = ctx.error;
+    out.status = map(rc, !ctx.error.empty());
+    return out;
+  }
+
+ private:
+  template <typename Problem>
+  struct Context {
+    Problem* problem;
+    NloptSolver* solver;
+    int evaluations;
+    std::string error;
+
+    void fail(const std::string& what) {
+      if (error.empty()) error = what;
+      nlopt_force_stop(solver->opt_);
+    }
+    static double objective(unsigned, const double* x, double* grad, void* data) {
+      auto* self = static_cast<Context*>(data);
+      ++self->evaluations;
+      try {
+        const double f = self->problem->objective(x, grad);
+        if (!std::isfinite(f)) {
+          self->fail("[vpc] objective: non-finite value");
+          return HUGE_VAL;
+        }
+        return f;
+      } catch (const std::exception& e) {
+        self->fail(e.what());
+      } catch (...) {
+        self->fail("[vpc] objective: unknown exception");
+      }
+      return HUGE_VAL;
+    }
+    static void constraints(
+        unsigned m, double* c, unsigned n, const double* x, double* grad, void* data) {
+      auto* self = static_cast<Context*>(data);
+      try {
+        self->problem->constraints(x, c, grad);
+        for (unsigned i = 0; i < m; ++i) {
+          if (!std::isfinite(c[i])) {
+            self->fail("[vpc] constraints: non-finite value in row " + std::to_string(i));
+            break;
+          }
+        }
+        return;
+      } catch (const std::exception& e) {
+        self->fail(e.what());
+      } catch (...) {
+        self->fail("[vpc] constraints: unknown exception");
+      }
+      for (unsigned i = 0; i < m; ++i) c[i] = HUGE_VAL;
+      if (grad != nullptr) {
+        for (unsigned i = 0; i < m * n; ++i) grad[i] = 0.0;
+      }
+    }
+  };
+
+  nlopt_result configure(const std::vector<double>& lower, const std::vector<double>& upper) {
+    nlopt_result rc = NLOPT_SUCCESS;
+    auto chain = [&rc](nlopt_result r) {
+      if (rc > 0) rc = r;
+    };
+    chain(nlopt_set_lower_bounds(opt_, lower.data()));
+    chain(nlopt_set_upper_bounds(opt_, upper.data()));
+    chain(nlopt_set_maxtime(opt_, options_.max_time_s));
+    chain(nlopt_set_maxeval(opt_, options_.max_evaluations));
+    chain(nlopt_set_ftol_rel(opt_, options_.ftol_rel));
+    chain(nlopt_set_ftol_abs(opt_, options_.ftol_abs));
+    chain(nlopt_set_xtol_rel(opt_, options_.xtol_rel));
+    chain(nlopt_set_xtol_abs1(opt_, options_.xtol_abs));
+    return rc;
+  }
+
+  static SolverStatus map(nlopt_result rc, bool callback_error) {
+    if (callback_error) return SolverStatus::CallbackError;
+    switch (rc) {
+      case NLOPT_SUCCESS:
+      case NLOPT_STOPVAL_REACHED:
+      case NLOPT_FTOL_REACHED:
+      case NLOPT_XTOL_REACHED:
+        return SolverStatus::Converged;
+      case NLOPT_MAXEVAL_REACHED:
+        return SolverStatus::MaxEvaluations;
+      case NLOPT_MAXTIME_REACHED:
+        return SolverStatus::MaxTime;
+      case NLOPT_ROUNDOFF_LIMITED:
+        return SolverStatus::RoundoffLimited;
+      case NLOPT_INVALID_ARGS:
+        return SolverStatus::InvalidArguments;
+      case NLOPT_OUT_OF_MEMORY:
+        return SolverStatus::OutOfMemory;
+      default:  // NLOPT_FAILURE, NLOPT_FORCED_STOP
+        return SolverStatus::Failure;
+    }
+  }
+
+  unsigned n_, m_;
+  nlopt_opt opt_ = nullptr;
+  SolverOptions options_;
+  std::vector<double> tol_, lower_, upper_;
+};
+
+}  // namespace vpc

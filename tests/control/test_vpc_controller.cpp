@@ -1,0 +1,202 @@
+// The receding-horizon controller in closed loop against the ground-truth simulator: it
+// converges, and every constraint holds in the simulator's truth at every applied step.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <vpc/vpc.hpp>
+
+#include "control/pr2_setup.hpp"
+
+namespace {
+
+using vpc::test::pr2_arm;
+using vpc::test::pr2_urdf;
+using vpc::test::target_at;
+
+struct Scene {
+  std::vector<vpc::ArmTask> tasks;
+  std::vector<vpc::SimulatedTarget> targets;
+  std::vector<vpc::ArmModel<double>> models;
+  std::vector<vpc::VecX> q0;
+};
+
+void add_arm(Scene& s, vpc::ArmModel<double> model, const vpc::VecX& q0, const vpc::VecX& q_star) {
+  const vpc::SquareTarget t = target_at(model, q_star);
+  s.tasks.push_back({model, t.s_star, t.z_star});
+  s.targets.push_back({t.base_points, {}});
+  s.models.push_back(std::move(model));
+  s.q0.push_back(q0);
+}
+
+// Checks every constraint of the options on the ground-truth records of a run.
+void expect_safe(const vpc::ClosedLoopResult& r, const vpc::VpcOptions& o, const Scene& s) {
+  ASSERT_FALSE(r.records.empty());
+  for (const vpc::LoopRecord& rec : r.records) {
+    for (std::size_t a = 0; a < rec.dq.size(); ++a) {
+      EXPECT_LE(rec.dq[a].cwiseAbs().maxCoeff(), o.velocity_bound_first + 1e-9) << "t=" << rec.t;
+      EXPECT_GE(rec.s[a].minCoeff(), o.image_min.minCoeff()) << "t=" << rec.t;
+      EXPECT_LE(rec.s[a].maxCoeff(), o.image_max.maxCoeff()) << "t=" << rec.t;
+      (void)s;
+    }
+    EXPECT_GE(rec.min_joint_margin, -1e-9) << "t=" << rec.t;
+    EXPECT_GE(rec.min_d_arms, o.d_min - 1e-6) << "t=" << rec.t;
+    EXPECT_GE(rec.min_d_obstacle, o.d_min - 1e-6) << "t=" << rec.t;
+  }
+}
+
+// Deterministic solver budget: an evaluation cap, not wall time, so that the runs do not depend
+// on the machine's speed (sanitizers, a loaded CI machine).
+vpc::ControllerOptions deterministic() {
+  vpc::ControllerOptions co;
+  co.solver.max_time_s = 30.0;
+  co.solver.max_evaluations = 60;
+  return co;
+}
+
+vpc::ClosedLoopResult run(Scene& s,
+                          const std::vector<vpc::Obstacle>& obstacles,
+                          const vpc::VpcOptions& o,
+                          double duration,
+                          vpc::ControllerOptions co = deterministic()) {
+  vpc::VpcController controller(s.tasks, obstacles, o, co);
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  vpc::ClosedLoopOptions lo;
+  lo.duration = duration;
+  return vpc::run_closed_loop(controller, sim, lo);
+}
+
+TEST(VpcController, OneArmConvergesFromADistantPose) {
+  Scene s;
+  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+  vpc::VpcOptions o;
+  const auto r = run(s, {}, o, 8.0);
+  EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
+  EXPECT_LE(r.final_feature_error, 1e-4);
+  expect_safe(r, o, s);
+}
+
+TEST(VpcController, TwoPr2ArmsConvergeSafelyInSection52) {
+  Scene s;
+  const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
+  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(q_star, 0));
+  add_arm(s, pr2_arm("l"), vpc::VecX::Zero(7), pr2_urdf(q_star, 1));
+  vpc::VpcOptions o;
+  const auto r = run(s, {}, o, 12.0);
+  EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
+  expect_safe(r, o, s);
+}
+
+// The paper's point obstacle lies under the straight path of the section 5.1 goal (the right
+// arm swings over it 8 cm above): it is gone around with d >= d_min.
+TEST(VpcController, GoesAroundAnObstacleOnThePath) {
+  Scene s;
+  const vpc::VecX q_star = pr2_urdf(vpc::pr2_paper_q_star_5_1(), 0);
+  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), q_star);
+  const std::vector<vpc::Obstacle> obstacles = {
+      vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
+  vpc::VpcOptions o;
+  // Precondition: the straight joint path would violate d_min.
+  {
+    const vpc::ArmModel<double>& model = s.models[0];
+    vpc::DistanceSet set({&model}, obstacles);
+    vpc::ArmData<double> data(model);
+    vpc::VecX d(set.size());
+    vpc::MatX J(set.size(), 7);
+    double closest = 1e9;
+    for (double a = 0; a <= 1.0; a += 0.01) {
+      vpc::forward_kinematics(model, vpc::VecX(a * q_star), data);
+      set.compute({&data}, 0.0, d, J);
+      closest = std::min(closest, d.minCoeff());
+    }
+    ASSERT_LT(closest, o.d_min);
+  }
+  const auto r = run(s, obstacles, o, 10.0);
+  EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
+  expect_safe(r, o, s);
+}
+
+// With the later steps bounded like the first one, the terminal constraint cannot be met from
+// far away: the controller says so, and its command is still safe.
+TEST(VpcController, UnreachableTerminalConstraintIsReported) {
+  Scene s;
+  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+  vpc::VpcOptions o;
+  o.velocity_bound_later = 0.2;
+  o.terminal_tolerance = 1e-3;
+  vpc::VpcController controller(s.tasks, {}, o, deterministic());
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  vpc::ClosedLoopOptions lo;
+  lo.duration = 0.5;
+  const auto r = vpc::run_closed_loop(controller, sim, lo);
+  int terminal_infeasible = 0;
+  for (std::size_t k = 0; k + 1 < r.records.size(); ++k) {
+    terminal_infeasible += r.records[k].status == vpc::StepStatus::TerminalInfeasible;
+  }
+  EXPECT_EQ(terminal_infeasible, static_cast<int>(r.records.size()) - 1);
+  expect_safe(r, o, s);
+  // The arm still makes progress towards its goal.
+  EXPECT_LT(r.records.back().feature_error, r.records.front().feature_error);
+}
+
+TEST(VpcController, InvalidMeasurementGivesStatusAndZeroCommand) {
+  Scene s;
+  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+  vpc::VpcController controller(s.tasks, {}, vpc::VpcOptions{});
+  std::vector<vpc::ArmMeasurement> m(1);
+  m[0].q = vpc::VecX::Zero(6);
+  m[0].s = s.tasks[0].s_star;
+  auto r = controller.step(m, 0.0);
+  EXPECT_EQ(r.status, vpc::StepStatus::InvalidInput);
+  EXPECT_EQ(r.source, vpc::CommandSource::Zero);
+  EXPECT_NE(r.message.find("expected 7"), std::string::npos) << r.message;
+  EXPECT_EQ(r.command[0].norm(), 0.0);
+  m[0].q = vpc::VecX::Zero(7);
+  m[0].s(3) = std::nan("");
+  r = controller.step(m, 0.0);
+  EXPECT_EQ(r.status, vpc::StepStatus::InvalidInput);
+  EXPECT_EQ(r.command[0].norm(), 0.0);
+  r = controller.step({}, 0.0);
+  EXPECT_EQ(r.status, vpc::StepStatus::InvalidInput);
+}
+
+// A state that already violates a joint limit by more than one period can correct: no input is
+// feasible, and the command is zero, said so.
+TEST(VpcController, InfeasibleStateGivesZeroCommand) {
+  Scene s;
+  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+  vpc::VpcController controller(s.tasks, {}, vpc::VpcOptions{}, deterministic());
+  vpc::Simulator sim(s.models, s.targets);
+  vpc::VecX q = vpc::VecX::Zero(7);
+  q(3) = 0.05;  // elbow flex 0.05 rad beyond its upper limit; one period moves 0.01 rad
+  sim.reset({q});
+  const vpc::CameraMeasurement m = sim.measure(0);
+  const vpc::StepResult r = controller.step({{q, m.s, m.z}}, 0.0);
+  EXPECT_TRUE(r.status == vpc::StepStatus::Infeasible || r.status == vpc::StepStatus::SolverFailure)
+      << vpc::to_string(r.status);
+  EXPECT_EQ(r.source, vpc::CommandSource::Zero);
+  EXPECT_EQ(r.command[0].norm(), 0.0);
+  EXPECT_GT(r.max_violation, 0.01);
+  EXPECT_NE(r.worst_constraint.find("joint upper limit"), std::string::npos) << r.worst_constraint;
+}
+
+// Any number of arms: the two PR2 arms and a third, smaller arm above them.
+TEST(VpcController, ThreeArmsShareTheWorkspace) {
+  Scene s;
+  const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
+  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(q_star, 0));
+  add_arm(s, pr2_arm("l"), vpc::VecX::Zero(7), pr2_urdf(q_star, 1));
+  auto third = vpc::ArmModel<double>::from_urdf_file(vpc::test::models_dir() + "/third_arm.urdf",
+                                                     "torso_lift_link", "c_camera_optical_frame");
+  add_arm(s, third, vpc::VecX::Zero(3), vpc::Vec3(0.2, 0.2, -0.3));
+  vpc::VpcOptions o;
+  const auto r = run(s, {}, o, 12.0);
+  EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
+  expect_safe(r, o, s);
+}
+
+}  // namespace

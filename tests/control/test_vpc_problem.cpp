@@ -1,0 +1,164 @@
+// The optimal control problem (eq. 10-18): row layout, caching, validation, and the gradient of
+// the cost and of every constraint row against finite differences.
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <vpc/vpc.hpp>
+
+#include "control/pr2_setup.hpp"
+#include "support/matrix_compare.hpp"
+#include "support/num_diff.hpp"
+#include "support/random.hpp"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::vector<vpc::ArmTask> two_arm_tasks() {
+  const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
+  std::vector<vpc::ArmTask> tasks;
+  for (int a = 0; a < 2; ++a) {
+    vpc::ArmModel<double> model = vpc::test::pr2_arm(a == 0 ? "r" : "l");
+    const vpc::SquareTarget t = vpc::test::target_at(model, vpc::test::pr2_urdf(q_star, a));
+    tasks.push_back({std::move(model), t.s_star, t.z_star});
+  }
+  return tasks;
+}
+
+std::vector<vpc::Obstacle> paper_obstacle() {
+  return {vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
+}
+
+// Sets a state near q_init with features measured at that state.
+void set_state(vpc::VpcProblem& p, vpc::test::Random& rng) {
+  std::vector<vpc::VecX> q, s, z;
+  for (vpc::Index a = 0; a < p.arms(); ++a) {
+    const auto& model = p.task(a).model;
+    vpc::VecX qa = rng.vector(model.dof(), -0.3, 0.3);
+    qa(3) = -std::abs(qa(3)) - 0.1;  // elbow and wrist flex must stay <= 0
+    qa(5) = -std::abs(qa(5)) - 0.1;
+    vpc::ArmData<double> data(model);
+    vpc::forward_kinematics(model, qa, data);
+    const vpc::SquareTarget t = vpc::square_target(data.base_T_tip, 1.1, 0.1);
+    q.push_back(qa);
+    s.push_back(t.s_star);
+    z.push_back(t.z_star);
+  }
+  p.set_state(q, s, z, 0.0);
+}
+
+TEST(VpcProblem, RowLayoutCountsEveryGroup) {
+  vpc::VpcOptions o;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
+  EXPECT_EQ(p.variables(), 2 * 7 * 5);
+  // Joint limits: 5 limited joints x 2 sides x 5 steps x 2 arms; image: 8 x 2 x 5 x 2;
+  // distances: (4 x 4 arm pairs + 2 x 4 obstacle pairs) x 5 steps; terminal: 2.
+  EXPECT_EQ(p.rows(), 100 + 160 + 24 * 5 + 2);
+  o.joint_limits = o.image_bounds = o.terminal = false;
+  o.obstacle_distances = false;
+  vpc::VpcProblem q(two_arm_tasks(), paper_obstacle(), o);
+  EXPECT_EQ(q.rows(), 16 * 5);
+  // Box bounds: the first step and the later ones.
+  EXPECT_DOUBLE_EQ(p.upper_bounds()[0], 0.2);
+  EXPECT_DOUBLE_EQ(p.lower_bounds()[6], -0.2);
+  EXPECT_DOUBLE_EQ(p.upper_bounds()[7], 5.0);
+  EXPECT_DOUBLE_EQ(p.upper_bounds()[35], 0.2);  // arm 2, first step
+}
+
+TEST(VpcProblem, GradientsMatchFiniteDifferences) {
+  vpc::test::Random rng;
+  for (const auto model : {vpc::PredictionModel::LocalRK4, vpc::PredictionModel::LocalEuler,
+                           vpc::PredictionModel::Global}) {
+    for (const auto depth : {vpc::DepthPolicy::Desired, vpc::DepthPolicy::Real}) {
+      vpc::VpcOptions o;
+      o.model = model;
+      o.depth = depth;
+      o.terminal_tolerance = 0.05;
+      o.input_weight = depth == vpc::DepthPolicy::Real ? 1e-3 : 0.0;
+      vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
+      for (int trial = 0; trial < 3; ++trial) {
+        set_state(p, rng);
+        const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
+        std::vector<double> grad(static_cast<std::size_t>(p.variables()));
+        p.objective(x.data(), grad.data());
+        const Eigen::MatrixXd g_num = vpc::test::numerical_jacobian(
+            [&p](const Eigen::VectorXd& v) {
+              return Eigen::VectorXd::Constant(1, p.objective(v.data(), nullptr));
+            },
+            x, 1e-7);
+        EXPECT_MATRIX_NEAR_REL(Eigen::Map<vpc::VecX>(grad.data(), p.variables()).transpose(), g_num,
+                               1e-6);
+        const auto m = static_cast<std::size_t>(p.rows());
+        std::vector<double> c(m), J(m * static_cast<std::size_t>(p.variables()));
+        p.constraints(x.data(), c.data(), J.data());
+        const Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(
+            J.data(), p.rows(), p.variables());
+        const Eigen::MatrixXd J_num = vpc::test::numerical_jacobian(
+            [&p, m](const Eigen::VectorXd& v) {
+              Eigen::VectorXd out(static_cast<Eigen::Index>(m));
+              p.constraints(v.data(), out.data(), nullptr);
+              return out;
+            },
+            x, 1e-7);
+        EXPECT_MATRIX_NEAR_REL(Jm, J_num, 1e-6)
+            << vpc::to_string(model) << "/" << vpc::to_string(depth);
+      }
+    }
+  }
+}
+
+// A line search revisits points: the cache must follow x, never return a stale prediction.
+TEST(VpcProblem, CacheIsKeyedOnThePoint) {
+  vpc::test::Random rng;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), vpc::VpcOptions{});
+  set_state(p, rng);
+  const vpc::VecX x1 = rng.vector(p.variables(), -0.1, 0.1);
+  vpc::VecX x2 = x1;
+  x2(3) += 1e-3;
+  const double f1 = p.objective(x1.data(), nullptr);
+  const double f2 = p.objective(x2.data(), nullptr);
+  EXPECT_NE(f1, f2);
+  EXPECT_EQ(p.objective(x1.data(), nullptr), f1);
+  std::vector<double> g(static_cast<std::size_t>(p.variables()));
+  EXPECT_EQ(p.objective(x1.data(), g.data()), f1);  // gradient requested after a value-only call
+  EXPECT_NE(Eigen::Map<vpc::VecX>(g.data(), p.variables()).norm(), 0.0);
+}
+
+TEST(VpcProblem, BadOptionsThrowNamingTheField) {
+  auto expect_field = [](vpc::VpcOptions o, const std::string& field) {
+    try {
+      vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
+      ADD_FAILURE() << "no exception for " << field;
+    } catch (const vpc::InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  vpc::VpcOptions o;
+  o.horizon = 0;
+  expect_field(o, "horizon");
+  o = {};
+  o.dt = -0.05;
+  expect_field(o, "dt");
+  o = {};
+  o.d_min = -0.1;
+  expect_field(o, "d_min");
+  o = {};
+  o.terminal_tolerance = -1;
+  expect_field(o, "terminal_tolerance");
+  o = {};
+  o.image_min = vpc::Vec2(4, -4);
+  o.image_max = vpc::Vec2(-4, 4);
+  expect_field(o, "image bounds");
+  o = {};
+  o.velocity_bound_first = 0;
+  expect_field(o, "velocity_bound_first");
+  EXPECT_THROW(vpc::VpcProblem({}, {}, vpc::VpcOptions{}), vpc::InvalidArgument);
+  auto tasks = two_arm_tasks();
+  tasks[1].z_star.resize(3);
+  EXPECT_THROW(vpc::VpcProblem(tasks, {}, vpc::VpcOptions{}), vpc::InvalidArgument);
+  (void)kPi;
+}
+
+}  // namespace
