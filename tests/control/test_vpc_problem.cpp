@@ -126,6 +126,30 @@ TEST(VpcProblem, CacheIsKeyedOnThePoint) {
   EXPECT_NE(Eigen::Map<vpc::VecX>(g.data(), p.variables()).norm(), 0.0);
 }
 
+// A trial point whose prediction puts a target point behind its camera is penalised, not
+// thrown, and never counts as feasible.
+TEST(VpcProblem, UndefinedPredictionIsPenalisedAndInfeasible) {
+  vpc::VpcOptions o;
+  o.model = vpc::PredictionModel::Global;
+  o.depth = vpc::DepthPolicy::Real;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
+  vpc::test::Random rng;
+  set_state(p, rng);
+  // Swing every joint of arm 1 at the later-step bound: the camera turns by radians.
+  vpc::VecX x = vpc::VecX::Zero(p.variables());
+  x.segment(7, 28).setConstant(5.0);
+  ASSERT_FALSE(p.evaluate(x, false)) << "expected a target point behind the camera";
+  const double f = p.objective(x.data(), nullptr);
+  EXPECT_GT(f, 1e7);
+  EXPECT_TRUE(std::isfinite(f));
+  vpc::Index worst = 0;
+  EXPECT_TRUE(std::isinf(p.max_violation(x, true, &worst)));
+  EXPECT_EQ(worst, vpc::VpcProblem::kPredictionRow);
+  // At zero input the same problem is well defined.
+  EXPECT_TRUE(p.evaluate(vpc::VecX::Zero(p.variables()), false));
+  EXPECT_LT(p.objective(vpc::VecX::Zero(p.variables()).eval().data(), nullptr), 1e7);
+}
+
 TEST(VpcProblem, BadOptionsThrowNamingTheField) {
   auto expect_field = [](vpc::VpcOptions o, const std::string& field) {
     try {

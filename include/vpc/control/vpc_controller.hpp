@@ -314,6 +314,9 @@ class VpcController {
     res.nlopt_code = out.nlopt_code;
     if (worst >= 0) res.worst_constraint = problem_.row_label(worst);
     if (worst == -1) res.worst_constraint = "velocity bound (eq. 13)";
+    if (worst == VpcProblem::kPredictionRow) {
+      res.worst_constraint = "prediction: a target point behind its camera";
+    }
 
     const bool feasible = violation <= tol && !solver_broken && std::isfinite(res.cost);
     if (feasible) {

@@ -361,11 +361,17 @@ class VpcProblem {
   /// Smallest predicted distances at the last x, in the order of the distance set per step.
   const VecX& last_step_distances() const { return d_; }
 
+  /// Row index max_violation() reports when a predicted target point is behind its camera.
+  static constexpr Index kPredictionRow = -3;
+
   /// @brief Largest violation of the constraints at x in natural units, and its row (-1: a box
-  /// bound, -2: none). Box bounds of eq. (13) are included. Terminal rows are skipped unless
-  /// `include_terminal`.
+  /// bound, -2: none, kPredictionRow: the prediction itself is undefined, the violation is inf).
+  /// Box bounds of eq. (13) are included. Terminal rows are skipped unless `include_terminal`.
   double max_violation(const Eigen::Ref<const VecX>& x, bool include_terminal, Index* worst_row) {
-    evaluate(x, false);
+    if (!evaluate(x, false)) {
+      if (worst_row != nullptr) *worst_row = kPredictionRow;
+      return std::numeric_limits<double>::infinity();
+    }
     double worst = 0.0;
     Index where = -2;
     for (Index i = 0; i < nx_; ++i) {
@@ -392,17 +398,21 @@ class VpcProblem {
 
   // --- the interface NloptSolver calls (scaled rows) ---
 
-  /// Objective for the solver (the cost of eq. 11), gradient if grad != nullptr.
+  /// @brief Objective for the solver (the cost of eq. 11), gradient if grad != nullptr.
+  ///
+  /// Where a predicted target point goes behind its camera (possible with the global model or
+  /// real depth, at the large trial steps of a line search) the prediction has no meaning: the
+  /// objective then adds kInvalidPredictionPenalty, so that SLSQP's merit line search rejects the
+  /// trial point and shortens its step, instead of the run being stopped. Such a point is never
+  /// accepted by the controller: max_violation() reports it as infeasible.
   double objective(const double* x, double* grad) {
     const bool ok = evaluate(Eigen::Map<const VecX>(x, nx_), grad != nullptr);
-    if (!ok) throw_behind_camera();
     if (grad != nullptr) Eigen::Map<VecX>(grad, nx_) = g_;
-    return cost_;
+    return ok ? cost_ : cost_ + kInvalidPredictionPenalty;
   }
   /// Scaled constraint rows for the solver; grad is rows() x variables(), row-major.
   void constraints(const double* x, double* c, double* grad) {
-    const bool ok = evaluate(Eigen::Map<const VecX>(x, nx_), grad != nullptr);
-    if (!ok) throw_behind_camera();
+    evaluate(Eigen::Map<const VecX>(x, nx_), grad != nullptr);
     for (Index r = 0; r < rows(); ++r) c[r] = rows_[static_cast<std::size_t>(r)].scale * c_(r);
     if (grad != nullptr) {
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> G(
@@ -413,6 +423,7 @@ class VpcProblem {
 
  private:
   static constexpr double kTerminalEps = 1e-4;
+  static constexpr double kInvalidPredictionPenalty = 1e8;
 
   struct Slot {
     Slot(ArmTask t, Index np)
@@ -428,12 +439,6 @@ class VpcProblem {
     Index x_offset = 0, q_offset = 0;
     VecX q0, s0, z0;
   };
-
-  [[noreturn]] static void throw_behind_camera() {
-    throw GeometryError(
-        "[vpc] VpcProblem: a predicted target point went behind its camera; the prediction is "
-        "undefined at this control sequence");
-  }
 
   static void validate(const std::vector<ArmTask>& tasks, const VpcOptions& o) {
     const char* w = "VpcProblem";

@@ -28,7 +28,9 @@ struct LoopRecord {
   double t = 0.0;              ///< time of the measurement.
   std::vector<VecX> q;         ///< true joints of every arm.
   std::vector<VecX> s;         ///< measured features of every arm.
+  std::vector<VecX> z;         ///< true depths of every arm's target points.
   std::vector<VecX> dq;        ///< applied command of every arm.
+  VecX plan;                   ///< the sequence the command was taken from (VpcProblem x layout).
   double cost = 0.0;           ///< cost of the controller's solution.
   double feature_error = 0.0;  ///< max |s - s*| over every camera (measured features).
   double min_d_arms = std::numeric_limits<double>::infinity();        ///< true smallest inter-arm
@@ -96,6 +98,7 @@ inline ClosedLoopResult run_closed_loop(
       am.z = cm.z;
       rec.q.push_back(am.q);
       rec.s.push_back(am.s);
+      rec.z.push_back(am.z);
       const VecX err = am.s - problem.task(a).s_star;
       rec.feature_error =
           std::max(rec.feature_error, err.allFinite() ? err.cwiseAbs().maxCoeff()
@@ -122,6 +125,7 @@ inline ClosedLoopResult run_closed_loop(
     }
     const StepResult step = controller.step(m, rec.t);
     rec.dq = step.command;
+    rec.plan = step.plan;
     rec.cost = step.cost;
     rec.status = step.status;
     rec.source = step.source;
