@@ -1,0 +1,13 @@
+# The vpc_run application and its scenario reader (app code, not installed with the library).
+find_package(yaml-cpp CONFIG REQUIRED)  # Debian libyaml-cpp-dev 0.7: imported target `yaml-cpp`
+
+# Header-only scenario reader (scenario.hpp), shared by vpc_run and tests/apps.
+add_library(vpc_app INTERFACE)
+target_include_directories(vpc_app INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vpc_app INTERFACE vpc::vpc yaml-cpp)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vpc_run.cpp)
+  add_executable(vpc_run vpc_run.cpp)
+  target_link_libraries(vpc_run PRIVATE vpc_app vpc_warnings)
+  target_compile_definitions(vpc_run PRIVATE VPC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+endif()

@@ -1,0 +1,54 @@
+# Paper section 5.2, "Collision-free scenario" (Figs. 4-6): both arms reach their targets from
+# q_init; the arms never come close to each other (0.376 m at least on the straight joint path,
+# PR2_ARMS.md) and there is no obstacle.
+# Format: docs/scenarios.md. Values: paper section 5 (Np = 5, T_s = 50 ms, |dq| <= 0.2 rad/s on the
+# first step and 5 rad/s on the later ones, image bounds +-4, D_min = 0.1 m, local RK4 model with
+# z*). Joint vectors are written as the paper prints them, [right arm (arm 1) | left arm (arm 2)],
+# and mapped to the URDF by vpc::paper_to_urdf (PR2_ARMS.md, "Proposed mapping").
+name: "5.2 collision-free"
+description: "Paper section 5.2: both cameras reach their targets, no risk of collision."
+
+model_file: ../../models/pr2_arms.urdf
+joint_convention: pr2_paper
+
+# Arm 1 = right arm (r_), arm 2 = left arm (l_): PR2_ARMS.md, "Which arm is arm 1".
+# F_b = torso_lift_link; the cameras look along the tool frame's +x (PR2_ARMS.md).
+# The paper does not give its targets: each one is a 0.1 m square centred on the optical axis at
+# z* = 1.0 m in front of the camera at q*, parallel to the image plane (docs/scenarios.md).
+arms:
+  - name: right
+    base_link: torso_lift_link
+    camera_link: r_camera_optical_frame
+    target: {square: {side: 0.1, depth: 1.0}}
+  - name: left
+    base_link: torso_lift_link
+    camera_link: l_camera_optical_frame
+    target: {square: {side: 0.1, depth: 1.0}}
+
+# q_init of section 5 (12 values printed, read as in PR2_ARMS.md): both arms straight forward,
+# the all-zero URDF configuration.
+q_init: [0, pi/2, 0, 0, 0, 0, 0,    0, pi/2, 0, 0, 0, 0, 0]
+# q* of section 5.2.
+q_star: [-pi/16, 3*pi/8, 0, pi/4, 0, pi/8, 0,    pi/16, pi/2, pi/4, pi/8, 0, 0, 0]
+
+obstacles: []
+
+controller:
+  model: local_rk4          # section 5.2: local model integrated by Runge-Kutta ...
+  depth: desired            # ... with the desired depth z*
+  horizon: 5                # Np
+  dt: 0.05                  # T_s = 50 ms
+  velocity_bound_first: 0.2 # kappa = [-0.2 0.2] on the first prediction step
+  velocity_bound_later: 5   # kappa = [-5 5] on the later ones
+  image_min: [-4, -4]       # S_min
+  image_max: [4, 4]         # S_max
+  d_min: 0.1                # D_min, metres
+  terminal_tolerance: 0.5   # delta_tc (not given by the paper)
+  constraints: {joint_limits: true, image_bounds: true, arm_distances: true,
+                obstacle_distances: true, terminal: true}
+
+# an evaluation cap, not wall time, bounds each solve, so that a run gives the same result on any machine; the step times are measured and reported
+solver: {algorithm: slsqp, max_time_s: 1.0, max_evaluations: 60}
+
+# About 4 s at |dq| <= 0.2 rad/s (largest joint move pi/4 = 0.785 rad): 15 s leaves room.
+simulation: {duration: 15, convergence_tolerance: 1e-4, stop_when_converged: true}

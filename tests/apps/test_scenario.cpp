@@ -1,0 +1,725 @@
+// Tests of apps/scenario.hpp: the paper's scenario files, the expression evaluator, the error
+// messages of malformed files, the --set overrides and the JSON dump.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <vpc/camera/pinhole_camera.hpp>
+#include <vpc/control/vpc_controller.hpp>
+#include <vpc/control/vpc_problem.hpp>
+#include <vpc/kinematics/arm_kinematics.hpp>
+#include <vpc/kinematics/pr2_convention.hpp>
+#include <vpc/simulation/closed_loop.hpp>
+
+#include "scenario.hpp"
+
+namespace {
+
+using vpc::Index;
+using vpc::Vec2;
+using vpc::Vec3;
+using vpc::VecX;
+using vpc::app::load_scenario;
+using vpc::app::Scenario;
+using vpc::app::ScenarioError;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The scenario holds the library's option structs themselves, not copies of them.
+static_assert(std::is_same_v<decltype(Scenario::controller), vpc::VpcOptions>);
+static_assert(std::is_same_v<decltype(Scenario::solver), vpc::ControllerOptions>);
+static_assert(std::is_same_v<decltype(vpc::app::SimulationConfig::loop), vpc::ClosedLoopOptions>);
+
+std::string scenario_path(const std::string& name) {
+  return std::string(VPC_SCENARIOS_DIR) + "/" + name;
+}
+
+const std::vector<std::string>& paper_files() {
+  static const std::vector<std::string> files = {
+      "5.1-model-comparison.yaml", "5.2-collision-free.yaml", "5.3-auto-collision.yaml",
+      "5.4-external-collision.yaml", "5.5-auto-external-collision.yaml"};
+  return files;
+}
+
+/// Largest |X| or |Y| of the target points seen at q (throws if one is behind the camera).
+double max_image_coordinate(const vpc::app::ScenarioArm& arm, const VecX& q, double* min_depth) {
+  vpc::ArmData<double> data(*arm.model);
+  vpc::forward_kinematics(*arm.model, q, data);
+  double worst = 0.0;
+  *min_depth = INFINITY;
+  for (const Vec3& p : arm.target.points) {
+    const Vec3 cam_p = data.base_T_tip.inverse() * p;
+    *min_depth = std::min(*min_depth, cam_p.z());
+    const Vec2 s = vpc::project_or_throw(cam_p);
+    worst = std::max({worst, std::abs(s.x()), std::abs(s.y())});
+  }
+  return worst;
+}
+
+// --- The paper's scenario files -----------------------------------------------------------------
+
+// Every file loads and carries the values of the paper's section 5.
+TEST(Scenario, PaperFilesHaveThePapersValues) {
+  const double durations[5] = {10, 15, 15, 15, 30};
+  for (std::size_t f = 0; f < paper_files().size(); ++f) {
+    SCOPED_TRACE(paper_files()[f]);
+    const Scenario sc = load_scenario(scenario_path(paper_files()[f]));
+    EXPECT_EQ(sc.joint_convention, vpc::app::JointConvention::Pr2Paper);
+    ASSERT_EQ(sc.arms.size(), 2u);
+    EXPECT_EQ(sc.arms[0].name, "right");
+    EXPECT_EQ(sc.arms[1].name, "left");
+    EXPECT_EQ(sc.arms[0].base_link, "torso_lift_link");
+    EXPECT_EQ(sc.arms[0].camera_link, "r_camera_optical_frame");
+    EXPECT_EQ(sc.arms[1].camera_link, "l_camera_optical_frame");
+    EXPECT_TRUE(std::filesystem::exists(sc.model_file));
+    EXPECT_TRUE(std::filesystem::path(sc.model_file).is_absolute());
+    const vpc::VpcOptions& c = sc.controller;
+    EXPECT_EQ(c.horizon, 5);
+    EXPECT_DOUBLE_EQ(c.dt, 0.05);
+    EXPECT_DOUBLE_EQ(c.velocity_bound_first, 0.2);
+    EXPECT_DOUBLE_EQ(c.velocity_bound_later, 5.0);
+    EXPECT_EQ(c.image_min, Vec2(-4, -4));
+    EXPECT_EQ(c.image_max, Vec2(4, 4));
+    EXPECT_DOUBLE_EQ(c.d_min, 0.1);
+    EXPECT_TRUE(c.joint_limits && c.image_bounds && c.arm_distances && c.obstacle_distances &&
+                c.terminal);
+    EXPECT_DOUBLE_EQ(c.input_weight, 0.0);
+    EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, durations[f]);
+    // An evaluation cap, not wall time, bounds each solve.
+    EXPECT_EQ(sc.solver.solver.algorithm, NLOPT_LD_SLSQP);
+    EXPECT_DOUBLE_EQ(sc.solver.solver.max_time_s, 1.0);
+    EXPECT_EQ(sc.solver.solver.max_evaluations, 60);
+    if (f == 0) {
+      EXPECT_EQ(c.model, vpc::PredictionModel::Global);
+      EXPECT_EQ(c.depth, vpc::DepthPolicy::Real);
+      EXPECT_TRUE(sc.model_comparison);
+    } else {
+      EXPECT_EQ(c.model, vpc::PredictionModel::LocalRK4);
+      EXPECT_EQ(c.depth, vpc::DepthPolicy::Desired);
+      EXPECT_FALSE(sc.model_comparison);
+    }
+    if (f >= 3) {
+      ASSERT_EQ(sc.obstacles.size(), 1u);
+      EXPECT_EQ(sc.obstacles[0].shape, vpc::ObstacleShape::Sphere);
+      EXPECT_DOUBLE_EQ(sc.obstacles[0].radius, 0.0);
+      EXPECT_TRUE(sc.obstacles[0].base_T_obstacle.translation().isApprox(Vec3(0.79, -0.27, -0.08)));
+    } else {
+      EXPECT_TRUE(sc.obstacles.empty());
+    }
+    EXPECT_TRUE(sc.warnings.empty()) << sc.warnings.front();
+  }
+}
+
+// Joint vectors are read in the paper's convention and converted by paper_to_urdf().
+TEST(Scenario, PaperJointVectorsAreConvertedToUrdf) {
+  for (int f = 0; f < 4; ++f) {
+    const Scenario sc = load_scenario(scenario_path(paper_files()[static_cast<std::size_t>(f)]));
+    EXPECT_TRUE(sc.arms[0].q_init.isZero(1e-15)) << paper_files()[static_cast<std::size_t>(f)];
+    EXPECT_TRUE(sc.arms[1].q_init.isZero(1e-15)) << paper_files()[static_cast<std::size_t>(f)];
+  }
+  const Scenario s5 = load_scenario(scenario_path("5.5-auto-external-collision.yaml"));
+  VecX right(7), left(7);
+  right << -kPi / 8, kPi / 8, 0, -kPi / 4, 0, -kPi / 8, 0;
+  left << kPi / 16, 0, kPi / 4, -kPi / 8, 0, 0, 0;
+  EXPECT_TRUE(s5.arms[0].q_init.isApprox(right, 1e-14));
+  EXPECT_TRUE(s5.arms[1].q_init.isApprox(left, 1e-14));
+
+  const VecX stars[5] = {vpc::pr2_paper_q_star_5_1(), vpc::pr2_paper_q_star_5_2(),
+                         vpc::pr2_paper_q_star_5_3(), vpc::pr2_paper_q_star_5_4(),
+                         vpc::pr2_paper_q_star_5_5()};
+  for (std::size_t f = 0; f < 5; ++f) {
+    const Scenario sc = load_scenario(scenario_path(paper_files()[f]));
+    const VecX urdf = vpc::paper_to_urdf(stars[f]);
+    ASSERT_TRUE(sc.arms[0].q_star.has_value());
+    EXPECT_TRUE(sc.arms[0].q_star->isApprox(urdf.head(7), 1e-14)) << paper_files()[f];
+    EXPECT_TRUE(sc.arms[1].q_star->isApprox(urdf.tail(7), 1e-14)) << paper_files()[f];
+    EXPECT_TRUE(sc.stacked_q_init().isApprox(f == 4
+                                                 ? vpc::paper_to_urdf(vpc::pr2_paper_q_init_5_5())
+                                                 : vpc::paper_to_urdf(vpc::pr2_paper_q_init()),
+                                             1e-14));
+  }
+}
+
+// Targets: a 0.1 m square at 1 m on the optical axis at q*; in front of the camera and well inside
+// the image bounds at q_init.
+TEST(Scenario, TargetsAreVisibleAtQInitWithMargin) {
+  for (const std::string& file : paper_files()) {
+    const Scenario sc = load_scenario(scenario_path(file));
+    for (const vpc::app::ScenarioArm& arm : sc.arms) {
+      SCOPED_TRACE(file + " " + arm.name);
+      ASSERT_EQ(arm.target.kind, vpc::app::TargetKind::Square);
+      EXPECT_DOUBLE_EQ(arm.target.side, 0.1);
+      EXPECT_DOUBLE_EQ(arm.target.depth, 1.0);
+      ASSERT_EQ(arm.target.points.size(), 4u);
+      ASSERT_EQ(arm.target.s_star.size(), 8);
+      EXPECT_TRUE(arm.target.z_star.isApprox(VecX::Constant(4, 1.0)));
+      // Seen from q*: the square's corners at (+-0.05, +-0.05) / 1.
+      double depth = 0.0;
+      EXPECT_NEAR(max_image_coordinate(arm, *arm.q_star, &depth), 0.05, 1e-12);
+      EXPECT_NEAR(depth, 1.0, 1e-12);
+      for (Index k = 0; k < 8; ++k) EXPECT_NEAR(std::abs(arm.target.s_star(k)), 0.05, 1e-12);
+      // Seen from q_init: in front of the camera, inside +-4 with a margin of 1.
+      const double worst = max_image_coordinate(arm, arm.q_init, &depth);
+      EXPECT_GT(depth, 0.3);
+      EXPECT_LT(worst, sc.controller.image_max.x() - 1.0);
+      EXPECT_EQ(arm.s_init.size(), 8);
+      EXPECT_NEAR(arm.s_init.cwiseAbs().maxCoeff(), worst, 1e-12);
+    }
+  }
+}
+
+// --- Expressions and suggestions ----------------------------------------------------------------
+
+// The evaluator accepts the paper's forms and nothing else.
+TEST(Scenario, EvaluatesPiExpressions) {
+  using vpc::app::evaluate_expression;
+  EXPECT_DOUBLE_EQ(evaluate_expression("3*pi/8"), 3 * kPi / 8);
+  EXPECT_DOUBLE_EQ(evaluate_expression("-pi/16"), -kPi / 16);
+  EXPECT_DOUBLE_EQ(evaluate_expression("0.5"), 0.5);
+  EXPECT_DOUBLE_EQ(evaluate_expression("1e-4"), 1e-4);
+  EXPECT_DOUBLE_EQ(evaluate_expression(" 2 * (pi - 1) / -4 "), 2 * (kPi - 1) / -4);
+  EXPECT_DOUBLE_EQ(evaluate_expression("--1"), 1.0);
+  EXPECT_DOUBLE_EQ(evaluate_expression("1 - 2 - 3"), -4.0);
+  EXPECT_DOUBLE_EQ(evaluate_expression("8 / 4 / 2"), 1.0);
+  EXPECT_DOUBLE_EQ(evaluate_expression(".5+2.E1"), 20.5);
+  for (const char* bad : {"", "3*pi/", "pi/0", "(1", "1)", "2pi", "tau", "1e", "abs(1)", "1 2",
+                          "sin(pi)", "1e400", "."}) {
+    try {
+      evaluate_expression(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const vpc::app::ExpressionError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_THROW(evaluate_expression(std::string(1000, '(') + "1" + std::string(1000, ')')),
+               vpc::app::ExpressionError);
+}
+
+// Levenshtein distance and the nearest candidate.
+TEST(Scenario, EditDistanceSuggestsTheNearestKey) {
+  EXPECT_EQ(vpc::app::edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(vpc::app::edit_distance("", "abc"), 3u);
+  EXPECT_EQ(vpc::app::edit_distance("horizon", "horizon"), 0u);
+  EXPECT_EQ(vpc::app::nearest_word("horizn", {"dt", "horizon", "model"}), "horizon");
+}
+
+// --- Malformed files ----------------------------------------------------------------------------
+
+/// Writes scenario files into a fresh temporary directory.
+class ScenarioFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("vpc_test_scenario_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+
+  /// A valid two-arm scenario (paper §5.2); `replace` swaps one substring for another first.
+  static std::string base_yaml() {
+    return "model_file: " + std::string(VPC_MODELS_DIR) +
+           "/pr2_arms.urdf\n"
+           "joint_convention: pr2_paper\n"
+           "arms:\n"
+           "  - name: right\n"
+           "    base_link: torso_lift_link\n"
+           "    camera_link: r_camera_optical_frame\n"
+           "    target: {square: {side: 0.1, depth: 1.0}}\n"
+           "  - name: left\n"
+           "    base_link: torso_lift_link\n"
+           "    camera_link: l_camera_optical_frame\n"
+           "    target: {square: {side: 0.1, depth: 1.0}}\n"
+           "q_init: [0, pi/2, 0, 0, 0, 0, 0,  0, pi/2, 0, 0, 0, 0, 0]\n"
+           "q_star: [-pi/16, 3*pi/8, 0, pi/4, 0, pi/8, 0,  pi/16, pi/2, pi/4, pi/8, 0, 0, 0]\n"
+           "controller:\n"
+           "  horizon: 5\n"
+           "  dt: 0.05\n"
+           "  constraints: {terminal: true}\n"
+           "simulation:\n"
+           "  duration: 2\n";
+  }
+  static std::string edited(const std::string& from, const std::string& to) {
+    std::string y = base_yaml();
+    const std::size_t at = y.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) y.replace(at, from.size(), to);
+    return y;
+  }
+
+  std::string write(const std::string& text, const std::string& name = "scenario.yaml") const {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  /// Loads `text` and expects one ScenarioError naming the file, `key_path` and `problem`.
+  void expect_error(const std::string& text,
+                    const std::string& key_path,
+                    const std::string& problem,
+                    const std::vector<std::string>& overrides = {}) {
+    const std::string path = write(text);
+    try {
+      load_scenario(path, overrides);
+      ADD_FAILURE() << "no error; expected " << key_path << ": " << problem;
+    } catch (const ScenarioError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path, 0), 0u) << what;
+      EXPECT_NE(what.find(key_path), std::string::npos) << what;
+      EXPECT_NE(what.find(problem), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+      EXPECT_EQ(what.find("[vpc]"), std::string::npos) << what;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not a ScenarioError: " << e.what();
+    }
+  }
+
+  std::filesystem::path dir_;
+};
+
+// The base file itself is valid.
+TEST_F(ScenarioFiles, BaseFileLoads) {
+  const Scenario sc = load_scenario(write(base_yaml()));
+  EXPECT_EQ(sc.name, "scenario");
+  EXPECT_EQ(sc.arms.size(), 2u);
+  // Unset sections keep the library's defaults.
+  const vpc::ControllerOptions lib_solver;
+  EXPECT_EQ(sc.solver.solver.algorithm, lib_solver.solver.algorithm);
+  EXPECT_DOUBLE_EQ(sc.solver.solver.max_time_s, lib_solver.solver.max_time_s);
+  EXPECT_EQ(sc.solver.solver.max_evaluations, lib_solver.solver.max_evaluations);
+  EXPECT_EQ(sc.solver.precondition, lib_solver.precondition);
+  EXPECT_DOUBLE_EQ(sc.solver.precondition_regularization, lib_solver.precondition_regularization);
+  EXPECT_DOUBLE_EQ(sc.controller.input_weight, vpc::VpcOptions().input_weight);
+  const vpc::ClosedLoopOptions lib_loop;
+  EXPECT_DOUBLE_EQ(sc.simulation.loop.convergence_tolerance, lib_loop.convergence_tolerance);
+  EXPECT_EQ(sc.simulation.loop.stop_when_converged, lib_loop.stop_when_converged);
+  EXPECT_DOUBLE_EQ(sc.simulation.feature_noise_std, 0.0);
+  EXPECT_EQ(sc.simulation.seed, 1u);
+}
+
+// Every key of the controller, solver and simulation sections lands in the library's structs.
+TEST_F(ScenarioFiles, EveryOptionIsRead) {
+  const Scenario sc =
+      load_scenario(write(edited("  duration: 2",
+                                 "  duration: 2\n"
+                                 "  convergence_tolerance: 1e-3\n"
+                                 "  stop_when_converged: false\n"
+                                 "  feature_noise_std: 0.001\n"
+                                 "  seed: 42\n"
+                                 "solver:\n"
+                                 "  algorithm: mma\n"
+                                 "  max_time_s: 2\n"
+                                 "  max_evaluations: 30\n"
+                                 "  ftol_rel: 1e-5\n"
+                                 "  ftol_abs: 1e-12\n"
+                                 "  xtol_rel: 1e-4\n"
+                                 "  xtol_abs: 1e-8\n"
+                                 "  constraint_tolerance: 1e-7\n"
+                                 "  feasibility_tolerance: 1e-5\n"
+                                 "  warm_start: false\n"
+                                 "  precondition: false\n"
+                                 "  precondition_regularization: 1e-3\n")),
+                    {"controller.input_weight=0.01", "controller.link_radius=0.02"});
+  EXPECT_DOUBLE_EQ(sc.controller.input_weight, 0.01);
+  EXPECT_DOUBLE_EQ(sc.controller.link_radius, 0.02);
+  const vpc::ControllerOptions& s = sc.solver;
+  EXPECT_EQ(s.solver.algorithm, NLOPT_LD_MMA);
+  EXPECT_DOUBLE_EQ(s.solver.max_time_s, 2.0);
+  EXPECT_EQ(s.solver.max_evaluations, 30);
+  EXPECT_DOUBLE_EQ(s.solver.ftol_rel, 1e-5);
+  EXPECT_DOUBLE_EQ(s.solver.ftol_abs, 1e-12);
+  EXPECT_DOUBLE_EQ(s.solver.xtol_rel, 1e-4);
+  EXPECT_DOUBLE_EQ(s.solver.xtol_abs, 1e-8);
+  EXPECT_DOUBLE_EQ(s.solver.constraint_tolerance, 1e-7);
+  EXPECT_DOUBLE_EQ(s.feasibility_tolerance, 1e-5);
+  EXPECT_FALSE(s.warm_start);
+  EXPECT_FALSE(s.precondition);
+  EXPECT_DOUBLE_EQ(s.precondition_regularization, 1e-3);
+  EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, 2.0);
+  EXPECT_DOUBLE_EQ(sc.simulation.loop.convergence_tolerance, 1e-3);
+  EXPECT_FALSE(sc.simulation.loop.stop_when_converged);
+  EXPECT_DOUBLE_EQ(sc.simulation.feature_noise_std, 0.001);
+  EXPECT_EQ(sc.simulation.seed, 42u);
+  const std::string json = vpc::app::to_json(sc);
+  for (const char* key :
+       {"\"input_weight\": 0.01", "\"algorithm\": \"mma\"", "\"xtol_abs\": 1e-08",
+        "\"precondition\": false", "\"precondition_regularization\": 0.001",
+        "\"warm_start\": false", "\"stop_when_converged\": false", "\"seed\": 42"}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  }
+}
+
+// A file that is not YAML reports file:line:col.
+TEST_F(ScenarioFiles, SyntaxErrorNamesLineAndColumn) {
+  const std::string path = write("controller:\n  horizon: [5, 6\nsimulation: {duration: 2}\n");
+  try {
+    load_scenario(path);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(path + ":", 0), 0u) << what;
+    EXPECT_NE(what.find("YAML syntax error"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  expect_error("controller: {horizon: 5}\n\tdt: 1\n", "", "YAML syntax error");
+}
+
+// Unknown keys, with the nearest valid key suggested.
+TEST_F(ScenarioFiles, UnknownKeysSuggestTheNearest) {
+  expect_error(edited("  horizon: 5", "  horizn: 5"), "controller.horizn",
+               "unknown key; did you mean 'horizon'?");
+  expect_error(edited("controller:", "controler:"), "controler", "did you mean 'controller'?");
+  expect_error(edited("{terminal: true}", "{terminl: true}"), "controller.constraints.terminl",
+               "did you mean 'terminal'?");
+  expect_error(edited("    target: {square: {side: 0.1, depth: 1.0}}\n  - name: left",
+                      "    target: {square: {side: 0.1, dept: 1.0}}\n  - name: left"),
+               "arms[0].target.square.dept", "did you mean 'depth'?");
+  expect_error(edited("  duration: 2", "  duration: 2\n  xyzzy_frobnicate: 1"),
+               "simulation.xyzzy_frobnicate", "valid keys here: duration");
+  expect_error(edited("  horizon: 5", "  horizon: 5\n  horizon: 6"), "controller.horizon",
+               "duplicate key");
+}
+
+// Missing required keys.
+TEST_F(ScenarioFiles, MissingKeysAreNamed) {
+  expect_error(edited("    camera_link: l_camera_optical_frame\n", ""), "arms[1].camera_link",
+               "missing required key");
+  expect_error(edited("model_file: ", "model_fil: "), "model_fil", "did you mean 'model_file'?");
+  std::string no_model = base_yaml();
+  no_model.erase(0, no_model.find('\n') + 1);
+  expect_error(no_model, "model_file", "missing required key");
+  expect_error(edited("q_init: [0, pi/2, 0, 0, 0, 0, 0,  0, pi/2, 0, 0, 0, 0, 0]\n", ""),
+               "arms[0].q_init", "missing required key");
+  expect_error(edited("q_star: [-pi/16, 3*pi/8, 0, pi/4, 0, pi/8, 0,  pi/16, pi/2, pi/4, pi/8, 0, "
+                      "0, 0]\n",
+                      ""),
+               "arms[0].q_star", "missing required key");
+  expect_error(edited("{square: {side: 0.1, depth: 1.0}}\n  - name: left",
+                      "{square: {side: 0.1}}\n  - name: left"),
+               "arms[0].target.square.depth", "missing required key");
+  expect_error("", "(root)", "expected a mapping");
+}
+
+// Values of the wrong type.
+TEST_F(ScenarioFiles, WrongTypesAreNamed) {
+  expect_error(edited("  horizon: 5", "  horizon: [5]"), "controller.horizon",
+               "expected a number, got a list");
+  expect_error(edited("  horizon: 5", "  horizon: 2.5"), "controller.horizon",
+               "expected an integer");
+  expect_error(edited("  horizon: 5", "  horizon:"), "controller.horizon", "expected a number");
+  expect_error(edited("{terminal: true}", "{terminal: maybe}"), "controller.constraints.terminal",
+               "expected true or false, got 'maybe'");
+  expect_error(edited("controller:\n  horizon: 5\n  dt: 0.05\n  constraints: {terminal: true}",
+                      "controller: 5"),
+               "controller", "expected a mapping, got a scalar");
+  expect_error(edited("joint_convention: pr2_paper", "joint_convention: paper"), "joint_convention",
+               "did you mean 'pr2_paper'?");
+  expect_error(edited("  horizon: 5", "  model: rk4"), "controller.model",
+               "did you mean 'local_rk4'?");
+  expect_error(edited("  horizon: 5", "  depth: [z]"), "controller.depth", "expected a string");
+}
+
+// Values out of their range.
+TEST_F(ScenarioFiles, OutOfRangeValuesAreNamed) {
+  expect_error(edited("  horizon: 5", "  horizon: 0"), "controller.horizon", "out of range");
+  expect_error(edited("  dt: 0.05", "  dt: -0.05"), "controller.dt", "expected > 0");
+  expect_error(edited("  dt: 0.05", "  dt: 0.05\n  d_min: -0.1"), "controller.d_min",
+               "expected >= 0");
+  expect_error(edited("  dt: 0.05", "  dt: 0.05\n  velocity_bound_first: 0"),
+               "controller.velocity_bound_first", "expected > 0");
+  expect_error(edited("  dt: 0.05", "  dt: 0.05\n  image_min: [4, -4]"), "controller.image_min[0]",
+               "must be < image_max[0]");
+  expect_error(edited("  dt: 0.05", "  dt: 0.05\n  terminal_tolerance: -1"),
+               "controller.terminal_tolerance", "expected >= 0");
+  expect_error(edited("  duration: 2", "  duration: 0"), "simulation.duration", "expected > 0");
+  expect_error(edited("  duration: 2", "  duration: 0.01"), "simulation.duration",
+               "shorter than one period");
+  expect_error(edited("  dt: 0.05", "  dt: 0.05\n  input_weight: -1e-3"), "controller.input_weight",
+               "expected >= 0");
+  expect_error(base_yaml() + "solver: {precondition_regularization: 0}\n",
+               "solver.precondition_regularization", "expected > 0");
+  expect_error(base_yaml() + "solver: {xtol_abs: -1}\n", "solver.xtol_abs", "expected >= 0");
+  expect_error(base_yaml() + "solver: {max_time_s: 0}\n", "solver.max_time_s", "expected > 0");
+  expect_error(base_yaml() + "solver: {precondition: 2}\n", "solver.precondition",
+               "expected true or false");
+  expect_error(base_yaml() + "solver: {precondtion: true}\n", "solver.precondtion",
+               "did you mean 'precondition'?");
+  expect_error(
+      edited("{side: 0.1, depth: 1.0}}\n  - name: left", "{side: 0, depth: 1.0}}\n  - name: left"),
+      "arms[0].target.square.side", "expected > 0");
+  // Paper elbow -pi/4 = URDF +pi/4 > 0, the elbow's upper limit.
+  expect_error(edited("q_init: [0, pi/2, 0, 0,", "q_init: [0, pi/2, 0, -pi/4,"), "q_init[3]",
+               "r_elbow_flex_joint");
+  expect_error(edited("  - name: left", "  - name: right"), "arms[1].name", "duplicate arm name");
+}
+
+// A model file that does not exist, or a link that is not in it.
+TEST_F(ScenarioFiles, MissingModelFileAndLinksAreNamed) {
+  expect_error(edited(std::string(VPC_MODELS_DIR) + "/pr2_arms.urdf", "no_such_model.urdf"),
+               "model_file", "does not exist");
+  expect_error(edited("camera_link: r_camera_optical_frame", "camera_link: r_camera"),
+               "arms[0].camera_link", "'r_camera' not found");
+}
+
+// Expressions that do not evaluate, and vectors of the wrong size.
+TEST_F(ScenarioFiles, BadExpressionsAndSizesAreNamed) {
+  expect_error(edited("  dt: 0.05", "  dt: 3*pi/"), "controller.dt", "cannot evaluate '3*pi/'");
+  expect_error(edited("q_init: [0, pi/2,", "q_init: [0, pie/2,"), "q_init[1]",
+               "unknown name 'pie'");
+  expect_error(edited("q_init: [0, pi/2, 0, 0, 0, 0, 0,  0,", "q_init: [0, pi/2, 0, 0, 0, 0,  0,"),
+               "q_init", "expected 14 values, got 13");
+  expect_error(edited("  dt: 0.05", "  dt: 0.05\n  image_max: [4]"), "controller.image_max",
+               "expected 2 values, got 1");
+}
+
+// Per-arm joint vectors, explicit points, every obstacle shape and the URDF convention.
+TEST_F(ScenarioFiles, ExplicitPointsObstaclesAndPerArmVectors) {
+  const std::string text = "model_file: " + std::string(VPC_MODELS_DIR) +
+                           "/pr2_arms.urdf\n"
+                           "arms:\n"
+                           "  - base_link: torso_lift_link\n"
+                           "    camera_link: r_camera_optical_frame\n"
+                           "    q_init: [0, 0, 0, 0, 0, 0, 0]\n"
+                           "    q_star: [-pi/8, 0, 0, 0, 0, 0, 0]\n"
+                           "    target:\n"
+                           "      points: [[2, -0.2, 0], [2, -0.1, 0], [2, -0.1, 0.1]]\n"
+                           "  - base_link: torso_lift_link\n"
+                           "    camera_link: l_camera_optical_frame\n"
+                           "    q_init: [0, 0, 0, 0, 0, 0, 0]\n"
+                           "    target:\n"
+                           "      points: [[2, 0.2, 0], [2, 0.3, 0]]\n"
+                           "      s_star: [0, 0, 0.1, 0]\n"
+                           "      z_star: [1, 1]\n"
+                           "obstacles:\n"
+                           "  - sphere: {center: [1, 0, 0], radius: 0.05}\n"
+                           "  - box: {center: [1, 0, -0.5], rpy: [0, 0, pi/2], half_extents: [0.1, "
+                           "0.2, 0.3]}\n"
+                           "  - name: post\n"
+                           "    cylinder: {center: [1.5, 0, 0], radius: 0.05, length: 1}\n"
+                           "  - capsule: {center: [1.5, 0.5, 0], radius: 0.05, length: 0}\n";
+  const Scenario sc = load_scenario(write(text));
+  EXPECT_EQ(sc.joint_convention, vpc::app::JointConvention::Urdf);
+  EXPECT_EQ(sc.arms[0].name, "arm0");
+  EXPECT_EQ(sc.arms[0].target.kind, vpc::app::TargetKind::Points);
+  EXPECT_EQ(sc.arms[0].target.s_star.size(), 6);
+  EXPECT_EQ(sc.arms[0].target.z_star.size(), 3);
+  EXPECT_FALSE(sc.arms[1].q_star.has_value());
+  EXPECT_DOUBLE_EQ(sc.arms[1].target.s_star(2), 0.1);
+  ASSERT_EQ(sc.obstacles.size(), 4u);
+  EXPECT_EQ(sc.obstacles[0].name, "obstacle_0");
+  EXPECT_EQ(sc.obstacles[1].shape, vpc::ObstacleShape::Box);
+  EXPECT_TRUE(sc.obstacles[1].base_T_obstacle.linear().col(0).isApprox(Vec3::UnitY()));
+  EXPECT_EQ(sc.obstacles[2].name, "post");
+  EXPECT_EQ(sc.obstacles[3].shape, vpc::ObstacleShape::Capsule);
+  // The points target of arm 0 at q*: s_star and z_star computed by projection.
+  double depth = 0.0;
+  max_image_coordinate(sc.arms[0], *sc.arms[0].q_star, &depth);
+  EXPECT_NEAR(sc.arms[0].target.z_star.minCoeff(), depth, 1e-12);
+
+  // Without q_star, s_star and z_star are required.
+  std::string no_z = text;
+  no_z.erase(no_z.find("      z_star: [1, 1]\n"), std::string("      z_star: [1, 1]\n").size());
+  expect_error(no_z, "arms[1].target.z_star", "missing required key");
+  std::string shapes = text;
+  shapes.replace(shapes.find("radius: 0.05, length: 1"), 23, "radius: 0.05");
+  expect_error(shapes, "obstacles[2].cylinder.length", "missing required key");
+  std::string two = text;
+  two.replace(two.find("  - capsule:"), 12, "  - sphere: {center: [0, 0, 0]}\n    capsule:");
+  expect_error(two, "obstacles[3].capsule", "one shape");
+  std::string behind = text;
+  behind.replace(behind.find("[[2, 0.2, 0]"), 12, "[[-2, 0.2, 0]");
+  expect_error(behind, "arms[1].target", "not in front of the camera at q_init");
+  std::string both = text;
+  both.replace(both.find("    q_init: [0, 0, 0, 0, 0, 0, 0]\n    target:\n      points: [[2, 0.2"),
+               0, "");
+  both += "q_init: [0, 0, 0, 0, 0, 0, 0,  0, 0, 0, 0, 0, 0, 0]\n";
+  expect_error(both, "arms[0].q_init", "given both here and at the top level");
+}
+
+// --- Overrides ----------------------------------------------------------------------------------
+
+// --set key.path=value changes the tree before it is resolved; bad keys are reported.
+TEST_F(ScenarioFiles, OverridesApplyAndBadKeysAreReported) {
+  const std::string path = write(base_yaml());
+  const Scenario sc = load_scenario(
+      path, {"controller.horizon=10", "simulation.duration=3", "arms[0].target.square.depth=0.8",
+             "arms.1.name=port", "solver.max_time_s=0.5", "controller.image_max=[3, 2]",
+             "q_init=[0, pi/2, 0, 0, 0, 0, 0,  0, pi/2, 0, 0, 0, 0, 0]"});
+  EXPECT_EQ(sc.controller.horizon, 10);
+  EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, 3.0);
+  EXPECT_TRUE(sc.arms[0].target.z_star.isApprox(VecX::Constant(4, 0.8)));
+  EXPECT_DOUBLE_EQ(sc.arms[1].target.depth, 1.0);
+  EXPECT_EQ(sc.arms[1].name, "port");
+  EXPECT_DOUBLE_EQ(sc.solver.solver.max_time_s, 0.5);
+  EXPECT_EQ(sc.controller.image_max, Vec2(3, 2));
+  EXPECT_EQ(sc.overrides.size(), 7u);
+
+  expect_error(base_yaml(), "controller.horizn", "did you mean 'horizon'? (set by --set)",
+               {"controller.horizn=10"});
+  expect_error(base_yaml(), "controller.horizon", "out of range", {"controller.horizon=0"});
+  expect_error(base_yaml(), "--set 'controller.horizon'", "expected key.path=value",
+               {"controller.horizon"});
+  expect_error(base_yaml(), "arms", "not an index", {"arms[5].name=x"});
+  expect_error(base_yaml(), "controller.horizon", "cannot set", {"controller.horizon.x=1"});
+  expect_error(base_yaml(), "controller.dt", "not valid YAML", {"controller.dt=[1, "});
+}
+
+// --- JSON ---------------------------------------------------------------------------------------
+
+/// Minimal JSON validator (RFC 8259 grammar, no semantic checks).
+class JsonChecker {
+ public:
+  explicit JsonChecker(const std::string& s) : s_(s) {}
+  bool valid() {
+    ws();
+    if (!value()) return false;
+    ws();
+    return i_ == s_.size();
+  }
+
+ private:
+  void ws() {
+    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r'))
+      ++i_;
+  }
+  bool lit(const char* w) {
+    const std::string word(w);
+    if (s_.compare(i_, word.size(), word) != 0) return false;
+    i_ += word.size();
+    return true;
+  }
+  bool string() {
+    if (s_[i_] != '"') return false;
+    for (++i_; i_ < s_.size(); ++i_) {
+      const char c = s_[i_];
+      if (c == '"') {
+        ++i_;
+        return true;
+      }
+      if (static_cast<unsigned char>(c) < 0x20) return false;
+      if (c == '\\') ++i_;
+    }
+    return false;
+  }
+  bool number() {
+    const std::size_t start = i_;
+    if (s_[i_] == '-') ++i_;
+    while (i_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.' ||
+                              s_[i_] == 'e' || s_[i_] == 'E' || s_[i_] == '+' || s_[i_] == '-'))
+      ++i_;
+    char* end = nullptr;
+    const std::string span = s_.substr(start, i_ - start);
+    std::strtod(span.c_str(), &end);
+    return !span.empty() && end == span.c_str() + span.size();
+  }
+  bool value() {
+    if (i_ >= s_.size()) return false;
+    const char c = s_[i_];
+    if (c == '{' || c == '[') {
+      const char close = c == '{' ? '}' : ']';
+      ++i_;
+      ws();
+      if (s_[i_] == close) {
+        ++i_;
+        return true;
+      }
+      for (;;) {
+        ws();
+        if (c == '{') {
+          if (!string()) return false;
+          ws();
+          if (s_[i_++] != ':') return false;
+          ws();
+        }
+        if (!value()) return false;
+        ws();
+        if (s_[i_] == ',') {
+          ++i_;
+          continue;
+        }
+        if (s_[i_] == close) {
+          ++i_;
+          return true;
+        }
+        return false;
+      }
+    }
+    if (c == '"') return string();
+    if (lit("true") || lit("false") || lit("null")) return true;
+    return number();
+  }
+
+  const std::string& s_;
+  std::size_t i_ = 0;
+};
+
+// to_json() writes valid JSON with every resolved field.
+TEST(Scenario, JsonIsValidAndComplete) {
+  const Scenario sc = load_scenario(scenario_path("5.4-external-collision.yaml"));
+  const std::string json = vpc::app::to_json(sc);
+  EXPECT_TRUE(JsonChecker(json).valid()) << json;
+  for (const char* key : {"\"name\"",
+                          "\"model_file\"",
+                          "\"arms\"",
+                          "\"camera_link\"",
+                          "\"lower_limits\"",
+                          "\"upper_limits\"",
+                          "\"velocity_limits\"",
+                          "\"joint_names\"",
+                          "\"q_init\"",
+                          "\"q_star\"",
+                          "\"q_init_paper\"",
+                          "\"points\"",
+                          "\"s_star\"",
+                          "\"z_star\"",
+                          "\"s_init\"",
+                          "\"obstacles\"",
+                          "\"center\"",
+                          "\"controller\"",
+                          "\"horizon\": 5",
+                          "\"dt\": 0.05",
+                          "\"d_min\": 0.1",
+                          "\"velocity_bound_first\": 0.2",
+                          "\"image_min\": [-4, -4]",
+                          "\"solver\"",
+                          "\"algorithm\": \"slsqp\"",
+                          "\"max_time_s\": 1",
+                          "\"max_evaluations\": 60",
+                          "\"precondition\": true",
+                          "\"input_weight\": 0",
+                          "\"simulation\"",
+                          "\"duration\": 15",
+                          "\"r_camera_optical_frame\"",
+                          "\"center\": [0.79, -0.27, -0.08]",
+                          "\"dof\": 7",
+                          "\"model\": \"local_rk4\"",
+                          "\"depth\": \"desired\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+  // Continuous joints have no limits: null, never inf.
+  EXPECT_EQ(json.find("inf"), std::string::npos);
+  EXPECT_NE(json.find("null"), std::string::npos);
+  // Strings are escaped.
+  Scenario odd = sc;
+  odd.name = "a \"quoted\"\\ name\twith\ncontrol \x01";
+  const std::string j2 = vpc::app::to_json(odd);
+  EXPECT_TRUE(JsonChecker(j2).valid()) << j2;
+  EXPECT_NE(j2.find(R"("a \"quoted\"\\ name\twith\ncontrol \u0001")"), std::string::npos);
+  // Every paper file dumps valid JSON.
+  for (const std::string& f : paper_files()) {
+    EXPECT_TRUE(JsonChecker(vpc::app::to_json(load_scenario(scenario_path(f)))).valid()) << f;
+  }
+}
+
+}  // namespace
