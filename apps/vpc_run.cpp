@@ -3,8 +3,9 @@
 // into the output folder. Section 5.1 scenarios also write model_errors.csv.
 //
 // Usage: vpc_run SCENARIO.yaml [--out DIR] [--set key.path=value ...] [--quiet] [--no-plots]
-// Exit codes: 0 converged with every constraint held; 1 ran but did not converge, or a constraint
-// was violated in the ground truth, or the figures failed; 2 bad command line or scenario.
+// Exit codes: 0 converged with every constraint held in the ground truth; 1 every constraint held
+// but the features did not converge (e.g. a goal the constraints make unreachable); 2 bad command
+// line or scenario; 3 a constraint was violated in the ground truth; 4 the figures failed.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -348,16 +349,16 @@ int run(const Args& args) {
         out.string().c_str());
   }
   int rc = 0;
-  if (violations > 0) {
-    std::cerr << "vpc_run: " << sc.name << ": " << violations
-              << " ground-truth constraint violation(s), first: " << first_violation << "\n";
-    rc = 1;
-  }
   if (!result.converged) {
     std::cerr << "vpc_run: " << sc.name << ": did not converge within "
               << num(sc.simulation.loop.duration) << " s (final feature error "
               << num(result.final_feature_error) << ")\n";
     rc = 1;
+  }
+  if (violations > 0) {
+    std::cerr << "vpc_run: " << sc.name << ": " << violations
+              << " ground-truth constraint violation(s), first: " << first_violation << "\n";
+    rc = 3;
   }
   if (args.plots) {
     const std::string cmd = "python3 \"" VPC_SCRIPTS_DIR "/plot_run.py\" \"" + out.string() + "\"" +
@@ -365,7 +366,7 @@ int run(const Args& args) {
     if (std::system(cmd.c_str()) != 0) {
       std::cerr << "vpc_run: " << out.string() << ": the figures were not written (" << cmd
                 << " failed)\n";
-      rc = 1;
+      rc = 4;
     }
   }
   return rc;

@@ -17,7 +17,14 @@ foreach(_dir core camera kinematics prediction geometry control simulation integ
   endif()
 endforeach()
 
-# Every public header compiles on its own, as C++17 and as C++20.
+# Package checks (they test the build and install, not the code: the sanitizer run skips them).
+option(VPC_PACKAGE_TESTS "Test that each header compiles alone and that the install is usable" ON)
+if(NOT VPC_PACKAGE_TESTS)
+  return()
+endif()
+
+# Every public header compiles on its own (C++17, the floor), and the umbrella header, which
+# includes them all, compiles as C++20 too.
 file(GLOB_RECURSE _vpc_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/vpc/*.hpp)
 set(_vpc_header_sources)
@@ -27,15 +34,18 @@ foreach(_h ${_vpc_headers})
   file(GENERATE OUTPUT ${_src} CONTENT "#include <${_h}>\n#include <${_h}>  // include guard\n")
   list(APPEND _vpc_header_sources ${_src})
 endforeach()
+add_library(vpc_headers_cxx17 OBJECT EXCLUDE_FROM_ALL ${_vpc_header_sources})
+set(_vpc_umbrella ${CMAKE_CURRENT_BINARY_DIR}/headers/umbrella_cxx20.cpp)
+file(GENERATE OUTPUT ${_vpc_umbrella} CONTENT "#include <vpc/vpc.hpp>\n")
+add_library(vpc_headers_cxx20 OBJECT EXCLUDE_FROM_ALL ${_vpc_umbrella})
 foreach(_std 17 20)
-  add_library(vpc_headers_cxx${_std} OBJECT EXCLUDE_FROM_ALL ${_vpc_header_sources})
   target_link_libraries(vpc_headers_cxx${_std} PRIVATE vpc::vpc vpc_warnings)
   set_target_properties(vpc_headers_cxx${_std} PROPERTIES CXX_STANDARD ${_std}
                                                           CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 endforeach()
 add_test(NAME headers_compile_alone
-         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target vpc_headers_cxx17
-                 vpc_headers_cxx20)
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --parallel 2 --target
+                 vpc_headers_cxx17 vpc_headers_cxx20)
 set_tests_properties(headers_compile_alone PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
 # A consumer project builds against a fresh `cmake --install` of this tree.
