@@ -2,13 +2,9 @@
 // ground-truth simulator, order of accuracy of the local models, exact sensitivities against
 // central differences, error handling, and no allocation in predict().
 
-// Eigen's heap allocations go through its own aligned_malloc: make them observable in this file.
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <stdexcept>
-#define eigen_assert(x)                                              \
-  do {                                                               \
-    if (!(x)) throw std::logic_error("Eigen assertion failed: " #x); \
-  } while (false)
+// clang-format off
+#include "support/allocation_counter.hpp"  // first: it configures Eigen
+// clang-format on
 
 #include <algorithm>
 #include <atomic>
@@ -28,21 +24,6 @@
 #include "support/matrix_compare.hpp"
 #include "support/num_diff.hpp"
 #include "support/random.hpp"
-
-// Counts the global operator new calls while g_count_news is set (no-allocation test).
-namespace {
-std::atomic<bool> g_count_news{false};
-std::atomic<long> g_news{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_count_news.load(std::memory_order_relaxed)) g_news.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-// Out of line, so that GCC does not see free() meet a new-expression (-Wmismatched-new-delete).
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 

@@ -1,0 +1,30 @@
+/// @file
+/// @brief Makes heap allocations observable in one test executable: Eigen's own allocations
+/// (EIGEN_RUNTIME_NO_MALLOC, with eigen_assert throwing) and every global operator new while
+/// g_count_news is set. Include it first, before any Eigen header, in exactly one file of a test.
+#pragma once
+
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <stdexcept>
+#define eigen_assert(x)                                              \
+  do {                                                               \
+    if (!(x)) throw std::logic_error("Eigen assertion failed: " #x); \
+  } while (false)
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<bool> g_count_news{false};  ///< count operator new calls while true.
+std::atomic<long> g_news{0};            ///< operator new calls counted.
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_count_news.load(std::memory_order_relaxed)) g_news.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+// Out of line, so that GCC does not see free() meet a new-expression (-Wmismatched-new-delete).
+__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
