@@ -180,14 +180,6 @@ class DistanceSet {
     }
   }
 
-  /// @brief Same as compute() (kept for callers that read the set through a const reference).
-  void evaluate(const std::vector<const ArmData<double>*>& data,
-                double t,
-                Eigen::Ref<VecX> d,
-                Eigen::Ref<MatX> J_d_q) const {
-    compute(data, t, d, J_d_q);
-  }
-
  private:
   static std::vector<LinkGeometry<double>> make_links(const std::vector<const ArmModel<double>*>& m,
                                                       double radius) {
