@@ -1,3 +1,4 @@
 vpc_add_test(test_nlopt_solver test_nlopt_solver.cpp)
 vpc_add_test(test_vpc_problem test_vpc_problem.cpp)
 vpc_add_test(test_vpc_controller test_vpc_controller.cpp)
+vpc_add_test(test_controller_faults test_controller_faults.cpp)

@@ -14,6 +14,7 @@ namespace {
 struct Quadratic {
   bool throw_in_objective = false;
   bool nan_in_constraint = false;
+  vpc::Index rows() const { return 1; }
   double objective(const double* x, double* g) {
     if (throw_in_objective) throw std::runtime_error("poisoned objective");
     if (g != nullptr) {

@@ -164,8 +164,8 @@ TEST(VpcController, InvalidMeasurementGivesStatusAndZeroCommand) {
   EXPECT_EQ(r.status, vpc::StepStatus::InvalidInput);
 }
 
-// A state that already violates a joint limit by more than one period can correct: no input is
-// feasible, and the command is zero, said so.
+// A state that already violates a joint limit: no prediction can repair it safely; the step
+// says which joint and stops the arms.
 TEST(VpcController, InfeasibleStateGivesZeroCommand) {
   Scene s;
   add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
@@ -176,12 +176,10 @@ TEST(VpcController, InfeasibleStateGivesZeroCommand) {
   sim.reset({q});
   const vpc::CameraMeasurement m = sim.measure(0);
   const vpc::StepResult r = controller.step({{q, m.s, m.z}}, 0.0);
-  EXPECT_TRUE(r.status == vpc::StepStatus::Infeasible || r.status == vpc::StepStatus::SolverFailure)
-      << vpc::to_string(r.status);
+  EXPECT_EQ(r.status, vpc::StepStatus::StateInfeasible) << vpc::to_string(r.status);
   EXPECT_EQ(r.source, vpc::CommandSource::Zero);
   EXPECT_EQ(r.command[0].norm(), 0.0);
-  EXPECT_GT(r.max_violation, 0.01);
-  EXPECT_NE(r.worst_constraint.find("joint upper limit"), std::string::npos) << r.worst_constraint;
+  EXPECT_NE(r.message.find("r_elbow_flex_joint"), std::string::npos) << r.message;
 }
 
 // Any number of arms: the two PR2 arms and a third, smaller arm above them.

@@ -80,9 +80,10 @@ struct SolverOutcome {
   std::string message;                          ///< callback error text, if any.
 };
 
-/// @brief RAII owner of an nlopt_opt for a problem of fixed size (n variables, m rows).
+/// @brief RAII owner of an nlopt_opt for problems of n variables and at most m rows.
 ///
 /// The problem type provides
+///   `Index rows() const`  (the rows of this run, <= m; may change between runs),
 ///   `double objective(const double* x, double* grad)`   (grad may be null), and
 ///   `void constraints(const double* x, double* c, double* grad)`  (grad: m x n row-major, may be
 ///   null).
@@ -129,8 +130,10 @@ class NloptSolver {
     const auto start = std::chrono::steady_clock::now();
     nlopt_result rc = configure(lower, upper);
     if (rc > 0) rc = nlopt_set_min_objective(opt_, &Context<Problem>::objective, &ctx);
-    if (rc > 0 && m_ > 0) {
-      rc = nlopt_add_inequality_mconstraint(opt_, m_, &Context<Problem>::constraints, &ctx,
+    const unsigned m = static_cast<unsigned>(problem.rows());
+    if (rc > 0 && m > m_) rc = NLOPT_INVALID_ARGS;  // more rows than the solver was built for
+    if (rc > 0 && m > 0) {
+      rc = nlopt_add_inequality_mconstraint(opt_, m, &Context<Problem>::constraints, &ctx,
                                             tol_.data());
     }
     double f = HUGE_VAL;

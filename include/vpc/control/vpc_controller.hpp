@@ -30,6 +30,8 @@ enum class StepStatus {
   TimeBudgetHit,       ///< the time budget or the evaluation cap stopped the solver first.
   Infeasible,          ///< the solver's point violates a constraint other than the terminal one.
   InvalidInput,        ///< the measurement has a wrong size or a non-finite value.
+  StateInfeasible,     ///< the measured state already violates a joint limit, an image bound or
+                       ///< d_min: the command is zero (no prediction can repair it safely).
   SolverFailure,       ///< NLopt failed (roundoff, incompatible constraints, callback error, ...).
 };
 
@@ -45,6 +47,8 @@ inline const char* to_string(StepStatus s) {
       return "infeasible";
     case StepStatus::InvalidInput:
       return "invalid input";
+    case StepStatus::StateInfeasible:
+      return "state infeasible";
     case StepStatus::SolverFailure:
       return "solver failure";
   }
@@ -85,7 +89,13 @@ struct ControllerOptions {
   bool warm_start = true;    ///< start from the previous plan shifted by one step.
   bool precondition = true;  ///< solve in variables preconditioned by the Gauss-Newton Hessian of
                              ///< the cost at the initial guess (box bounds become rows).
-  double precondition_regularization = 1e-5;  ///< mu / mean diagonal of that Hessian (> 0).
+  double precondition_regularization = 1e-5;        ///< mu / mean diagonal of that Hessian (> 0).
+  GradientMode gradients = GradientMode::Analytic;  ///< CentralDifference: the naive baseline.
+  double proximal_weight = 0.0;  ///< rho of rho |x - warm start|^2 added to the solver's
+                                 ///< objective (VpcProblem::set_proximal), >= 0; 0: off.
+  bool screening = false;  ///< give the solver only the rows near active (every row re-checked);
+                           ///< 2-3x faster steps, off by default (docs/benchmarks.md, "Levers").
+  double screening_margin = 0.5;  ///< keep rows whose scaled value is >= -margin (> 0).
 };
 
 /// Result of one controller step.
@@ -98,7 +108,8 @@ struct StepResult {
   double max_violation = 0.0;       ///< largest violation at the solver's point, re-checked by vpc
                                     ///< (natural units; terminal rows excluded).
   double terminal_violation = 0.0;  ///< violation of the terminal rows at the solver's point.
-  std::string worst_constraint;     ///< label of the most violated row, if any.
+  std::string worst_constraint;     ///< label of the most violated row, when the violation
+                                    ///< exceeds the feasibility tolerance.
   int evaluations = 0;              ///< objective evaluations, all solves of this step.
   double solve_time_s = 0.0;        ///< wall time of the step.
   SolverStatus solver_status = SolverStatus::Failure;  ///< the last NLopt run's status.
@@ -108,14 +119,23 @@ struct StepResult {
 
 namespace detail {
 
-/// @brief The problem in preconditioned variables u, x = x0 + P u, with P = L^-T and
-/// L L^T = H + mu I the (regularised) Gauss-Newton Hessian of the cost at x0. SLSQP starts its
-/// quasi-Newton model from the identity; in u that model is already close to the true curvature,
-/// so the weakly determined directions of the camera pose (a small, distant target) converge in a
-/// few iterations instead of dozens. The box bounds of eq. (13) become rows (scaled by 1/bound).
-class PreconditionedProblem {
+/// @brief The problem as the solver sees it: in preconditioned variables u, x = x0 + P u (or
+/// x = u without preconditioning), and with only a working set of its rows.
+///
+/// Preconditioning: P = L^-T, with L L^T = H + mu I the (regularised) Gauss-Newton Hessian of the
+/// cost at x0. SLSQP starts its quasi-Newton model from the identity; in u that model is already
+/// close to the true curvature, so the weakly determined directions of the camera pose (a small,
+/// distant target) converge in a few iterations instead of dozens. The box bounds of eq. (13)
+/// then become rows (scaled by 1/bound), rows 0..2n-1 of the bound set.
+///
+/// Screening: SLSQP's cost per iteration grows with the number of rows it is given, active or
+/// not, and most rows of eq. (14)-(16) are far from active (a feature 3 units inside the image, a
+/// joint 1 rad from its limit). select() keeps the rows whose scaled value is within `margin` of
+/// active at a point; the controller checks every row at the solver's point and re-solves with
+/// the rows it finds violated (VpcController::run_solver), so no row is ever ignored.
+class SolverView {
  public:
-  explicit PreconditionedProblem(VpcProblem& p)
+  explicit SolverView(VpcProblem& p)
       : p_(p),
         n_(p.variables()),
         m_(p.rows()),
@@ -124,30 +144,127 @@ class PreconditionedProblem {
         g_(VecX::Zero(p.variables())),
         P_(MatX::Identity(p.variables(), p.variables())),
         H_(p.variables(), p.variables()),
-        G_(p.rows(), p.variables()) {}
+        G_(p.rows() + 2 * p.variables(), p.variables()),
+        keep_row_(static_cast<std::size_t>(p.rows()), 1),
+        keep_bound_(static_cast<std::size_t>(2 * p.variables()), 1),
+        half_range_(p.variables()) {
+    selected_.reserve(static_cast<std::size_t>(m_));
+    selected_bounds_.reserve(static_cast<std::size_t>(2 * n_));
+    for (Index i = 0; i < n_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      half_range_(i) = std::max(p.upper_bounds()[k] - p.lower_bounds()[k], 1e-12) / 2;
+    }
+    select_all();
+  }
 
-  Index rows() const { return m_ + 2 * n_; }
+  /// Rows the solver gets now (selected problem rows, then selected bound rows).
+  Index rows() const {
+    return static_cast<Index>(selected_.size()) + static_cast<Index>(selected_bounds_.size());
+  }
+  /// The most rows it can get: every problem row and, preconditioned, the 2n bound rows.
+  Index max_rows() const { return m_ + 2 * n_; }
   Index variables() const { return n_; }
+  bool preconditioned() const { return preconditioned_; }
+  Index selected_problem_rows() const { return static_cast<Index>(selected_.size()); }
 
-  /// Sets x0 and the preconditioner from the Hessian at x0; `mu_rel` scales the regularisation.
-  void reset(const Eigen::Ref<const VecX>& x0, double mu_rel) {
+  /// @brief Sets x0 and, if `precondition`, P from the Gauss-Newton Hessian at x0 (`mu_rel`
+  /// scales the regularisation); otherwise x = u. Keeps the current selection.
+  void reset(const Eigen::Ref<const VecX>& x0, bool precondition, double mu_rel) {
     x0_ = x0;
+    preconditioned_ = precondition;
+    P_.setIdentity();
+    if (!precondition) {
+      x0_.setZero();
+      rebuild_selection();
+      return;
+    }
     p_.gauss_newton_hessian(x0, H_);
     const double mean = H_.diagonal().mean();
     const double mu = std::max(mu_rel * mean, 1e-12);
     H_.diagonal().array() += mu;
     llt_.compute(H_);
-    if (llt_.info() != Eigen::Success) {
-      P_.setIdentity();
-      return;
+    if (llt_.info() == Eigen::Success) llt_.matrixU().solveInPlace(P_);  // P = L^-T
+    rebuild_selection();
+  }
+
+  /// Every row (no screening).
+  void select_all() {
+    std::fill(keep_row_.begin(), keep_row_.end(), 1);
+    std::fill(keep_bound_.begin(), keep_bound_.end(), 1);
+    rebuild_selection();
+  }
+
+  /// @brief Keeps the rows whose scaled value at x is >= -margin (terminal rows always), drops
+  /// the others. Evaluates the problem at x.
+  void select_near_active(const Eigen::Ref<const VecX>& x, double margin) {
+    p_.evaluate(x, false);
+    const VecX& c = p_.constraint_values();
+    for (Index r = 0; r < m_; ++r) {
+      const RowInfo& info = p_.row(r);
+      keep_row_[static_cast<std::size_t>(r)] =
+          info.kind == RowKind::Terminal || !(info.scale * c(r) < -margin);
     }
-    // P = L^-T.
-    P_.setIdentity();
-    llt_.matrixU().solveInPlace(P_);
+    // The bound rows stay: they are the trust region of the step in u, where a unit step moves
+    // x far along the weakly determined directions.
+    std::fill(keep_bound_.begin(), keep_bound_.end(), 1);
+    rebuild_selection();
+  }
+
+  /// @brief Adds to the selection every dropped row whose scaled value at x is > -margin;
+  /// returns how many rows were added. Evaluates the problem at x.
+  Index add_near_active(const Eigen::Ref<const VecX>& x, double margin) {
+    p_.evaluate(x, false);
+    const VecX& c = p_.constraint_values();
+    Index added = 0;
+    for (Index r = 0; r < m_; ++r) {
+      char& keep = keep_row_[static_cast<std::size_t>(r)];
+      if (!keep && p_.row(r).scale * c(r) > -margin) {
+        keep = 1;
+        ++added;
+      }
+    }
+    for (Index i = 0; i < n_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      const double vu = (x(i) - p_.upper_bounds()[k]) / half_range_(i);
+      const double vl = (p_.lower_bounds()[k] - x(i)) / half_range_(i);
+      if (!keep_bound_[2 * k] && vu > -margin) {
+        keep_bound_[2 * k] = 1;
+        ++added;
+      }
+      if (!keep_bound_[2 * k + 1] && vl > -margin) {
+        keep_bound_[2 * k + 1] = 1;
+        ++added;
+      }
+    }
+    if (added > 0) rebuild_selection();
+    return added;
+  }
+
+  /// Whether a row or bound left out of the selection is violated at x by more than `tol`
+  /// (natural units). Evaluates the problem at x.
+  bool dropped_violated(const Eigen::Ref<const VecX>& x, double tol) {
+    p_.evaluate(x, false);
+    const VecX& c = p_.constraint_values();
+    for (Index r = 0; r < m_; ++r) {
+      if (!keep_row_[static_cast<std::size_t>(r)] && !(c(r) <= tol)) return true;
+    }
+    if (!preconditioned_) return false;  // the box was given to the solver as bounds
+    for (Index i = 0; i < n_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      if ((!keep_bound_[2 * k] && !(x(i) - p_.upper_bounds()[k] <= tol)) ||
+          (!keep_bound_[2 * k + 1] && !(p_.lower_bounds()[k] - x(i) <= tol))) {
+        return true;
+      }
+    }
+    return false;
   }
 
   /// x of a point u.
   void to_x(const double* u, VecX& x) const {
+    if (!preconditioned_) {
+      x = Eigen::Map<const VecX>(u, n_);
+      return;
+    }
     x.noalias() = P_ * Eigen::Map<const VecX>(u, n_);
     x += x0_;
   }
@@ -155,42 +272,78 @@ class PreconditionedProblem {
   double objective(const double* u, double* grad) {
     to_x(u, x_);
     const double f = p_.objective(x_.data(), grad != nullptr ? g_.data() : nullptr);
-    if (grad != nullptr) Eigen::Map<VecX>(grad, n_).noalias() = P_.transpose() * g_;
+    if (grad != nullptr) {
+      if (preconditioned_) {
+        Eigen::Map<VecX>(grad, n_).noalias() = P_.transpose() * g_;
+      } else {
+        Eigen::Map<VecX>(grad, n_) = g_;
+      }
+    }
     return f;
   }
 
   void constraints(const double* u, double* c, double* grad) {
     to_x(u, x_);
-    p_.constraints(x_.data(), c, grad != nullptr ? G_.data() : nullptr);
+    p_.evaluate(x_, grad != nullptr);
+    const VecX& cv = p_.constraint_values();
+    const Index ms = static_cast<Index>(selected_.size());
+    for (Index k = 0; k < ms; ++k) {
+      const Index r = selected_[static_cast<std::size_t>(k)];
+      c[k] = p_.row(r).scale * cv(r);
+    }
     const auto& lb = p_.lower_bounds();
     const auto& ub = p_.upper_bounds();
-    for (Index i = 0; i < n_; ++i) {
-      const std::size_t k = static_cast<std::size_t>(i);
-      const double b = std::max(ub[k] - lb[k], 1e-12) / 2;
-      c[m_ + 2 * i] = (x_(i) - ub[k]) / b;
-      c[m_ + 2 * i + 1] = (lb[k] - x_(i)) / b;
+    Index k = ms;
+    for (const Index b : selected_bounds_) {
+      const Index i = b / 2;
+      const std::size_t j = static_cast<std::size_t>(i);
+      c[k++] = (b % 2 == 0 ? x_(i) - ub[j] : lb[j] - x_(i)) / half_range_(i);
     }
-    if (grad != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Gu(
-          grad, rows(), n_);
-      Gu.topRows(m_).noalias() = G_ * P_;
-      for (Index i = 0; i < n_; ++i) {
-        const std::size_t k = static_cast<std::size_t>(i);
-        const double b = std::max(ub[k] - lb[k], 1e-12) / 2;
-        Gu.row(m_ + 2 * i) = P_.row(i) / b;
-        Gu.row(m_ + 2 * i + 1) = -P_.row(i) / b;
-      }
+    if (grad == nullptr) return;
+    const MatX& J = p_.constraint_jacobian();
+    auto G = G_.topRows(ms);
+    for (Index q = 0; q < ms; ++q) {
+      const Index r = selected_[static_cast<std::size_t>(q)];
+      G.row(q) = p_.row(r).scale * J.row(r);
+    }
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Gu(
+        grad, rows(), n_);
+    if (preconditioned_) {
+      Gu.topRows(ms).noalias() = G * P_;
+    } else {
+      Gu.topRows(ms) = G;
+    }
+    k = ms;
+    for (const Index b : selected_bounds_) {
+      const Index i = b / 2;
+      const double sign = b % 2 == 0 ? 1.0 : -1.0;
+      Gu.row(k++) = (sign / half_range_(i)) * P_.row(i);
     }
   }
 
  private:
+  void rebuild_selection() {
+    selected_.clear();
+    selected_bounds_.clear();
+    for (Index r = 0; r < m_; ++r) {
+      if (keep_row_[static_cast<std::size_t>(r)]) selected_.push_back(r);
+    }
+    if (!preconditioned_) return;  // the box goes to the solver as bounds
+    for (Index b = 0; b < 2 * n_; ++b) {
+      if (keep_bound_[static_cast<std::size_t>(b)]) selected_bounds_.push_back(b);
+    }
+  }
+
   VpcProblem& p_;
   Index n_, m_;
+  bool preconditioned_ = true;
   VecX x0_, x_, g_;
   MatX P_, H_;
-  // Row-major so that VpcProblem::constraints() can write its Jacobian straight into it.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> G_;
+  MatX G_;  // the selected rows of the Jacobian (natural units times scale), before P
   Eigen::LLT<MatX> llt_;
+  std::vector<char> keep_row_, keep_bound_;
+  std::vector<Index> selected_, selected_bounds_;
+  VecX half_range_;
 };
 
 }  // namespace detail
@@ -205,18 +358,26 @@ class VpcController {
                 const VpcOptions& options,
                 const ControllerOptions& controller = {})
       : problem_(std::move(tasks), std::move(obstacles), options),
-        preconditioned_(problem_),
+        view_(problem_),
         solver_(static_cast<unsigned>(problem_.variables()),
-                static_cast<unsigned>(controller.precondition ? preconditioned_.rows()
-                                                              : problem_.rows()),
+                static_cast<unsigned>(view_.max_rows()),
                 controller.solver),
         options_(controller) {
+    problem_.set_gradient_mode(controller.gradients);
     VPC_CHECK(std::isfinite(controller.precondition_regularization) &&
                   controller.precondition_regularization > 0,
               "VpcController", "precondition_regularization: expected a finite value > 0");
     VPC_CHECK(
         std::isfinite(controller.feasibility_tolerance) && controller.feasibility_tolerance >= 0,
         "VpcController", "feasibility_tolerance: expected a finite value >= 0");
+    VPC_CHECK(std::isfinite(controller.proximal_weight) && controller.proximal_weight >= 0,
+              "VpcController",
+              "proximal_weight = " + std::to_string(controller.proximal_weight) +
+                  "; expected a finite value >= 0");
+    VPC_CHECK(std::isfinite(controller.screening_margin) && controller.screening_margin > 0,
+              "VpcController",
+              "screening_margin = " + std::to_string(controller.screening_margin) +
+                  "; expected a finite value > 0 (scaled row units, 0.5 by default)");
     const std::size_t n = static_cast<std::size_t>(problem_.variables());
     x_.assign(n, 0.0);
     u_.assign(n, 0.0);
@@ -224,7 +385,9 @@ class VpcController {
     free_upper_.assign(n, HUGE_VAL);
     xv_.resize(problem_.variables());
     x0_.assign(n, 0.0);
+    x2_.assign(n, 0.0);
     plan_.assign(n, 0.0);
+    shifted_.assign(n, 0.0);
     for (Index a = 0; a < problem_.arms(); ++a) {
       q_.push_back(VecX::Zero(problem_.task(a).model.dof()));
       s_.push_back(problem_.task(a).s_star);
@@ -238,38 +401,98 @@ class VpcController {
   /// Forgets the warm start and the last feasible plan.
   void reset() { have_plan_ = false; }
 
+  /// @brief Sets the last feasible plan (x layout of VpcProblem), as if the previous step had
+  /// returned it: the next step warm-starts from it and may fall back on it. For replaying a
+  /// recorded closed loop from any of its states (benchmarks, debugging).
+  /// @throws vpc::InvalidArgument if the size differs from problem().variables() or a value is
+  /// not finite.
+  void set_warm_start(const Eigen::Ref<const VecX>& plan) {
+    VPC_CHECK_SIZE("VpcController::set_warm_start", "plan (problem().variables())",
+                   problem_.variables(), plan.size());
+    VPC_CHECK(plan.allFinite(), "VpcController::set_warm_start",
+              "plan has a non-finite value; expected the finite plan of an earlier step");
+    for (Index i = 0; i < plan.size(); ++i) plan_[static_cast<std::size_t>(i)] = plan(i);
+    have_plan_ = true;
+  }
+
+  /// Times a solve was run again because a screened-out row was violated at its point.
+  long screening_resolves() const { return screening_resolves_; }
+
+  /// Whether a last feasible plan is held (warm start and fallback available).
+  bool has_plan() const { return have_plan_; }
+
   /// @brief One control step at time t from the measured state of every arm.
   /// Never throws for an expected outcome; see StepStatus and CommandSource.
   StepResult step(const std::vector<ArmMeasurement>& measurements, double t) {
-    const auto start = std::chrono::steady_clock::now();
     StepResult res;
+    step(measurements, t, res);
+    return res;
+  }
+
+  /// @brief The same step, written into `res`. Reusing one StepResult across steps, a step after
+  /// the first allocates nothing in vpc (NLopt's C core still allocates its own work arrays per
+  /// run; docs/benchmarks.md).
+  void step(const std::vector<ArmMeasurement>& measurements, double t, StepResult& res) {
+    const auto start = std::chrono::steady_clock::now();
+    res.status = StepStatus::SolverFailure;
+    res.source = CommandSource::Zero;
     res.command.resize(static_cast<std::size_t>(problem_.arms()));
     for (Index a = 0; a < problem_.arms(); ++a) {
-      res.command[static_cast<std::size_t>(a)] = VecX::Zero(problem_.task(a).model.dof());
+      res.command[static_cast<std::size_t>(a)].setZero(problem_.task(a).model.dof());
     }
-    std::string bad;
-    if (!valid(measurements, t, &bad)) {
+    res.plan.setZero(problem_.variables());
+    res.cost = 0.0;
+    res.max_violation = 0.0;
+    res.terminal_violation = 0.0;
+    res.worst_constraint.clear();
+    res.evaluations = 0;
+    res.solver_status = SolverStatus::Failure;
+    res.nlopt_code = 0;
+    res.message.clear();
+    if (!valid(measurements, t, &res.message)) {
       res.status = StepStatus::InvalidInput;
-      res.message = bad;
       have_plan_ = false;
       res.solve_time_s = seconds_since(start);
-      return res;
+      return;
     }
     for (std::size_t a = 0; a < measurements.size(); ++a) {
       q_[a] = measurements[a].q;
       s_[a] = measurements[a].s;
-      z_[a] = problem_.options().depth == DepthPolicy::Real
-                  ? measurements[a].z
-                  : problem_.task(static_cast<Index>(a)).z_star;
+      if (problem_.options().depth == DepthPolicy::Real) {
+        z_[a] = measurements[a].z;
+      } else {
+        z_[a] = problem_.task(static_cast<Index>(a)).z_star;
+      }
     }
     problem_.set_state(q_, s_, z_, t);
+    bool inside = false;
+    try {
+      inside = problem_.state_inside(options_.feasibility_tolerance, &res.message);
+    } catch (const std::exception& e) {
+      // The rows cannot be evaluated at all (e.g. an obstacle's motion function failed).
+      res.status = StepStatus::SolverFailure;
+      res.message.assign("[vpc] VpcController::step: the constraints cannot be evaluated: ")
+          .append(e.what());
+      have_plan_ = false;
+      res.solve_time_s = seconds_since(start);
+      return;
+    }
+    if (!inside) {
+      res.status = StepStatus::StateInfeasible;
+      res.message.insert(0, "[vpc] VpcController::step: ");
+      have_plan_ = false;
+      res.solve_time_s = seconds_since(start);
+      return;
+    }
     problem_.set_terminal_active(true);
     initial_guess();
 
+    problem_.set_proximal(Eigen::Map<const VecX>(x0_.data(), problem_.variables()),
+                          options_.proximal_weight);
     const double budget = options_.solver.max_time_s;
     x_ = x0_;
     solver_.set_max_time(budget);
-    SolverOutcome out = run_solver(x_);
+    SolverOutcome out = run_solver(x_, start);
     res.evaluations = out.evaluations;
     Eigen::Map<const VecX> x(x_.data(), problem_.variables());
     Index worst = -2;
@@ -286,17 +509,17 @@ class VpcController {
       const double left = budget - seconds_since(start);
       if (left > 1e-4) {
         problem_.set_terminal_active(false);
-        std::vector<double> x2 = violation <= tol ? x_ : x0_;
+        x2_ = violation <= tol ? x_ : x0_;
         solver_.set_max_time(left);
-        const SolverOutcome out2 = run_solver(x2);
+        const SolverOutcome out2 = run_solver(x2_, start);
         solver_.set_max_time(budget);
         res.evaluations += out2.evaluations;
-        Eigen::Map<const VecX> xm2(x2.data(), problem_.variables());
+        Eigen::Map<const VecX> xm2(x2_.data(), problem_.variables());
         Index worst2 = -2;
         const double violation2 = recheck(xm2, &worst2);
         problem_.set_terminal_active(true);
         if (violation2 <= tol || violation2 < violation) {
-          x_ = x2;
+          x_ = x2_;
           out = out2;
           worst = worst2;
           violation = violation2;
@@ -312,60 +535,64 @@ class VpcController {
     res.terminal_violation = terminal;
     res.solver_status = out.status;
     res.nlopt_code = out.nlopt_code;
-    if (worst >= 0) res.worst_constraint = problem_.row_label(worst);
-    if (worst == -1) res.worst_constraint = "velocity bound (eq. 13)";
-    if (worst == VpcProblem::kPredictionRow) {
-      res.worst_constraint = "prediction: a target point behind its camera";
+    // Labels are built only for a violation that matters (building one allocates).
+    if (violation > tol) {
+      if (worst >= 0) res.worst_constraint = problem_.row_label(worst);
+      if (worst == -1) res.worst_constraint = "velocity bound (eq. 13)";
+      if (worst == VpcProblem::kPredictionRow) {
+        res.worst_constraint = "prediction: a target point behind its camera";
+      }
     }
 
+    const bool capped =
+        out.status == SolverStatus::MaxTime || out.status == SolverStatus::MaxEvaluations;
     const bool feasible = violation <= tol && !solver_broken && std::isfinite(res.cost);
     if (feasible) {
       res.source = CommandSource::Solution;
       plan_ = x_;
       have_plan_ = true;
-      if (out.status == SolverStatus::MaxTime || out.status == SolverStatus::MaxEvaluations) {
+      if (capped) {
         res.status = StepStatus::TimeBudgetHit;
-        res.message = std::string("solver stopped by ") + to_string(out.status) +
-                      "; its point is feasible and applied";
+        res.message.append("solver stopped by ")
+            .append(to_string(out.status))
+            .append("; its point is feasible and applied");
       } else if (problem_.options().terminal && (terminal > tol || terminal_dropped)) {
         res.status = StepStatus::TerminalInfeasible;
-        res.message =
+        res.message.append(
             "the terminal constraint (eq. 17) cannot be met within the horizon; "
-            "applying the best safe input without it";
+            "applying the best safe input without it");
       } else if (out.status == SolverStatus::Converged) {
         res.status = StepStatus::Solved;
       } else {
         res.status = StepStatus::SolverFailure;
-        res.message = std::string("NLopt: ") + to_string(out.status) +
-                      "; its last point is feasible and applied";
+        res.message.append("NLopt: ")
+            .append(to_string(out.status))
+            .append("; its last point is feasible and applied");
       }
     } else {
-      if (out.status == SolverStatus::MaxTime || out.status == SolverStatus::MaxEvaluations) {
+      if (capped) {
         res.status = StepStatus::TimeBudgetHit;
       } else if (out.status == SolverStatus::Converged) {
         res.status = StepStatus::Infeasible;
       } else {
         res.status = StepStatus::SolverFailure;
       }
-      res.message = std::string("NLopt: ") + to_string(out.status) +
-                    (out.message.empty() ? "" : " (" + out.message + ")") + "; largest violation " +
-                    std::to_string(violation) +
-                    (res.worst_constraint.empty() ? "" : " at " + res.worst_constraint);
+      res.message.append("NLopt: ").append(to_string(out.status));
+      if (!out.message.empty()) res.message.append(" (").append(out.message).append(")");
+      res.message.append("; largest violation ").append(std::to_string(violation));
+      if (!res.worst_constraint.empty()) res.message.append(" at ").append(res.worst_constraint);
       fallback();
       res.source = fallback_source_;
     }
-    for (Index a = 0; a < problem_.arms(); ++a) {
-      const Index n = problem_.task(a).model.dof();
-      res.command[static_cast<std::size_t>(a)] =
-          res.source == CommandSource::Zero
-              ? VecX::Zero(n)
-              : VecX(Eigen::Map<const VecX>(plan_.data() + problem_.x_offset(a), n));
+    if (res.source != CommandSource::Zero) {
+      const Eigen::Map<const VecX> plan(plan_.data(), problem_.variables());
+      for (Index a = 0; a < problem_.arms(); ++a) {
+        res.command[static_cast<std::size_t>(a)] =
+            plan.segment(problem_.x_offset(a), problem_.task(a).model.dof());
+      }
+      res.plan = plan;
     }
-    res.plan = res.source == CommandSource::Zero
-                   ? VecX::Zero(problem_.variables())
-                   : VecX(Eigen::Map<const VecX>(plan_.data(), problem_.variables()));
     res.solve_time_s = seconds_since(start);
-    return res;
   }
 
  private:
@@ -373,67 +600,130 @@ class VpcController {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
+  // Index of the first non-finite entry of v, or -1.
+  static Index first_non_finite(const VecX& v) {
+    for (Index i = 0; i < v.size(); ++i) {
+      if (!std::isfinite(v(i))) return i;
+    }
+    return -1;
+  }
+
+  // Checks the measurement; builds a message (and allocates) only when it is bad.
   bool valid(const std::vector<ArmMeasurement>& m, double t, std::string* why) const {
+    const char* where = "[vpc] VpcController::step: ";
     if (!std::isfinite(t)) {
-      *why = "[vpc] VpcController::step: time t is not finite";
+      *why = std::string(where) + "t = " + std::to_string(t) + "; expected a finite time in s";
       return false;
     }
     if (static_cast<Index>(m.size()) != problem_.arms()) {
-      *why = "[vpc] VpcController::step: measurements: expected " +
-             std::to_string(problem_.arms()) + " arms, got " + std::to_string(m.size());
+      *why = std::string(where) + "measurements: expected one per arm (" +
+             std::to_string(problem_.arms()) + "), got " + std::to_string(m.size());
       return false;
     }
     for (std::size_t a = 0; a < m.size(); ++a) {
       const ArmTask& task = problem_.task(static_cast<Index>(a));
-      const std::string arm = "[vpc] VpcController::step: arm " + std::to_string(a + 1) + ": ";
-      if (m[a].q.size() != task.model.dof() || !m[a].q.allFinite()) {
-        *why = arm + "q: expected " + std::to_string(task.model.dof()) +
-               " finite joint values, got " + std::to_string(m[a].q.size()) +
-               (m[a].q.allFinite() ? "" : " with a non-finite one");
+      const auto arm = [&] { return std::string(where) + "arm " + std::to_string(a + 1) + ": "; };
+      const auto bad_size = [&](const char* field, Index expected, Index got, const char* what) {
+        *why = arm() + field + " has " + std::to_string(got) + " values; expected " +
+               std::to_string(expected) + " " + what;
         return false;
+      };
+      const auto bad_value = [&](const char* field, Index i, double v, const char* expected) {
+        *why = arm() + field + "[" + std::to_string(i) + "] = " + std::to_string(v) +
+               "; expected " + expected + " (check the sensor that fills it)";
+        return false;
+      };
+      if (m[a].q.size() != task.model.dof()) {
+        return bad_size("q", task.model.dof(), m[a].q.size(), "joint values (rad)");
       }
-      if (m[a].s.size() != task.s_star.size() || !m[a].s.allFinite()) {
-        *why = arm + "s: expected " + std::to_string(task.s_star.size()) +
-               " finite feature coordinates, got " + std::to_string(m[a].s.size());
-        return false;
+      if (const Index i = first_non_finite(m[a].q); i >= 0) {
+        return bad_value("q", i, m[a].q(i), "a finite joint value");
       }
-      if (problem_.options().depth == DepthPolicy::Real &&
-          (m[a].z.size() != task.z_star.size() || !m[a].z.allFinite() ||
-           !(m[a].z.array() > 0).all())) {
-        *why = arm + "z: expected " + std::to_string(task.z_star.size()) +
-               " finite depths > 0 (real-depth policy)";
-        return false;
+      if (m[a].s.size() != task.s_star.size()) {
+        return bad_size("s", task.s_star.size(), m[a].s.size(),
+                        "feature coordinates (X, Y per point)");
+      }
+      if (const Index i = first_non_finite(m[a].s); i >= 0) {
+        return bad_value("s", i, m[a].s(i), "a finite normalised coordinate (target lost?)");
+      }
+      if (problem_.options().depth == DepthPolicy::Real) {
+        if (m[a].z.size() != task.z_star.size()) {
+          return bad_size("z", task.z_star.size(), m[a].z.size(),
+                          "depths, one per point (real-depth policy)");
+        }
+        for (Index i = 0; i < m[a].z.size(); ++i) {
+          if (!(std::isfinite(m[a].z(i)) && m[a].z(i) > 0)) {
+            return bad_value("z", i, m[a].z(i),
+                             "a finite depth > 0 m (point in front of the camera)");
+          }
+        }
       }
     }
     return true;
   }
 
-  // One NLopt run from x (overwritten with the solver's point, in x coordinates).
-  SolverOutcome run_solver(std::vector<double>& x) {
-    if (!options_.precondition) {
-      return solver_.solve(problem_, x, problem_.lower_bounds(), problem_.upper_bounds());
-    }
+  // One solve from x (overwritten with the solver's point, in x coordinates): NLopt on the
+  // screened rows, then every row checked at its point; rows found violated (with the dropped
+  // rows near them) join the working set and NLopt runs again from that point, at most
+  // kScreeningRounds times. Without screening, one NLopt run on every row.
+  SolverOutcome run_solver(std::vector<double>& x, std::chrono::steady_clock::time_point start) {
+    const Index n = problem_.variables();
+    const Eigen::Map<const VecX> x_start(x.data(), n);
     try {
-      preconditioned_.reset(Eigen::Map<const VecX>(x.data(), problem_.variables()),
-                            options_.precondition_regularization);
+      view_.reset(x_start, options_.precondition, options_.precondition_regularization);
+      if (options_.screening) {
+        view_.select_near_active(x_start, options_.screening_margin);
+      } else {
+        view_.select_all();
+      }
     } catch (const std::exception& e) {
       SolverOutcome out;
       out.status = SolverStatus::CallbackError;
       out.message = e.what();
       return out;
     }
-    std::fill(u_.begin(), u_.end(), 0.0);
-    const SolverOutcome out = solver_.solve(preconditioned_, u_, free_lower_, free_upper_);
-    preconditioned_.to_x(u_.data(), xv_);
-    if (xv_.allFinite()) {
-      // The bounds of eq. (13) are rows here, met by SLSQP only to its tolerance: project the
-      // point onto the box (a move of that tolerance), so that the applied command is never
-      // outside it; every constraint is then re-checked at the projected point.
-      for (Index i = 0; i < problem_.variables(); ++i) {
+    if (view_.preconditioned()) {
+      std::fill(u_.begin(), u_.end(), 0.0);
+    } else {
+      u_ = x;
+    }
+    const std::vector<double>& lower =
+        view_.preconditioned() ? free_lower_ : problem_.lower_bounds();
+    const std::vector<double>& upper =
+        view_.preconditioned() ? free_upper_ : problem_.upper_bounds();
+    SolverOutcome out;
+    int evaluations = 0;
+    for (int round = 0;; ++round) {
+      out = solver_.solve(view_, u_, lower, upper);
+      evaluations += out.evaluations;
+      view_.to_x(u_.data(), xv_);
+      if (!xv_.allFinite()) break;
+      // The bounds of eq. (13) are rows when preconditioned, met by SLSQP only to its tolerance:
+      // project the point onto the box (a move of that tolerance), so that the applied command is
+      // never outside it; every constraint is then re-checked at the projected point.
+      for (Index i = 0; i < n; ++i) {
         const std::size_t k = static_cast<std::size_t>(i);
         x[k] = std::min(std::max(xv_(i), problem_.lower_bounds()[k]), problem_.upper_bounds()[k]);
       }
+      const bool broken = out.status == SolverStatus::CallbackError ||
+                          out.status == SolverStatus::InvalidArguments ||
+                          out.status == SolverStatus::OutOfMemory;
+      if (!options_.screening || broken || round + 1 >= kScreeningRounds) break;
+      const double left = options_.solver.max_time_s - seconds_since(start);
+      if (left <= 1e-4) break;
+      Index added = 0;
+      try {
+        if (!view_.dropped_violated(xv_, options_.feasibility_tolerance)) break;
+        added = view_.add_near_active(xv_, options_.screening_margin);
+      } catch (const std::exception&) {
+        break;  // the re-check of step() reports it
+      }
+      if (added == 0) break;
+      ++screening_resolves_;
+      solver_.set_max_time(left);
     }
+    solver_.set_max_time(options_.solver.max_time_s);
+    out.evaluations = evaluations;
     return out;
   }
 
@@ -483,7 +773,8 @@ class VpcController {
     fallback_source_ = CommandSource::Zero;
     if (!have_plan_) return;
     const Index np = problem_.options().horizon;
-    std::vector<double> shifted(plan_.size(), 0.0);
+    std::vector<double>& shifted = shifted_;
+    std::fill(shifted.begin(), shifted.end(), 0.0);
     for (Index a = 0; a < problem_.arms(); ++a) {
       const Index n = problem_.task(a).model.dof();
       const Index off = problem_.x_offset(a);
@@ -505,12 +796,14 @@ class VpcController {
   }
 
   VpcProblem problem_;
-  detail::PreconditionedProblem preconditioned_;
+  static constexpr int kScreeningRounds = 3;
+  detail::SolverView view_;
   NloptSolver solver_;
   ControllerOptions options_;
-  std::vector<double> x_, x0_, plan_, u_, free_lower_, free_upper_;
+  std::vector<double> x_, x0_, x2_, plan_, shifted_, u_, free_lower_, free_upper_;
   VecX xv_;
   bool have_plan_ = false;
+  long screening_resolves_ = 0;
   CommandSource fallback_source_ = CommandSource::Zero;
   std::vector<VecX> q_, s_, z_;
 };

@@ -60,6 +60,13 @@ struct VpcOptions {
                                       ///< directions.
 };
 
+/// How VpcProblem computes the gradients the solver asks for.
+enum class GradientMode {
+  Analytic,          ///< exact forward sensitivities of the prediction (the default).
+  CentralDifference  ///< central finite differences of the same code, 2 n evaluations per
+                     ///< gradient: the naive baseline of the benchmarks.
+};
+
 /// Kinds of constraint row, for labels and violation reports.
 enum class RowKind { JointUpper, JointLower, ImageUpper, ImageLower, Distance, Terminal };
 
@@ -128,6 +135,11 @@ class VpcProblem {
     J_c_.resize(static_cast<Index>(rows_.size()), nx_);
     g_.resize(nx_);
     cached_x_.resize(nx_);
+    prox_center_ = VecX::Zero(nx_);
+    fd_x_.resize(nx_);
+    fd_g_.resize(nx_);
+    fd_c_.resize(c_.size());
+    fd_J_.resize(c_.size(), nx_);
     lower_.resize(static_cast<std::size_t>(nx_));
     upper_.resize(static_cast<std::size_t>(nx_));
     for (const auto& s : slots_) {
@@ -186,12 +198,93 @@ class VpcProblem {
     grad_valid_ = false;
   }
 
+  /// @brief Checks the measured state itself (set_state()) against the constraints it must
+  /// already meet: joint limits (eq. 14), image bounds on the measured features (eq. 15) and
+  /// d_min on the current configuration (eq. 16), each to `tol`. The predictions cannot repair a
+  /// state that is already outside, so the controller stops instead of solving.
+  /// @return true if the state is inside; otherwise false and `why` says which constraint, by how
+  /// much, and what to do (building it allocates; the inside case does not).
+  bool state_inside(double tol, std::string* why) {
+    for (std::size_t a = 0; a < slots_.size(); ++a) {
+      const Slot& s = *slots_[a];
+      const ArmModel<double>& model = s.task.model;
+      if (options_.joint_limits) {
+        for (Index i = 0; i < model.dof(); ++i) {
+          if (model.is_continuous(i)) continue;
+          const double q = s.q0(i);
+          if (q > model.upper_limits()(i) + tol || q < model.lower_limits()(i) - tol) {
+            *why = "arm " + std::to_string(a + 1) + ": joint " + model.joint_name(i) + " = " +
+                   std::to_string(q) + " rad is outside its limits [" +
+                   std::to_string(model.lower_limits()(i)) + ", " +
+                   std::to_string(model.upper_limits()(i)) +
+                   "]; bring the arm back inside its limits before starting the controller";
+            return false;
+          }
+        }
+      }
+      if (options_.image_bounds) {
+        for (Index f = 0; f < s.s0.size(); ++f) {
+          const double v = s.s0(f);
+          if (v > options_.image_max(f % 2) + tol || v < options_.image_min(f % 2) - tol) {
+            *why = "arm " + std::to_string(a + 1) + ": measured feature " + std::to_string(f) +
+                   " (" + (f % 2 == 0 ? "X" : "Y") + ") = " + std::to_string(v) +
+                   " is outside the image bounds [" + std::to_string(options_.image_min(f % 2)) +
+                   ", " + std::to_string(options_.image_max(f % 2)) +
+                   "]; the target must be in view (widen image_min/image_max if it is)";
+            return false;
+          }
+        }
+      }
+    }
+    const Index nd = distances_->size();
+    if (nd == 0) return true;
+    for (std::size_t a = 0; a < slots_.size(); ++a) {
+      forward_kinematics(slots_[a]->task.model, slots_[a]->q0, slots_[a]->step_data);
+      step_data_ptrs_[a] = &slots_[a]->step_data;
+    }
+    distances_->compute(step_data_ptrs_, t_, d_, J_d_q_);
+    cache_valid_ = false;  // d_ and the step data belong to the cached evaluation
+    grad_valid_ = false;
+    for (Index p = 0; p < nd; ++p) {
+      if (d_(p) < options_.d_min - tol) {
+        *why = "distance " + distances_->label(p) + " = " + std::to_string(d_(p)) +
+               " m is already below d_min = " + std::to_string(options_.d_min) +
+               " m; move the arms apart (or lower d_min) before starting the controller";
+        return false;
+      }
+    }
+    return true;
+  }
+
   /// Disables (or re-enables) the terminal rows: they then evaluate to -1 with zero gradient.
   void set_terminal_active(bool active) {
     terminal_active_ = active;
     cache_valid_ = false;
     grad_valid_ = false;
   }
+
+  /// @brief Adds rho |x - center|^2 to the objective the solver sees (not to cost()): a proximal
+  /// term that makes the minimiser unique along the flat directions of eq. (11) (the arms'
+  /// redundancy, the inputs of the last steps) without moving the closed loop's fixed point, where
+  /// the plan and its warm start are both zero. rho = 0 removes it.
+  /// @throws vpc::InvalidArgument if the size is wrong or a value is not finite, or rho < 0.
+  void set_proximal(const Eigen::Ref<const VecX>& center, double rho) {
+    VPC_CHECK_SIZE("VpcProblem::set_proximal", "center (variables())", nx_, center.size());
+    VPC_CHECK(std::isfinite(rho) && rho >= 0 && center.allFinite(), "VpcProblem::set_proximal",
+              "rho = " + std::to_string(rho) + "; expected a finite rho >= 0 and a finite center");
+    prox_center_ = center;
+    prox_weight_ = rho;
+    cache_valid_ = false;
+    grad_valid_ = false;
+  }
+
+  /// Selects how gradients are computed (see GradientMode); invalidates the cache.
+  void set_gradient_mode(GradientMode mode) {
+    gradient_mode_ = mode;
+    cache_valid_ = false;
+    grad_valid_ = false;
+  }
+  GradientMode gradient_mode() const { return gradient_mode_; }
 
   /// @brief Evaluates prediction, cost, constraints (and gradients) at x; cached on x.
   /// @return false if a predicted point went behind a camera (values then finite but invalid).
@@ -201,6 +294,36 @@ class VpcProblem {
             0) {
       return predictions_ok_;
     }
+    if (with_gradients && gradient_mode_ == GradientMode::CentralDifference) {
+      return evaluate_central_difference(x);
+    }
+    return evaluate_at(x, with_gradients);
+  }
+
+ private:
+  // Central differences of evaluate_at() for the cost and every row, then the values at x.
+  bool evaluate_central_difference(const Eigen::Ref<const VecX>& x) {
+    fd_x_ = x;
+    for (Index i = 0; i < nx_; ++i) {
+      const double h = 6e-6 * std::max(1.0, std::abs(x(i)));
+      fd_x_(i) = x(i) + h;
+      evaluate_at(fd_x_, false);
+      const double f_plus = cost_ + prox_value_;
+      fd_c_ = c_;
+      fd_x_(i) = x(i) - h;
+      evaluate_at(fd_x_, false);
+      fd_x_(i) = x(i);
+      fd_g_(i) = (f_plus - cost_ - prox_value_) / (2 * h);
+      fd_J_.col(i) = (fd_c_ - c_) / (2 * h);
+    }
+    const bool ok = evaluate_at(x, false);
+    g_ = fd_g_;
+    J_c_ = fd_J_;
+    grad_valid_ = true;
+    return ok;
+  }
+
+  bool evaluate_at(const Eigen::Ref<const VecX>& x, bool with_gradients) {
     cached_x_ = x;
     predictions_ok_ = true;
     const Index np = options_.horizon;
@@ -221,17 +344,22 @@ class VpcProblem {
       const VecX& S = s.predictor.features();
       const Index m = s.task.s_star.size();
       for (Index j = 0; j < np; ++j) {
-        const auto e = S.segment(j * m, m) - s.task.s_star;
-        cost_ += e.squaredNorm();
+        s.e = S.segment(j * m, m) - s.task.s_star;  // a plain vector: the product allocates nothing
+        cost_ += s.e.squaredNorm();
         if (with_gradients) {
           g_.segment(s.x_offset, n * np).noalias() +=
-              2.0 * s.predictor.jacobian().middleRows(j * m, m).transpose() * e;
+              2.0 * s.predictor.jacobian().middleRows(j * m, m).transpose() * s.e;
         }
       }
     }
     if (options_.input_weight > 0.0) {
       cost_ += options_.input_weight * x.squaredNorm();
       if (with_gradients) g_ += 2.0 * options_.input_weight * x;
+    }
+    prox_value_ = 0.0;
+    if (prox_weight_ > 0.0) {
+      prox_value_ = prox_weight_ * (x - prox_center_).squaredNorm();
+      if (with_gradients) g_ += 2.0 * prox_weight_ * (x - prox_center_);
     }
     // Constraint rows, in the order of build_rows().
     Index r = 0;
@@ -311,14 +439,14 @@ class VpcProblem {
         }
         // Smooth form of |e| <= delta: sqrt(|e|^2 + eps^2) - sqrt(delta^2 + eps^2) <= 0, the same
         // set, differentiable at e = 0 and with a gradient bounded by the sensitivity.
-        const auto e = s.predictor.features().segment((np - 1) * m, m) - s.task.s_star;
+        s.e = s.predictor.features().segment((np - 1) * m, m) - s.task.s_star;
+        const auto& e = s.e;
         const double norm = std::sqrt(e.squaredNorm() + kTerminalEps * kTerminalEps);
         c_(r) = norm - std::sqrt(options_.terminal_tolerance * options_.terminal_tolerance +
                                  kTerminalEps * kTerminalEps);
         if (with_gradients) {
           J_c_.row(r).segment(s.x_offset, n * np).noalias() =
-              (s.predictor.jacobian().middleRows((np - 1) * m, m).transpose() * e / norm)
-                  .transpose();
+              (1.0 / norm) * e.transpose() * s.predictor.jacobian().middleRows((np - 1) * m, m);
         }
         ++r;
       }
@@ -329,22 +457,30 @@ class VpcProblem {
     return predictions_ok_;
   }
 
+ public:
   /// @brief Gauss-Newton approximation of the cost's Hessian at x: 2 sum_j J_j^T J_j over the
   /// predicted features (plus 2 lambda I for the input term), block diagonal per arm.
+  /// The feature Jacobian is the analytic one in every GradientMode.
   void gauss_newton_hessian(const Eigen::Ref<const VecX>& x, MatX& H) {
-    evaluate(x, true);
+    if (gradient_mode_ == GradientMode::Analytic) {
+      evaluate(x, true);
+    } else {
+      evaluate_at(x, true);
+      grad_valid_ = false;  // the solver's gradients at x must still be the differenced ones
+    }
     H.setZero(nx_, nx_);
     for (const auto& sp : slots_) {
       const Index n = sp->task.model.dof() * options_.horizon;
       H.block(sp->x_offset, sp->x_offset, n, n).noalias() =
           2.0 * sp->predictor.jacobian().transpose() * sp->predictor.jacobian();
     }
-    H.diagonal().array() += 2.0 * options_.input_weight;
+    H.diagonal().array() += 2.0 * (options_.input_weight + prox_weight_);
   }
 
   /// Cost J (eq. 11) at the last evaluated x.
   double cost() const { return cost_; }
-  /// Gradient of the cost at the last x evaluated with gradients.
+  /// Gradient of the solver's objective (the cost and the proximal term, if set) at the last x
+  /// evaluated with gradients.
   const VecX& cost_gradient() const { return g_; }
   /// Constraint values c(x) in natural units (rad, normalised image units, metres).
   const VecX& constraint_values() const { return c_; }
@@ -408,7 +544,8 @@ class VpcProblem {
   double objective(const double* x, double* grad) {
     const bool ok = evaluate(Eigen::Map<const VecX>(x, nx_), grad != nullptr);
     if (grad != nullptr) Eigen::Map<VecX>(grad, nx_) = g_;
-    return ok ? cost_ : cost_ + kInvalidPredictionPenalty;
+    const double f = cost_ + prox_value_;
+    return ok ? f : f + kInvalidPredictionPenalty;
   }
   /// Scaled constraint rows for the solver; grad is rows() x variables(), row-major.
   void constraints(const double* x, double* c, double* grad) {
@@ -432,12 +569,14 @@ class VpcProblem {
           step_data(task.model),
           q0(VecX::Zero(task.model.dof())),
           s0(task.s_star),
-          z0(task.z_star) {}
+          z0(task.z_star),
+          e(task.s_star.size()) {}
     ArmTask task;
     FeaturePredictor<double> predictor;
     ArmData<double> step_data;
     Index x_offset = 0, q_offset = 0;
     VecX q0, s0, z0;
+    VecX e;  // feature error of one predicted step (work space)
   };
 
   static void validate(const std::vector<ArmTask>& tasks, const VpcOptions& o) {
@@ -474,6 +613,15 @@ class VpcProblem {
       VPC_CHECK_SIZE(w, (arm + "z_star (one depth per target point)").c_str(), t.s_star.size() / 2,
                      t.z_star.size());
       VPC_CHECK(t.s_star.allFinite(), w, arm + "s_star is not finite");
+      if (o.image_bounds) {
+        for (Index f = 0; f < t.s_star.size(); ++f) {
+          VPC_CHECK(t.s_star(f) >= o.image_min(f % 2) && t.s_star(f) <= o.image_max(f % 2), w,
+                    arm + "s_star[" + std::to_string(f) + "] = " + std::to_string(t.s_star(f)) +
+                        " is outside the image bounds [" + std::to_string(o.image_min(f % 2)) +
+                        ", " + std::to_string(o.image_max(f % 2)) +
+                        "]: the target can never be reached; move the target or widen the bounds");
+        }
+      }
       VPC_CHECK(t.z_star.allFinite() && (t.z_star.array() > 0).all(), w,
                 arm + "z_star: expected finite depths > 0 m");
       VPC_CHECK(t.model.base_link() == tasks[0].model.base_link(), w,
@@ -539,6 +687,11 @@ class VpcProblem {
   double cost_ = 0.0;
   VecX g_, c_, d_, scale_;
   MatX J_c_, J_d_q_;
+  GradientMode gradient_mode_ = GradientMode::Analytic;
+  VecX prox_center_;
+  double prox_weight_ = 0.0, prox_value_ = 0.0;
+  VecX fd_x_, fd_g_, fd_c_;  // central-difference work space
+  MatX fd_J_;
 };
 
 }  // namespace vpc

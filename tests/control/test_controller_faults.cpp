@@ -1,0 +1,415 @@
+// The controller under faults and bad input: each forced fault gives a status and a safe command
+// (zero, or the remainder of a plan that is re-checked feasible), never a throw or an unsafe
+// command; a step after the first allocates nothing; screening drops no row that matters.
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <vpc/vpc.hpp>
+
+#include "control/pr2_setup.hpp"
+#include "support/allocation_counter.hpp"  // first: it configures Eigen
+
+namespace {
+
+using ::testing::HasSubstr;
+using vpc::test::pr2_arm;
+using vpc::test::pr2_urdf;
+using vpc::test::target_at;
+
+// Two PR2 arms of section 5.2 at q = 0 with targets seen at the paper's q*.
+struct TwoArms {
+  std::vector<vpc::ArmTask> tasks;
+  std::vector<vpc::ArmModel<double>> models;
+  std::vector<vpc::SimulatedTarget> targets;
+  std::vector<vpc::VecX> q0;
+  TwoArms() {
+    const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
+    for (int a = 0; a < 2; ++a) {
+      vpc::ArmModel<double> m = pr2_arm(a == 0 ? "r" : "l");
+      const vpc::SquareTarget t = target_at(m, pr2_urdf(q_star, a));
+      tasks.push_back({m, t.s_star, t.z_star});
+      targets.push_back({t.base_points, {}});
+      models.push_back(m);
+      q0.push_back(vpc::VecX::Zero(7));
+    }
+  }
+  std::vector<vpc::ArmMeasurement> measure(vpc::Simulator& sim) const {
+    std::vector<vpc::ArmMeasurement> m;
+    for (vpc::Index a = 0; a < sim.arms(); ++a) {
+      const vpc::CameraMeasurement cm = sim.measure(a);
+      m.push_back({sim.q(a), cm.s, cm.z});
+    }
+    return m;
+  }
+};
+
+vpc::ControllerOptions capped(int evaluations) {
+  vpc::ControllerOptions co;
+  co.solver.max_time_s = 30.0;
+  co.solver.max_evaluations = evaluations;
+  return co;
+}
+
+// The command is safe: within the first-step bound and, if it comes from a plan, re-checked
+// feasible by the controller (max_violation within tolerance) or zero.
+void expect_safe_command(const vpc::StepResult& r, const vpc::VpcOptions& o) {
+  for (const vpc::VecX& dq : r.command) {
+    ASSERT_TRUE(dq.allFinite());
+    EXPECT_LE(dq.cwiseAbs().maxCoeff(), o.velocity_bound_first + 1e-12);
+    if (r.source == vpc::CommandSource::Zero) {
+      EXPECT_EQ(dq.norm(), 0.0);
+    }
+  }
+  if (r.source == vpc::CommandSource::Solution) {
+    EXPECT_LE(r.max_violation, 1e-6);
+  }
+}
+
+TEST(ControllerFaults, TinyEvaluationBudgetGivesTimeBudgetHitAndASafeCommand) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  vpc::VpcController controller(s.tasks, {}, o, capped(1));
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  const vpc::StepResult r = controller.step(s.measure(sim), 0.0);
+  EXPECT_EQ(r.status, vpc::StepStatus::TimeBudgetHit) << r.message;
+  EXPECT_EQ(r.solver_status, vpc::SolverStatus::MaxEvaluations);
+  EXPECT_LE(r.evaluations, 3);  // one per NLopt run: with and without the terminal rows
+  expect_safe_command(r, o);
+}
+
+TEST(ControllerFaults, TinyTimeBudgetGivesTimeBudgetHitAndASafeCommand) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  vpc::ControllerOptions co = capped(100000);
+  co.solver.max_time_s = 1e-6;
+  vpc::VpcController controller(s.tasks, {}, o, co);
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  const vpc::StepResult r = controller.step(s.measure(sim), 0.0);
+  EXPECT_TRUE(r.status == vpc::StepStatus::TimeBudgetHit ||
+              r.status == vpc::StepStatus::SolverFailure)
+      << vpc::to_string(r.status) << ": " << r.message;
+  EXPECT_NE(r.status, vpc::StepStatus::Solved);
+  expect_safe_command(r, o);
+}
+
+// An obstacle whose motion function throws inside the distance rows: the solver is stopped, the
+// step reports a solver failure with the exception's text, and the command is zero (no plan yet)
+// and then the remainder of the last plan while it stays feasible.
+TEST(ControllerFaults, ExceptionInsideACallbackGivesSolverFailureAndASafeCommand) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  bool poison = false;
+  const vpc::Obstacle far =
+      vpc::Obstacle::sphere(vpc::Vec3(3.0, 0.0, 0.0), 0.05, "poisoned").with_motion([&](double) {
+        if (poison) throw std::runtime_error("motion sensor lost");
+        return vpc::Pose(Eigen::Translation3d(3.0, 0.0, 0.0));
+      });
+  vpc::VpcController controller(s.tasks, {far}, o, capped(30));
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  const vpc::StepResult first = controller.step(s.measure(sim), 0.0);
+  ASSERT_EQ(first.source, vpc::CommandSource::Solution) << first.message;
+  sim.step(first.command, o.dt);
+  poison = true;
+  const vpc::StepResult r = controller.step(s.measure(sim), o.dt);
+  EXPECT_EQ(r.status, vpc::StepStatus::SolverFailure);
+  EXPECT_THAT(r.message, HasSubstr("motion sensor lost"));
+  // The fallback plan cannot be re-checked either (the rows throw): the command is zero.
+  EXPECT_EQ(r.source, vpc::CommandSource::Zero);
+  expect_safe_command(r, o);
+}
+
+// The same obstacle returning NaN: Obstacle::pose_at() rejects it inside the callback.
+TEST(ControllerFaults, NanInsideACallbackGivesSolverFailureAndZeroCommand) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  const vpc::Obstacle nan_obstacle =
+      vpc::Obstacle::sphere(vpc::Vec3(3.0, 0.0, 0.0), 0.05, "nan").with_motion([](double) {
+        return vpc::Pose(Eigen::Translation3d(std::nan(""), 0.0, 0.0));
+      });
+  vpc::VpcController controller(s.tasks, {nan_obstacle}, o, capped(30));
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  const vpc::StepResult r = controller.step(s.measure(sim), 0.0);
+  EXPECT_TRUE(r.status == vpc::StepStatus::SolverFailure ||
+              r.status == vpc::StepStatus::StateInfeasible)
+      << vpc::to_string(r.status);
+  EXPECT_THAT(r.message, HasSubstr("not finite"));
+  EXPECT_EQ(r.source, vpc::CommandSource::Zero);
+  expect_safe_command(r, o);
+}
+
+// Contradictory constraints: the terminal constraint demands the goal within the horizon
+// (delta_tc = 0) from far away: the linearised rows cannot all hold. The step says so and still
+// applies a safe input found without the terminal rows.
+TEST(ControllerFaults, ContradictoryConstraintsGiveAStatusAndASafeCommand) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  o.terminal_tolerance = 0.0;
+  vpc::VpcController controller(s.tasks, {}, o, capped(60));
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  const vpc::StepResult r = controller.step(s.measure(sim), 0.0);
+  EXPECT_NE(r.status, vpc::StepStatus::Solved);
+  EXPECT_GT(r.terminal_violation, 1e-3);
+  expect_safe_command(r, o);
+}
+
+TEST(ControllerFaults, StateBeyondAJointLimitGivesStateInfeasibleAndZero) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  vpc::VpcController controller(s.tasks, {}, o, capped(30));
+  vpc::Simulator sim(s.models, s.targets);
+  std::vector<vpc::VecX> q = s.q0;
+  q[1](3) = 0.05;  // left elbow flex beyond its upper limit (0)
+  sim.reset(q);
+  const vpc::StepResult r = controller.step(s.measure(sim), 0.0);
+  EXPECT_EQ(r.status, vpc::StepStatus::StateInfeasible);
+  EXPECT_EQ(r.source, vpc::CommandSource::Zero);
+  EXPECT_THAT(r.message, HasSubstr("arm 2: joint l_elbow_flex_joint = 0.05"));
+  EXPECT_THAT(r.message, HasSubstr("outside its limits"));
+  expect_safe_command(r, o);
+}
+
+TEST(ControllerFaults, StateInsideDminGivesStateInfeasibleAndZero) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  // An obstacle 5 cm from the right arm's tool at q = 0.
+  vpc::ArmData<double> d(s.models[0]);
+  vpc::forward_kinematics(s.models[0], s.q0[0], d);
+  const vpc::Vec3 p = d.base_T_tip.translation() + vpc::Vec3(0.0, 0.0, 0.05);
+  vpc::VpcController controller(s.tasks, {vpc::Obstacle::sphere(p, 0.0, "branch")}, o, capped(30));
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  const vpc::StepResult r = controller.step(s.measure(sim), 0.0);
+  EXPECT_EQ(r.status, vpc::StepStatus::StateInfeasible);
+  EXPECT_THAT(r.message, HasSubstr("branch"));
+  EXPECT_THAT(r.message, HasSubstr("below d_min = 0.1"));
+  EXPECT_EQ(r.source, vpc::CommandSource::Zero);
+}
+
+TEST(ControllerFaults, FeatureOutsideTheImageGivesStateInfeasibleAndZero) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  vpc::VpcController controller(s.tasks, {}, o, capped(30));
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  std::vector<vpc::ArmMeasurement> m = s.measure(sim);
+  m[0].s(3) = 4.5;  // Y of point 2 beyond S_max = 4
+  const vpc::StepResult r = controller.step(m, 0.0);
+  EXPECT_EQ(r.status, vpc::StepStatus::StateInfeasible);
+  EXPECT_THAT(r.message, HasSubstr("measured feature 3 (Y) = 4.5"));
+  EXPECT_THAT(r.message, HasSubstr("image bounds [-4"));
+}
+
+TEST(ControllerFaults, BadOptionsThrowNamingTheField) {
+  TwoArms s;
+  const auto expect_throw = [&](vpc::VpcOptions o, vpc::ControllerOptions co, const char* field) {
+    try {
+      vpc::VpcController c(s.tasks, {}, o, co);
+      ADD_FAILURE() << "no exception for " << field;
+    } catch (const vpc::InvalidArgument& e) {
+      EXPECT_THAT(e.what(), HasSubstr(field));
+    }
+  };
+  vpc::VpcOptions o;
+  vpc::ControllerOptions co;
+  vpc::VpcOptions bad = o;
+  bad.horizon = 0;
+  expect_throw(bad, co, "horizon = 0; expected >= 1");
+  bad = o;
+  bad.dt = 0.0;
+  expect_throw(bad, co, "dt = 0");
+  bad = o;
+  bad.d_min = -0.1;
+  expect_throw(bad, co, "d_min = -0.1");
+  bad = o;
+  bad.image_min = vpc::Vec2(1, 1);
+  bad.image_max = vpc::Vec2(-1, -1);
+  expect_throw(bad, co, "image_min < image_max");
+  bad = o;
+  bad.terminal_tolerance = -1;
+  expect_throw(bad, co, "terminal_tolerance = -1");
+  bad = o;
+  bad.velocity_bound_first = std::numeric_limits<double>::infinity();
+  expect_throw(bad, co, "velocity_bound_first = inf");
+  vpc::ControllerOptions bad_co = co;
+  bad_co.screening_margin = 0.0;
+  expect_throw(o, bad_co, "screening_margin = 0");
+  bad_co = co;
+  bad_co.solver.max_evaluations = 0;
+  expect_throw(o, bad_co, "max_evaluations = 0");
+  // An unreachable target: desired features outside the image bounds.
+  std::vector<vpc::ArmTask> tasks = s.tasks;
+  tasks[0].s_star(0) = 5.0;
+  try {
+    vpc::VpcController c(tasks, {}, o, co);
+    ADD_FAILURE() << "no exception for s_star outside the image";
+  } catch (const vpc::InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("s_star[0] = 5"));
+    EXPECT_THAT(e.what(), HasSubstr("can never be reached"));
+  }
+  vpc::VpcController c(s.tasks, {}, o, co);
+  EXPECT_THROW(c.set_warm_start(vpc::VecX::Zero(3)), vpc::InvalidArgument);
+  EXPECT_THROW(c.set_warm_start(vpc::VecX::Constant(70, std::nan(""))), vpc::InvalidArgument);
+}
+
+// Screening gives the solver only the rows near active; at the returned point every row is
+// checked. The screened steps are feasible and as good as the steps given every row (within the
+// evaluation cap both are truncated solves, so their points differ), and a margin so small that
+// rows the solution needs are dropped makes the controller add them and solve again.
+TEST(ControllerScreening, FeasibleAsGoodAndResolvesWhenADroppedRowIsViolated) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  // The paper's point obstacle near the right arm's path (sections 5.4/5.5).
+  const std::vector<vpc::Obstacle> obstacles = {
+      vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
+  vpc::ControllerOptions all = capped(60), screened = capped(60), tiny = capped(60);
+  all.screening = false;
+  screened.screening = true;
+  tiny.screening = true;
+  tiny.screening_margin = 1e-9;
+  vpc::VpcController c_all(s.tasks, obstacles, o, all), c_scr(s.tasks, obstacles, o, screened),
+      c_tiny(s.tasks, obstacles, o, tiny);
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  double cost_all = 0, cost_scr = 0;
+  for (int k = 0; k < 5; ++k) {
+    const auto m = s.measure(sim);
+    const vpc::StepResult a = c_all.step(m, sim.time());
+    const vpc::StepResult b = c_scr.step(m, sim.time());
+    const vpc::StepResult c = c_tiny.step(m, sim.time());
+    for (const vpc::StepResult* r : {&a, &b, &c}) {
+      ASSERT_EQ(r->source, vpc::CommandSource::Solution) << r->message;
+      EXPECT_LE(r->max_violation, 1e-6);
+    }
+    cost_all += a.cost;
+    cost_scr += b.cost;
+    sim.step(a.command, o.dt);
+    c_scr.set_warm_start(a.plan);
+    c_tiny.set_warm_start(a.plan);
+  }
+  EXPECT_LE(cost_scr, 1.1 * cost_all);
+  EXPECT_GT(c_tiny.screening_resolves(), 0);
+  EXPECT_EQ(c_all.screening_resolves(), 0);
+}
+
+TEST(ControllerFaults, BadMeasurementsNameTheFieldTheValueAndTheRange) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  o.depth = vpc::DepthPolicy::Real;
+  vpc::VpcController controller(s.tasks, {}, o, capped(30));
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  const std::vector<vpc::ArmMeasurement> good = s.measure(sim);
+  const auto expect_invalid = [&](std::vector<vpc::ArmMeasurement> m, double t, const char* text) {
+    const vpc::StepResult r = controller.step(m, t);
+    EXPECT_EQ(r.status, vpc::StepStatus::InvalidInput) << text;
+    EXPECT_EQ(r.source, vpc::CommandSource::Zero);
+    EXPECT_THAT(r.message, HasSubstr(text));
+    for (const vpc::VecX& dq : r.command) EXPECT_EQ(dq.norm(), 0.0);
+  };
+  auto m = good;
+  m[1].q(2) = std::numeric_limits<double>::infinity();
+  expect_invalid(m, 0.0, "arm 2: q[2] = inf; expected a finite joint value");
+  m = good;
+  m[0].s(5) = std::nan("");
+  expect_invalid(m, 0.0, "arm 1: s[5] = nan; expected a finite normalised coordinate");
+  m = good;
+  m[0].z(1) = -0.2;
+  expect_invalid(m, 0.0, "arm 1: z[1] = -0.2");
+  m = good;
+  m[0].z(1) = 0.0;
+  expect_invalid(m, 0.0, "expected a finite depth > 0 m");
+  m = good;
+  m[1].s.resize(6);
+  expect_invalid(m, 0.0, "arm 2: s has 6 values; expected 8");
+  m = good;
+  m.pop_back();
+  expect_invalid(m, 0.0, "expected one per arm (2), got 1");
+  expect_invalid(good, std::nan(""), "t = nan; expected a finite time");
+  // Depth at the desired policy is not read: a bad z is not an error there.
+  vpc::VpcController desired(s.tasks, {}, vpc::VpcOptions{}, capped(30));
+  m = good;
+  m[0].z(1) = -0.2;
+  EXPECT_NE(desired.step(m, 0.0).status, vpc::StepStatus::InvalidInput);
+}
+
+// After the first step, a step writes into the caller's StepResult without any allocation in
+// vpc: no operator new, no Eigen heap allocation (EIGEN_RUNTIME_NO_MALLOC makes one throw inside
+// the callbacks, which would show as a callback error). NLopt's C core allocates its own work
+// arrays with malloc, which this counter does not see (docs/benchmarks.md).
+TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  const std::vector<vpc::Obstacle> obstacles = {
+      vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
+  vpc::VpcController controller(s.tasks, obstacles, o, capped(40));
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  std::vector<vpc::ArmMeasurement> m = s.measure(sim);
+  vpc::StepResult r;
+  for (int k = 0; k < 6; ++k) {
+    for (vpc::Index a = 0; a < sim.arms(); ++a) {
+      const vpc::CameraMeasurement cm = sim.measure(a);
+      m[static_cast<std::size_t>(a)].q = sim.q(a);  // same sizes: no allocation
+      m[static_cast<std::size_t>(a)].s = cm.s;
+      m[static_cast<std::size_t>(a)].z = cm.z;
+    }
+    const bool counted = k >= 2;
+    if (counted) {
+      g_news = 0;
+      Eigen::internal::set_is_malloc_allowed(false);
+      g_count_news = true;
+    }
+    controller.step(m, sim.time(), r);
+    g_count_news = false;
+    Eigen::internal::set_is_malloc_allowed(true);
+    if (counted) {
+      EXPECT_EQ(g_news.load(), 0) << "step " << k << ": " << r.message;
+      EXPECT_NE(r.solver_status, vpc::SolverStatus::CallbackError) << r.message;
+      EXPECT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+    }
+    sim.step(r.command, o.dt);
+  }
+}
+
+// The naive baseline of the benchmarks: the same gradients by central differences of the same
+// code, within the truncation error of the differences.
+TEST(ControllerFiniteDifference, CentralDifferenceGradientsMatchTheAnalyticOnes) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  const std::vector<vpc::Obstacle> obstacles = {
+      vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
+  vpc::VpcController c(s.tasks, obstacles, o, capped(30));
+  vpc::VpcProblem& p = c.problem();
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  std::vector<vpc::VecX> q, f, z;
+  for (const auto& m : s.measure(sim)) {
+    q.push_back(m.q);
+    f.push_back(m.s);
+    z.push_back(m.z);
+  }
+  p.set_state(q, f, z, 0.0);
+  const vpc::VecX x = 0.1 * vpc::VecX::Random(p.variables());
+  p.evaluate(x, true);
+  const vpc::VecX g = p.cost_gradient();
+  const vpc::MatX J = p.constraint_jacobian();
+  p.set_gradient_mode(vpc::GradientMode::CentralDifference);
+  p.evaluate(x, true);
+  EXPECT_LE((p.cost_gradient() - g).cwiseAbs().maxCoeff(), 1e-6 * (1 + g.cwiseAbs().maxCoeff()));
+  EXPECT_LE((p.constraint_jacobian() - J).cwiseAbs().maxCoeff(),
+            1e-6 * (1 + J.cwiseAbs().maxCoeff()));
+  EXPECT_GT(g.norm(), 0.0);
+}
+
+}  // namespace
