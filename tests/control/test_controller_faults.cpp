@@ -1,6 +1,11 @@
 // The controller under faults and bad input: each forced fault gives a status and a safe command
 // (zero, or the remainder of a plan that is re-checked feasible), never a throw or an unsafe
 // command; a step after the first allocates nothing; screening drops no row that matters.
+
+// clang-format off
+#include "support/allocation_counter.hpp"  // first: it configures Eigen
+// clang-format on
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -13,7 +18,6 @@
 #include <vpc/vpc.hpp>
 
 #include "control/pr2_setup.hpp"
-#include "support/allocation_counter.hpp"  // first: it configures Eigen
 
 namespace {
 
@@ -160,6 +164,21 @@ TEST(ControllerFaults, ContradictoryConstraintsGiveAStatusAndASafeCommand) {
   const vpc::StepResult r = controller.step(s.measure(sim), 0.0);
   EXPECT_NE(r.status, vpc::StepStatus::Solved);
   EXPECT_GT(r.terminal_violation, 1e-3);
+  expect_safe_command(r, o);
+}
+
+// Long horizons let the solver try inputs of 5 rad/s over many steps, whose prediction can
+// overflow: such trial points are rejected (penalised), not reported as a callback fault.
+TEST(ControllerFaults, PredictionOverflowAtLongHorizonsIsRejectedNotAFault) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  o.horizon = 20;
+  vpc::VpcController controller(s.tasks, {}, o, capped(8));
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  const vpc::StepResult r = controller.step(s.measure(sim), 0.0);
+  EXPECT_NE(r.solver_status, vpc::SolverStatus::CallbackError) << r.message;
+  EXPECT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
   expect_safe_command(r, o);
 }
 

@@ -91,8 +91,6 @@ struct ControllerOptions {
                              ///< the cost at the initial guess (box bounds become rows).
   double precondition_regularization = 1e-5;        ///< mu / mean diagonal of that Hessian (> 0).
   GradientMode gradients = GradientMode::Analytic;  ///< CentralDifference: the naive baseline.
-  double proximal_weight = 0.0;  ///< rho of rho |x - warm start|^2 added to the solver's
-                                 ///< objective (VpcProblem::set_proximal), >= 0; 0: off.
   bool screening = false;  ///< give the solver only the rows near active (every row re-checked);
                            ///< 2-3x faster steps, off by default (docs/benchmarks.md, "Levers").
   double screening_margin = 0.5;  ///< keep rows whose scaled value is >= -margin (> 0).
@@ -370,10 +368,6 @@ class VpcController {
     VPC_CHECK(
         std::isfinite(controller.feasibility_tolerance) && controller.feasibility_tolerance >= 0,
         "VpcController", "feasibility_tolerance: expected a finite value >= 0");
-    VPC_CHECK(std::isfinite(controller.proximal_weight) && controller.proximal_weight >= 0,
-              "VpcController",
-              "proximal_weight = " + std::to_string(controller.proximal_weight) +
-                  "; expected a finite value >= 0");
     VPC_CHECK(std::isfinite(controller.screening_margin) && controller.screening_margin > 0,
               "VpcController",
               "screening_margin = " + std::to_string(controller.screening_margin) +
@@ -487,8 +481,6 @@ class VpcController {
     problem_.set_terminal_active(true);
     initial_guess();
 
-    problem_.set_proximal(Eigen::Map<const VecX>(x0_.data(), problem_.variables()),
-                          options_.proximal_weight);
     const double budget = options_.solver.max_time_s;
     x_ = x0_;
     solver_.set_max_time(budget);

@@ -135,7 +135,6 @@ class VpcProblem {
     J_c_.resize(static_cast<Index>(rows_.size()), nx_);
     g_.resize(nx_);
     cached_x_.resize(nx_);
-    prox_center_ = VecX::Zero(nx_);
     fd_x_.resize(nx_);
     fd_g_.resize(nx_);
     fd_c_.resize(c_.size());
@@ -263,21 +262,6 @@ class VpcProblem {
     grad_valid_ = false;
   }
 
-  /// @brief Adds rho |x - center|^2 to the objective the solver sees (not to cost()): a proximal
-  /// term that makes the minimiser unique along the flat directions of eq. (11) (the arms'
-  /// redundancy, the inputs of the last steps) without moving the closed loop's fixed point, where
-  /// the plan and its warm start are both zero. rho = 0 removes it.
-  /// @throws vpc::InvalidArgument if the size is wrong or a value is not finite, or rho < 0.
-  void set_proximal(const Eigen::Ref<const VecX>& center, double rho) {
-    VPC_CHECK_SIZE("VpcProblem::set_proximal", "center (variables())", nx_, center.size());
-    VPC_CHECK(std::isfinite(rho) && rho >= 0 && center.allFinite(), "VpcProblem::set_proximal",
-              "rho = " + std::to_string(rho) + "; expected a finite rho >= 0 and a finite center");
-    prox_center_ = center;
-    prox_weight_ = rho;
-    cache_valid_ = false;
-    grad_valid_ = false;
-  }
-
   /// Selects how gradients are computed (see GradientMode); invalidates the cache.
   void set_gradient_mode(GradientMode mode) {
     gradient_mode_ = mode;
@@ -308,12 +292,12 @@ class VpcProblem {
       const double h = 6e-6 * std::max(1.0, std::abs(x(i)));
       fd_x_(i) = x(i) + h;
       evaluate_at(fd_x_, false);
-      const double f_plus = cost_ + prox_value_;
+      const double f_plus = cost_;
       fd_c_ = c_;
       fd_x_(i) = x(i) - h;
       evaluate_at(fd_x_, false);
       fd_x_(i) = x(i);
-      fd_g_(i) = (f_plus - cost_ - prox_value_) / (2 * h);
+      fd_g_(i) = (f_plus - cost_) / (2 * h);
       fd_J_.col(i) = (fd_c_ - c_) / (2 * h);
     }
     const bool ok = evaluate_at(x, false);
@@ -356,11 +340,7 @@ class VpcProblem {
       cost_ += options_.input_weight * x.squaredNorm();
       if (with_gradients) g_ += 2.0 * options_.input_weight * x;
     }
-    prox_value_ = 0.0;
-    if (prox_weight_ > 0.0) {
-      prox_value_ = prox_weight_ * (x - prox_center_).squaredNorm();
-      if (with_gradients) g_ += 2.0 * prox_weight_ * (x - prox_center_);
-    }
+
     // Constraint rows, in the order of build_rows().
     Index r = 0;
     for (const auto& sp : slots_) {
@@ -452,6 +432,20 @@ class VpcProblem {
       }
     }
     VPC_ASSERT(r == rows(), "row count");
+    // Very large trial inputs (long horizons at 5 rad/s) can overflow the prediction: such a
+    // point is invalid like one behind a camera; its rows are made violated and finite, and the
+    // non-finite derivatives zero, so that the solver's line search backs off instead of failing.
+    if (!std::isfinite(cost_) || !c_.allFinite() ||
+        (with_gradients && (!g_.allFinite() || !J_c_.allFinite()))) {
+      predictions_ok_ = false;
+      for (Index i = 0; i < c_.size(); ++i) {
+        if (!std::isfinite(c_(i))) c_(i) = kInvalidRowValue;
+      }
+      if (with_gradients) {
+        g_ = g_.unaryExpr([](double v) { return std::isfinite(v) ? v : 0.0; });
+        J_c_ = J_c_.unaryExpr([](double v) { return std::isfinite(v) ? v : 0.0; });
+      }
+    }
     cache_valid_ = true;
     grad_valid_ = with_gradients;
     return predictions_ok_;
@@ -474,13 +468,12 @@ class VpcProblem {
       H.block(sp->x_offset, sp->x_offset, n, n).noalias() =
           2.0 * sp->predictor.jacobian().transpose() * sp->predictor.jacobian();
     }
-    H.diagonal().array() += 2.0 * (options_.input_weight + prox_weight_);
+    H.diagonal().array() += 2.0 * options_.input_weight;
   }
 
   /// Cost J (eq. 11) at the last evaluated x.
   double cost() const { return cost_; }
-  /// Gradient of the solver's objective (the cost and the proximal term, if set) at the last x
-  /// evaluated with gradients.
+  /// Gradient of the cost at the last x evaluated with gradients.
   const VecX& cost_gradient() const { return g_; }
   /// Constraint values c(x) in natural units (rad, normalised image units, metres).
   const VecX& constraint_values() const { return c_; }
@@ -544,8 +537,8 @@ class VpcProblem {
   double objective(const double* x, double* grad) {
     const bool ok = evaluate(Eigen::Map<const VecX>(x, nx_), grad != nullptr);
     if (grad != nullptr) Eigen::Map<VecX>(grad, nx_) = g_;
-    const double f = cost_ + prox_value_;
-    return ok ? f : f + kInvalidPredictionPenalty;
+    if (ok) return cost_;
+    return std::isfinite(cost_) ? cost_ + kInvalidPredictionPenalty : kInvalidPredictionPenalty;
   }
   /// Scaled constraint rows for the solver; grad is rows() x variables(), row-major.
   void constraints(const double* x, double* c, double* grad) {
@@ -561,6 +554,7 @@ class VpcProblem {
  private:
   static constexpr double kTerminalEps = 1e-4;
   static constexpr double kInvalidPredictionPenalty = 1e8;
+  static constexpr double kInvalidRowValue = 1e6;  // a non-finite row, made finite and violated
 
   struct Slot {
     Slot(ArmTask t, Index np)
@@ -688,8 +682,6 @@ class VpcProblem {
   VecX g_, c_, d_, scale_;
   MatX J_c_, J_d_q_;
   GradientMode gradient_mode_ = GradientMode::Analytic;
-  VecX prox_center_;
-  double prox_weight_ = 0.0, prox_value_ = 0.0;
   VecX fd_x_, fd_g_, fd_c_;  // central-difference work space
   MatX fd_J_;
 };
