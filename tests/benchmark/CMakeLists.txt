@@ -1,15 +1,28 @@
 # vpc_bench: every bench_*.cpp of this folder in one Google Benchmark executable.
 find_package(benchmark CONFIG REQUIRED)
 file(GLOB _vpc_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+# The controller benchmarks replay the paper's scenario files: they need the scenario reader
+# (vpc_app, yaml-cpp), which exists only with VPC_BUILD_APPS.
+if(NOT TARGET vpc_app)
+  list(FILTER _vpc_bench_sources EXCLUDE REGEX "/bench_controller\\.cpp$")
+  message(STATUS "vpc_bench: without the controller benchmarks (they need VPC_BUILD_APPS=ON)")
+endif()
 if(_vpc_bench_sources)
   add_executable(vpc_bench ${_vpc_bench_sources})
   target_link_libraries(vpc_bench PRIVATE vpc::vpc vpc_warnings benchmark::benchmark_main)
   target_include_directories(vpc_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(vpc_bench PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")
+  if(TARGET vpc_app)
+    target_link_libraries(vpc_bench PRIVATE vpc_app)
+    target_compile_definitions(vpc_bench
+                               PRIVATE VPC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
+  endif()
   if(VPC_BUILD_TESTS)
-    # Smoke run: every benchmark executes once, so a broken benchmark fails the suite.
+    # Smoke run: every benchmark executes once, so a broken benchmark fails the suite. The
+    # controller benchmarks replay 1 state of a 0.5 s recording instead of 16 of 4 s.
     add_test(NAME vpc_bench_smoke COMMAND vpc_bench --benchmark_min_time=0.001
                                           --benchmark_format=json --benchmark_out=/dev/null)
-    set_tests_properties(vpc_bench_smoke PROPERTIES TIMEOUT 600)
+    set_tests_properties(vpc_bench_smoke PROPERTIES TIMEOUT 600 ENVIRONMENT
+                                                    "VPC_BENCH_STATES=1;VPC_BENCH_RECORD_SECONDS=0.5")
   endif()
 endif()

@@ -7,6 +7,7 @@
 
 #include <vpc/prediction/feature_predictor.hpp>
 
+#include "bench_common.hpp"
 #include "support/random.hpp"
 
 namespace {
@@ -56,7 +57,7 @@ const bool kRegistered = [] {
       for (bool sens : {false, true}) {
         const std::string name = std::string("BM_Predict/") + vpc::to_string(m) + "/" +
                                  vpc::to_string(d) + (sens ? "/sens:1" : "/sens:0");
-        benchmark::RegisterBenchmark(name.c_str(), bm_predict, m, d, sens);
+        vpc::bench::with_spread(benchmark::RegisterBenchmark(name.c_str(), bm_predict, m, d, sens));
       }
     }
   }

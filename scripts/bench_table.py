@@ -1,0 +1,335 @@
+#!/usr/bin/env python3
+"""Markdown tables of a vpc_bench run (Google Benchmark JSON, e.g. results/bench.json).
+
+Usage: python3 scripts/bench_table.py results/bench.json
+
+Prints, for the run in the file:
+  * every benchmark: median time per iteration and its spread over the repetitions (min - max and
+    the coefficient of variation), grouped by subject;
+  * the controller step per scenario: warm, cold and finite-difference steps, the ratios
+    finite-difference / analytic and cold / warm from the same run, with the evaluations per step;
+  * the horizon scaling (Np = 5, 10, 20) with the solver's outcome counters;
+  * the NLopt algorithm comparison (LD_SLSQP, LD_MMA, LD_CCSAQ) with the cost reached, the largest
+    constraint violation and the fraction of commands taken from the solution.
+
+The run is best made with --benchmark_repetitions=N --benchmark_report_aggregates_only=true
+(scripts/bench.sh does): the median and the min/max aggregates of vpc_bench are then used. A run
+without repetitions gives one value per benchmark and no spread. Standard library only.
+"""
+
+import json
+import math
+import re
+import sys
+
+UNIT_SCALE = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+OUTCOME_COUNTERS = ["solved", "terminal_infeasible", "budget_hit", "infeasible", "solver_failure"]
+
+
+def clean_name(run_name):
+    """BM_ControllerStep/5.2/iterations:16/manual_time -> BM_ControllerStep/5.2."""
+    name = re.sub(r"/iterations:\d+", "", run_name)
+    name = re.sub(r"/(manual_time|real_time|repeats:\d+|threads:\d+)", "", name)
+    return name
+
+
+class Result:
+    """One benchmark of the run: its aggregates (or its single iteration run)."""
+
+    def __init__(self, name):
+        self.name = name
+        self.unit = "ns"
+        self.label = ""
+        self.error = ""
+        self.values = {}  # aggregate name -> entry ("value" for a run without repetitions)
+        self.repetitions = 1
+
+    def entry(self):
+        """The entry that stands for the benchmark: the median, else the mean, else the run."""
+        for key in ("median", "mean", "value"):
+            if key in self.values:
+                return self.values[key]
+        return next(iter(self.values.values()), {})
+
+    def time(self, aggregate="median"):
+        e = self.values.get(aggregate)
+        if e is None and aggregate == "median":
+            e = self.entry()
+        if e is None or "real_time" not in e:
+            return None
+        return e["real_time"]
+
+    def seconds(self, aggregate="median"):
+        t = self.time(aggregate)
+        return None if t is None else t * UNIT_SCALE.get(self.unit, 1.0)
+
+    def counter(self, key):
+        v = self.entry().get(key)
+        return v if isinstance(v, (int, float)) else None
+
+    def cv(self):
+        e = self.values.get("cv")
+        if e is None or "real_time" not in e:
+            return None
+        return e["real_time"]  # a fraction (aggregate_unit "percentage")
+
+
+def load(path):
+    with open(path, encoding="utf-8") as f:
+        data = json.load(f)
+    results = {}
+    order = []
+    for b in data.get("benchmarks", []):
+        name = clean_name(b.get("run_name", b.get("name", "")))
+        r = results.get(name)
+        if r is None:
+            r = results[name] = Result(name)
+            order.append(name)
+        r.unit = b.get("time_unit", r.unit)
+        r.label = b.get("label", r.label) or r.label
+        if b.get("error_occurred"):
+            r.error = b.get("error_message", "error")
+        r.repetitions = max(r.repetitions, int(b.get("repetitions", 1)))
+        if b.get("run_type") == "aggregate":
+            r.values[b.get("aggregate_name", "?")] = b
+        else:
+            # A run without aggregates: keep the first repetition's values (and count them).
+            r.values.setdefault("value", b)
+    return data.get("context", {}), [results[n] for n in order]
+
+
+def fmt_time(value, unit):
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "-"
+    if value >= 100:
+        return f"{value:.0f} {unit}"
+    if value >= 10:
+        return f"{value:.1f} {unit}"
+    return f"{value:.2f} {unit}"
+
+
+def fmt_num(value, digits=3):
+    if value is None:
+        return "-"
+    if isinstance(value, float) and math.isinf(value):
+        return "inf"
+    if isinstance(value, float) and math.isnan(value):
+        return "nan"
+    if value != 0 and (abs(value) < 1e-3 or abs(value) >= 1e5):
+        return f"{value:.{digits - 1}e}"
+    return f"{value:.{digits}g}"
+
+
+def fmt_fraction(value):
+    return "-" if value is None else f"{100 * value:.0f} %"
+
+
+def fmt_ratio(a, b):
+    if a is None or b is None or b == 0:
+        return "-"
+    return f"{a / b:.2f}"
+
+
+def spread(r):
+    lo, hi = r.time("min"), r.time("max")
+    if lo is not None and hi is not None:
+        return f"{fmt_time(lo, r.unit)} – {fmt_time(hi, r.unit)}"
+    sd = r.time("stddev")
+    if sd is not None:
+        return f"± {fmt_time(sd, r.unit)} (stddev)"
+    return "-"
+
+
+def fmt_cv(r):
+    cv = r.cv()
+    return "-" if cv is None else f"{100 * cv:.1f} %"
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    for row in rows:
+        lines.append("| " + " | ".join(str(c) for c in row) + " |")
+    return "\n".join(lines)
+
+
+CONTROLLER_GROUP = "Controller: one full step (per step)"
+GROUPS = [
+    ("Camera: projection, interaction matrix, feature and depth velocities",
+     {"BM_Project", "BM_InteractionMatrix", "BM_StackedInteractionMatrix",
+      "BM_FeatureDepthVelocity"}),
+    ("Kinematics: FK and Jacobians (PR2 right arm, 7 joints)",
+     {"BM_ForwardKinematics", "BM_CameraJacobian", "BM_ForwardKinematicsCameraJacobian",
+      "BM_PointJacobian"}),
+    ("Prediction: FeaturePredictor::predict() (4 points, Np = 5)", {"BM_Predict"}),
+    ("Distances with gradients", {"BM_SegmentSegmentDistance", "BM_LinkObstacleDistance",
+                                  "BM_DistanceSetHorizon", "BM_DistanceSet"}),
+]
+
+
+def group_of(name):
+    f = name.split("/", 1)[0]
+    if f.startswith("BM_ControllerStep"):
+        return CONTROLLER_GROUP
+    for title, families in GROUPS:
+        if f in families:
+            return title
+    return "Other"
+
+
+def all_table(results):
+    out = []
+    titles = [t for t, _ in GROUPS] + [CONTROLLER_GROUP, "Other"]
+    for title in titles:
+        rows = []
+        for r in results:
+            if group_of(r.name) != title:
+                continue
+            note = r.error and f"**error: {r.error}**" or r.label
+            rows.append([f"`{r.name}`", fmt_time(r.time(), r.unit), spread(r), fmt_cv(r), note])
+        if rows:
+            out.append(f"#### {title}\n\n" + table(["benchmark", "median", "min – max", "cv", "note"],
+                                                    rows))
+    return "\n\n".join(out)
+
+
+def scenario_of(name, prefix):
+    m = re.match(re.escape(prefix) + r"/([^/]+)$", name)
+    return m.group(1) if m else None
+
+
+def by_scenario(results, prefix):
+    found = {}
+    for r in results:
+        s = scenario_of(r.name, prefix)
+        if s is not None:
+            found[s] = r
+    return found
+
+
+def controller_table(results):
+    warm = by_scenario(results, "BM_ControllerStep")
+    cold = by_scenario(results, "BM_ControllerStepCold")
+    fd = by_scenario(results, "BM_ControllerStepFiniteDifference")
+    scr = by_scenario(results, "BM_ControllerStepScreened")
+    scenarios = sorted(set(warm) | set(cold) | set(fd))
+    if not scenarios:
+        return ""
+    rows = []
+    for s in scenarios:
+        w, c, f, sc = warm.get(s), cold.get(s), fd.get(s), scr.get(s)
+
+        def cell(r):
+            return "-" if r is None else f"{fmt_time(r.time(), r.unit)} ({spread(r)})"
+
+        def evals(r):
+            return "-" if r is None else fmt_num(r.counter("evals"))
+
+        rows.append([
+            s, cell(w), cell(c), cell(f),
+            fmt_ratio(f and f.seconds(), w and w.seconds()),
+            fmt_ratio(c and c.seconds(), w and w.seconds()),
+            cell(sc), fmt_ratio(w and w.seconds(), sc and sc.seconds()),
+            " / ".join(evals(r) for r in (w, c, f)),
+            fmt_fraction(w and w.counter("from_solution")),
+            fmt_fraction(w and w.counter("replay_match")),
+        ])
+    return table(["scenario", "warm (analytic)", "cold (analytic)", "warm, finite differences",
+                  "FD / analytic", "cold / warm", "warm, screened", "warm / screened",
+                  "evaluations warm / cold / FD",
+                  "command from solution (warm)", "replay = loop"], rows)
+
+
+def outcome(r):
+    parts = []
+    for key in OUTCOME_COUNTERS:
+        v = r.counter(key)
+        if v:
+            parts.append(f"{key.replace('_', ' ')} {100 * v:.0f} %")
+    return ", ".join(parts) or "-"
+
+
+def horizon_table(results):
+    rows = []
+    base = {}
+    entries = []
+    for r in results:
+        m = re.match(r"BM_ControllerStepHorizon/([^/]+)/Np:(\d+)$", r.name)
+        if m:
+            entries.append((m.group(1), int(m.group(2)), r))
+            if int(m.group(2)) == 5:
+                base[m.group(1)] = r
+    if not entries:
+        return ""
+    for s, np_, r in sorted(entries, key=lambda e: (e[0], e[1])):
+        size = re.search(r"(\d+) variables, (\d+) rows", r.label or "")
+        b = base.get(s)
+        rows.append([
+            s, np_, size.group(1) if size else "-", size.group(2) if size else "-",
+            fmt_time(r.time(), r.unit), spread(r), fmt_ratio(r.seconds(), b and b.seconds()),
+            fmt_num(r.counter("evals")), outcome(r), fmt_fraction(r.counter("from_solution")),
+        ])
+    return table(["scenario", "Np", "variables", "rows", "median", "min – max", "/ Np = 5",
+                  "evaluations", "status", "command from solution"], rows)
+
+
+def algorithm_table(results):
+    entries = []
+    slsqp = {}
+    for r in results:
+        m = re.match(r"BM_ControllerStepAlgorithm/([^/]+)/([^/]+)(/precondition:0)?$", r.name)
+        if m:
+            pre = m.group(3) is None
+            entries.append((m.group(1), m.group(2), pre, r))
+            if m.group(2) == "SLSQP" and pre:
+                slsqp[m.group(1)] = r
+    if not entries:
+        return ""
+    order = {"SLSQP": 0, "MMA": 1, "CCSAQ": 2}
+    rows = []
+    for s, alg, pre, r in sorted(entries, key=lambda e: (e[0], not e[2], order.get(e[1], 9), e[1])):
+        b = slsqp.get(s)
+        rows.append([
+            s, f"LD_{alg}", "yes" if pre else "no", fmt_time(r.time(), r.unit), spread(r),
+            fmt_ratio(r.seconds(), b and b.seconds()), fmt_num(r.counter("evals")),
+            fmt_num(r.counter("cost")), fmt_num(r.counter("max_violation")), outcome(r),
+            fmt_fraction(r.counter("time_limit")), fmt_fraction(r.counter("from_solution")),
+        ])
+    return table(["scenario", "algorithm", "preconditioned", "median", "min – max",
+                  "/ SLSQP (preconditioned)", "evaluations",
+                  "cost", "max violation", "status", "stopped by time", "command from solution"],
+                 rows)
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__.strip().splitlines()[2], file=sys.stderr)
+        return 2
+    try:
+        context, results = load(argv[1])
+    except (OSError, ValueError) as e:
+        print(f"bench_table.py: {argv[1]}: {e}", file=sys.stderr)
+        return 1
+    reps = max((r.repetitions for r in results), default=1)
+    load_avg = context.get("load_avg")
+    print(f"### vpc_bench, {context.get('date', '?')}, {context.get('host_name', '?')}\n")
+    print(f"{context.get('num_cpus', '?')} CPUs at {context.get('mhz_per_cpu', '?')} MHz, "
+          f"load average {', '.join(f'{x:.2f}' for x in load_avg) if load_avg else '?'}; "
+          f"{reps} repetition(s); median over the repetitions, min – max of the repetitions, cv = "
+          f"stddev / mean. Controller steps: time of step() only, per step, each repetition "
+          f"replaying every recorded state once.\n")
+    sections = [
+        ("Controller step per scenario (FD / analytic, cold / warm: ratios of the medians)",
+         controller_table(results)),
+        ("Horizon scaling (warm steps, analytic gradients)", horizon_table(results)),
+        ("NLopt algorithms on the same warm steps (preconditioned: the scenario's setting; no: "
+         "the problem's own variables and box bounds)", algorithm_table(results)),
+        ("Every benchmark", all_table(results)),
+    ]
+    for title, body in sections:
+        if body:
+            print(f"### {title}\n\n{body}\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
