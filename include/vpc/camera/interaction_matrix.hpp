@@ -15,23 +15,40 @@
 namespace vpc {
 
 namespace detail {
+/// Builds and throws the message of check_point_and_depth(); out of line so that the check itself
+/// stays a few comparisons in the predictors' inner loops.
 template <typename Scalar>
-void check_depth(Scalar z, const char* where) {
+[[noreturn]] __attribute__((noinline, cold)) void raise_bad_point_or_depth(const Vector2<Scalar>& s,
+                                                                           Scalar z,
+                                                                           const char* where) {
   using std::isfinite;
-  VPC_CHECK(isfinite(z) && z > Scalar(0), where,
-            "depth z = " + std::to_string(static_cast<double>(z)) +
-                " is invalid; expected a finite depth > 0 (point in front of the camera)");
+  if (!(isfinite(z) && z > Scalar(0))) {
+    raise(where, "depth z = " + to_text(static_cast<double>(z)) +
+                     "; expected a finite depth > 0 m (the point must be in front of the camera)");
+  }
+  raise(where, "image point s = " + vector_text(s) +
+                   "; expected finite normalised coordinates (X, Y) = (x/z, y/z)");
 }
+
+/// Throws vpc::InvalidArgument unless z is a finite depth > 0 and s is finite. O(1).
+template <typename Scalar>
+void check_point_and_depth(const Vector2<Scalar>& s, Scalar z, const char* where) {
+  using std::isfinite;
+  if (!(isfinite(z) && z > Scalar(0) && isfinite(s.x()) && isfinite(s.y()))) {
+    raise_bad_point_or_depth(s, z, where);
+  }
+}
+
 }  // namespace detail
 
 /// @brief 2x6 interaction matrix of a normalised point s = (X, Y) at depth z.
 /// @param[in] s  normalised image point.
 /// @param[in] z  depth of the point in the camera frame, metres, finite and > 0.
-/// @throws vpc::InvalidArgument if z is not finite and positive.
+/// @throws vpc::InvalidArgument if z is not finite and positive, or s is not finite.
 /// @note Paper eq. (7).
 template <typename Scalar>
 Matrix26<Scalar> interaction_matrix(const Vector2<Scalar>& s, Scalar z) {
-  detail::check_depth(z, "interaction_matrix");
+  detail::check_point_and_depth(s, z, "interaction_matrix");
   const Scalar X = s.x();
   const Scalar Y = s.y();
   const Scalar iz = Scalar(1) / z;
@@ -45,12 +62,25 @@ Matrix26<Scalar> interaction_matrix(const Vector2<Scalar>& s, Scalar z) {
 /// @param[in]  S       features (X_1, Y_1, ..., X_N, Y_N), size 2N.
 /// @param[in]  depths  depths (z_1, ..., z_N), size N, each finite and > 0.
 /// @param[out] L       resized to 2N x 6 (no allocation if already that size).
-/// @throws vpc::InvalidArgument on a size mismatch or a bad depth.
+/// @throws vpc::InvalidArgument on a size mismatch, a non-finite feature or a bad depth, naming
+///         the entry.
 template <typename Scalar, typename DerivedS, typename DerivedZ>
 void stacked_interaction_matrix(const Eigen::MatrixBase<DerivedS>& S,
                                 const Eigen::MatrixBase<DerivedZ>& depths,
                                 MatrixX<Scalar>& L) {
-  VPC_CHECK_SIZE("stacked_interaction_matrix", "features", 2 * depths.size(), S.size());
+  constexpr const char* kWhere = "stacked_interaction_matrix";
+  VPC_CHECK_SIZE(kWhere, "features S (2 per depth)", 2 * depths.size(), S.size());
+  for (Index i = 0; i < depths.size(); ++i) {
+    using std::isfinite;
+    const Scalar z = depths(i);
+    VPC_CHECK(isfinite(z) && z > Scalar(0), kWhere,
+              "depths[" + std::to_string(i) + "] = " + detail::to_text(static_cast<double>(z)) +
+                  "; expected a finite depth > 0 m (the point must be in front of the camera)");
+    VPC_CHECK(isfinite(S(2 * i)) && isfinite(S(2 * i + 1)), kWhere,
+              "features S[" + std::to_string(2 * i) + ", " + std::to_string(2 * i + 1) +
+                  "] = " + detail::vector_text(Vector2<Scalar>(S(2 * i), S(2 * i + 1))) +
+                  "; expected finite normalised coordinates");
+  }
   L.resize(S.size(), 6);
   for (Index i = 0; i < depths.size(); ++i) {
     L.template middleRows<2>(2 * i) =
@@ -73,6 +103,8 @@ MatrixX<Scalar> stacked_interaction_matrix(const VectorX<Scalar>& S,
 /// @param[in]  T         camera twist (v, w) in the camera frame.
 /// @param[out] J_sd_s    optional 2x2 d(s_dot)/ds at fixed T and z.
 /// @param[out] J_sd_z    optional 2x1 d(s_dot)/dz at fixed T and s.
+/// @throws vpc::InvalidArgument if z is not finite and positive, or s is not finite. T is not
+///         checked: a non-finite twist gives a non-finite velocity.
 /// @note Paper eq. (6)-(7).
 template <typename Scalar>
 Vector2<Scalar> feature_velocity(const Vector2<Scalar>& s,
@@ -80,7 +112,7 @@ Vector2<Scalar> feature_velocity(const Vector2<Scalar>& s,
                                  const Vector6<Scalar>& T,
                                  Matrix2<Scalar>* J_sd_s = nullptr,
                                  Vector2<Scalar>* J_sd_z = nullptr) {
-  detail::check_depth(z, "feature_velocity");
+  detail::check_point_and_depth(s, z, "feature_velocity");
   const Scalar X = s.x();
   const Scalar Y = s.y();
   const Scalar iz = Scalar(1) / z;
@@ -103,12 +135,14 @@ Vector2<Scalar> feature_velocity(const Vector2<Scalar>& s,
 /// X).
 /// @param[out] J_zd_s  optional 1x2 d(z_dot)/ds.
 /// @param[out] J_zd_z  optional d(z_dot)/dz.
+/// @throws vpc::InvalidArgument as feature_velocity() (z finite and > 0, s finite; T unchecked).
 template <typename Scalar>
 Scalar depth_velocity(const Vector2<Scalar>& s,
                       Scalar z,
                       const Vector6<Scalar>& T,
                       Eigen::Matrix<Scalar, 1, 2>* J_zd_s = nullptr,
                       Scalar* J_zd_z = nullptr) {
+  detail::check_point_and_depth(s, z, "depth_velocity");
   const Scalar X = s.x();
   const Scalar Y = s.y();
   if (J_zd_s != nullptr) *J_zd_s << z * T(4), -z * T(3);

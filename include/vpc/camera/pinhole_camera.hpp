@@ -44,6 +44,8 @@ inline const char* to_string(ProjectionStatus status) {
 /// finite.
 /// @return Ok, or the reason why the point has no image. Outputs are left untouched otherwise, so
 ///         no inf or NaN ever leaves this function.
+/// @throws vpc::InvalidArgument if min_depth is negative or not finite (a caller's option, not a
+///         run-time outcome; a point without an image never throws).
 /// @note Paper eq. (1).
 template <typename Scalar>
 ProjectionStatus project(const Vector3<Scalar>& cam_p,
@@ -51,6 +53,9 @@ ProjectionStatus project(const Vector3<Scalar>& cam_p,
                          Matrix23<Scalar>* J_s_p = nullptr,
                          Scalar min_depth = Scalar(0)) {
   using std::isfinite;
+  VPC_CHECK(isfinite(min_depth) && min_depth >= Scalar(0), "project",
+            "min_depth = " + detail::to_text(static_cast<double>(min_depth)) +
+                "; expected a finite depth >= 0 m (0 accepts any point in front of the camera)");
   if (!isfinite(cam_p.x()) || !isfinite(cam_p.y()) || !isfinite(cam_p.z())) {
     return ProjectionStatus::NonFiniteInput;
   }
@@ -81,9 +86,12 @@ Vector2<Scalar> project_or_throw(const Vector3<Scalar>& cam_p,
   Vector2<Scalar> s;
   const ProjectionStatus status = project(cam_p, &s, J_s_p, min_depth);
   if (status != ProjectionStatus::Ok) {
-    detail::raise<GeometryError>("project", std::string(to_string(status)) +
-                                                "; expected a finite point with z > 0, got z = " +
-                                                std::to_string(static_cast<double>(cam_p.z())));
+    detail::raise<GeometryError>(
+        "project", "camera point cam_p = " + detail::vector_text(cam_p) + ": " + to_string(status) +
+                       "; expected finite coordinates with a depth z > " +
+                       detail::to_text(static_cast<double>(min_depth)) +
+                       " m (the point must be in front of the camera; use project() to get a "
+                       "status instead of an exception)");
   }
   return s;
 }
@@ -101,10 +109,11 @@ Vector3<Scalar> back_project(const Vector2<Scalar>& s,
                              Vector3<Scalar>* J_p_z = nullptr) {
   using std::isfinite;
   VPC_CHECK(isfinite(z) && z > Scalar(0), "back_project",
-            "depth z = " + std::to_string(static_cast<double>(z)) +
-                " is invalid; expected a finite depth > 0");
+            "depth z = " + detail::to_text(static_cast<double>(z)) +
+                "; expected a finite depth > 0 m (the point must be in front of the camera)");
   VPC_CHECK(isfinite(s.x()) && isfinite(s.y()), "back_project",
-            "image point is not finite; expected finite normalised coordinates");
+            "image point s = " + detail::vector_text(s) +
+                "; expected finite normalised coordinates (X, Y) = (x/z, y/z)");
   if (J_p_s != nullptr) {
     *J_p_s << z, Scalar(0), Scalar(0), z, Scalar(0), Scalar(0);
   }
@@ -126,11 +135,14 @@ struct PixelIntrinsics {
   static PixelIntrinsics make(Scalar fx_, Scalar fy_, Scalar cx_, Scalar cy_) {
     using std::isfinite;
     VPC_CHECK(isfinite(fx_) && fx_ > Scalar(0), "PixelIntrinsics",
-              "fx = " + std::to_string(static_cast<double>(fx_)) + "; expected a finite value > 0");
+              "fx = " + detail::to_text(static_cast<double>(fx_)) +
+                  "; expected a finite focal length > 0 pixels");
     VPC_CHECK(isfinite(fy_) && fy_ > Scalar(0), "PixelIntrinsics",
-              "fy = " + std::to_string(static_cast<double>(fy_)) + "; expected a finite value > 0");
+              "fy = " + detail::to_text(static_cast<double>(fy_)) +
+                  "; expected a finite focal length > 0 pixels");
     VPC_CHECK(isfinite(cx_) && isfinite(cy_), "PixelIntrinsics",
-              "principal point (cx, cy) must be finite");
+              "principal point (cx, cy) = " + detail::vector_text(Vector2<Scalar>(cx_, cy_)) +
+                  "; expected finite pixel coordinates");
     return PixelIntrinsics{fx_, fy_, cx_, cy_};
   }
 
@@ -141,8 +153,12 @@ struct PixelIntrinsics {
   }
 
   /// Pixels to normalised image point; optional 2x2 derivative ds/d(px).
+  /// @throws vpc::InvalidArgument if fx or fy is not > 0 (intrinsics not built by make()).
   Vector2<Scalar> to_normalized(const Vector2<Scalar>& px,
                                 Matrix2<Scalar>* J_s_px = nullptr) const {
+    VPC_CHECK(fx > Scalar(0) && fy > Scalar(0), "PixelIntrinsics::to_normalized",
+              "focal lengths (fx, fy) = " + detail::vector_text(Vector2<Scalar>(fx, fy)) +
+                  "; expected both > 0 pixels (build the intrinsics with make())");
     if (J_s_px != nullptr) *J_s_px << Scalar(1) / fx, Scalar(0), Scalar(0), Scalar(1) / fy;
     return Vector2<Scalar>((px.x() - cx) / fx, (px.y() - cy) / fy);
   }

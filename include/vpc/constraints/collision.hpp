@@ -108,15 +108,21 @@ class DistanceSet {
   Index arms() const { return static_cast<Index>(models_.size()); }
   /// Columns of J_d_q: the joints of all arms.
   Index total_dof() const { return total_dof_; }
-  /// Column of arm a's first joint in J_d_q.
-  Index dof_offset(Index arm) const { return offsets_[static_cast<std::size_t>(arm)]; }
-  /// Pair i (which links, which obstacle, label).
-  const DistancePair& pair(Index i) const { return pairs_[static_cast<std::size_t>(i)]; }
-  /// Label of pair i, e.g. "r_upper_arm_roll|l_forearm_roll".
-  const std::string& label(Index i) const { return pair(i).label; }
-  /// The links of arm a.
+  /// Column of arm a's first joint in J_d_q. @throws vpc::InvalidArgument if arm is out of range.
+  Index dof_offset(Index arm) const {
+    return offsets_[checked(arm, arms(), "DistanceSet::dof_offset", "arm")];
+  }
+  /// Pair i (which links, which obstacle, label). @throws vpc::InvalidArgument if out of range.
+  const DistancePair& pair(Index i) const {
+    return pairs_[checked(i, size(), "DistanceSet::pair", "pair")];
+  }
+  /// Label of pair i, e.g. "r_upper_arm_roll|l_forearm_roll". @throws as pair().
+  const std::string& label(Index i) const {
+    return pairs_[checked(i, size(), "DistanceSet::label", "pair")].label;
+  }
+  /// The links of arm a. @throws vpc::InvalidArgument if arm is out of range.
   const LinkGeometry<double>& links(Index arm) const {
-    return links_[static_cast<std::size_t>(arm)];
+    return links_[checked(arm, arms(), "DistanceSet::links", "arm")];
   }
   /// The obstacles, with their FCL geometry.
   const std::vector<FclObstacle>& obstacles() const { return obstacles_; }
@@ -130,13 +136,17 @@ class DistanceSet {
   /// @param[in]  t      time at which moving obstacles are evaluated, seconds.
   /// @param[out] d      size() distances, metres (surface to surface, negative when overlapping).
   /// @param[out] J_d_q  size() x total_dof() Jacobian d(d)/dq; rows of zero distances are zero.
-  /// @throws vpc::InvalidArgument on size mismatches (checked before any work).
+  /// @throws vpc::InvalidArgument on size mismatches, a null data or a non-finite t (checked
+  ///         before any work). The configurations are not scanned for NaN (hot path: the
+  ///         controller validates its measurements); a non-finite configuration gives NaN rows.
   /// @note Paper eq. (16). No heap allocation for sphere obstacles.
   void compute(const std::vector<const ArmData<double>*>& data,
                double t,
                Eigen::Ref<VecX> d,
                Eigen::Ref<MatX> J_d_q) const {
     const char* where = "DistanceSet::compute";
+    VPC_CHECK(std::isfinite(t), where,
+              "t = " + detail::to_text(t) + "; expected a finite time in s");
     VPC_CHECK_SIZE(where, "arm data (one per arm)", static_cast<long>(models_.size()),
                    static_cast<long>(data.size()));
     VPC_CHECK_SIZE(where, "distance vector d", size(), d.size());
@@ -181,8 +191,18 @@ class DistanceSet {
   }
 
  private:
+  static std::size_t checked(Index i, Index n, const char* where, const char* what) {
+    VPC_CHECK(i >= 0 && i < n, where,
+              std::string(what) + " index " + std::to_string(i) + " out of range; expected 0 .. " +
+                  std::to_string(n - 1));
+    return static_cast<std::size_t>(i);
+  }
+
   static std::vector<LinkGeometry<double>> make_links(const std::vector<const ArmModel<double>*>& m,
                                                       double radius) {
+    VPC_CHECK(std::isfinite(radius) && radius >= 0.0, "DistanceSet",
+              "options.link_radius = " + detail::to_text(radius) +
+                  "; expected a finite radius >= 0 m (0 for bare segments)");
     std::vector<LinkGeometry<double>> links;
     for (std::size_t a = 0; a < m.size(); ++a) {
       VPC_CHECK(m[a] != nullptr, "DistanceSet",

@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <utility>
 
@@ -335,6 +336,7 @@ inline LinkObstacleDistance native_axis_distance(const Obstacle& o,
 /// @param[in] b0, b1  axis of capsule b, metres; rb its radius (>= 0).
 /// @param[in] solver  FCL solver type; both give the closed form for this pair.
 /// @return FCL's signed distance and its nearest points on the two surfaces (world frame).
+/// @throws vpc::InvalidArgument if an end is not finite or a radius is negative or not finite.
 inline FclCapsuleDistance fcl_capsule_capsule_distance(
     const Vec3& a0,
     const Vec3& a1,
@@ -343,6 +345,14 @@ inline FclCapsuleDistance fcl_capsule_capsule_distance(
     const Vec3& b1,
     double rb,
     fcl::GJKSolverType solver = fcl::GST_LIBCCD) {
+  constexpr const char* kWhere = "fcl_capsule_capsule_distance";
+  const char* kEnds = "finite coordinates in metres";
+  VPC_CHECK_FINITE(a0, kWhere, "a0", kEnds);
+  VPC_CHECK_FINITE(a1, kWhere, "a1", kEnds);
+  VPC_CHECK_FINITE(b0, kWhere, "b0", kEnds);
+  VPC_CHECK_FINITE(b1, kWhere, "b1", kEnds);
+  detail::check_radius(kWhere, "ra", ra);
+  detail::check_radius(kWhere, "rb", rb);
   double la = 0.0, lb = 0.0;
   const fcl::Transform3d world_T_a = detail::fcl_segment_frame(a0, a1, &la);
   const fcl::Transform3d world_T_b = detail::fcl_segment_frame(b0, b1, &lb);
@@ -362,21 +372,23 @@ inline FclCapsuleDistance fcl_capsule_capsule_distance(
 /// measured natively. Copies share the (immutable) geometry.
 class FclObstacle {
  public:
-  /// @param[in] obstacle  the obstacle (validated by its factory).
+  /// @param[in] obstacle  the obstacle (checked again with Obstacle::validate(), for obstacles
+  ///                      filled in by hand).
   /// @param[in] options   FCL query options.
-  /// @throws vpc::InvalidArgument if options are out of range (tolerance not > 0 and finite).
+  /// @throws vpc::InvalidArgument if the obstacle's dimensions or pose are out of range, or the
+  ///         options are (tolerance not > 0 and finite, point_link_length < 0).
   explicit FclObstacle(Obstacle obstacle, FclDistanceOptions options = {})
-      : obstacle_(std::move(obstacle)),
+      : obstacle_(validated(std::move(obstacle))),
         options_(options),
         geometry_(detail::make_fcl_geometry(obstacle_)) {
     VPC_CHECK(std::isfinite(options_.distance_tolerance) && options_.distance_tolerance > 0.0,
               "FclObstacle",
-              "distance_tolerance = " + std::to_string(options_.distance_tolerance) +
-                  "; expected a finite value > 0");
+              "options.distance_tolerance = " + detail::to_text(options_.distance_tolerance) +
+                  "; expected a finite value > 0 m (1e-12 by default)");
     VPC_CHECK(std::isfinite(options_.point_link_length) && options_.point_link_length >= 0.0,
               "FclObstacle",
-              "point_link_length = " + std::to_string(options_.point_link_length) +
-                  "; expected a finite value >= 0");
+              "options.point_link_length = " + detail::to_text(options_.point_link_length) +
+                  "; expected a finite value >= 0 m (1e-10 by default)");
   }
 
   /// The obstacle description.
@@ -391,6 +403,10 @@ class FclObstacle {
   /// @return signed distance, closest point on the link axis and on the obstacle surface, normal;
   ///         see LinkObstacleDistance. Spheres use capsule_sphere_distance() (no FCL); a link axis
   ///         that enters a box or cylinder is measured natively (deepest point of the axis).
+  ///         Non-finite ends give a NaN distance with normal_defined = false (FCL is not called
+  ///         with them).
+  /// @throws vpc::InvalidArgument if link_radius is negative or not finite, or as
+  ///         Obstacle::pose_at() (O(1) checks).
   /// @note FCL allocates a few bytes per query for its libccd shape wrappers (boxes, cylinders).
   LinkObstacleDistance distance(const Vec3& a0,
                                 const Vec3& a1,
@@ -399,7 +415,13 @@ class FclObstacle {
     if (obstacle_.shape == ObstacleShape::Sphere) {
       return capsule_sphere_distance(a0, a1, link_radius, obstacle_, t);
     }
+    detail::check_radius("FclObstacle::distance", "link_radius", link_radius);
     const Pose base_T_obstacle = obstacle_.pose_at(t);
+    if (!a0.allFinite() || !a1.allFinite()) {
+      LinkObstacleDistance out;
+      out.distance = std::numeric_limits<double>::quiet_NaN();
+      return out;
+    }
     const fcl::Transform3d tf_obstacle(base_T_obstacle.matrix());
     double length = 0.0;
     const fcl::Transform3d base_T_link = detail::fcl_segment_frame(a0, a1, &length);
@@ -456,6 +478,11 @@ class FclObstacle {
   }
 
  private:
+  static Obstacle validated(Obstacle obstacle) {
+    obstacle.validate("FclObstacle");
+    return obstacle;
+  }
+
   Obstacle obstacle_;
   FclDistanceOptions options_;
   std::shared_ptr<const fcl::CollisionGeometryd> geometry_;

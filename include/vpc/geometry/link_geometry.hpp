@@ -58,7 +58,8 @@ class LinkGeometry {
       : dof_(model.dof()) {
     check_radius("LinkGeometry", radius);
     VPC_CHECK(std::isfinite(min_length) && min_length >= 0.0, "LinkGeometry",
-              "min_length = " + std::to_string(min_length) + "; expected a finite value >= 0");
+              "min_length = " + detail::to_text(min_length) +
+                  "; expected a finite length >= 0 m (joint offsets up to it are not links)");
     const auto is_prismatic = [&](Index i) { return model.joint_type(i) == JointType::Prismatic; };
     Index start = 0;
     for (Index k = 1; k <= dof_; ++k) {
@@ -129,12 +130,18 @@ class LinkGeometry {
     return *this;
   }
 
-  /// Start P of link i at the configuration of `data` (base frame).
+  /// @brief Start P of link i at the configuration of `data` (base frame).
+  /// @throws vpc::InvalidArgument if i is out of range or data is for another arm (O(1)).
   Vector3<Scalar> start(const ArmData<Scalar>& data, Index i) const {
+    check_index("LinkGeometry::start", i);
+    check_data("LinkGeometry::start", data);
     return data.origins.col(links_[static_cast<std::size_t>(i)].start_joint);
   }
-  /// End Q of link i at the configuration of `data` (base frame).
+  /// @brief End Q of link i at the configuration of `data` (base frame).
+  /// @throws vpc::InvalidArgument if i is out of range or data is for another arm (O(1)).
   Vector3<Scalar> end(const ArmData<Scalar>& data, Index i) const {
+    check_index("LinkGeometry::end", i);
+    check_data("LinkGeometry::end", data);
     const Index k = links_[static_cast<std::size_t>(i)].end_joint;
     return k < dof_ ? Vector3<Scalar>(data.origins.col(k))
                     : Vector3<Scalar>(data.base_T_tip.translation());
@@ -159,11 +166,15 @@ class LinkGeometry {
   void check_index(const char* where, Index i) const {
     VPC_CHECK(i >= 0 && i < size(), where,
               "link index " + std::to_string(i) + " out of range; expected 0 .. " +
-                  std::to_string(size() - 1));
+                  std::to_string(size() - 1) + " (the arm has " + std::to_string(size()) +
+                  " links)");
+  }
+  void check_data(const char* where, const ArmData<Scalar>& data) const {
+    VPC_CHECK_SIZE(where, "ArmData joints (built for another arm?)", dof_, data.origins.cols());
   }
   static void check_radius(const char* where, double radius) {
     VPC_CHECK(std::isfinite(radius) && radius >= 0.0, where,
-              "radius = " + std::to_string(radius) + "; expected a finite value >= 0");
+              "radius = " + detail::to_text(radius) + "; expected a finite radius >= 0 m");
   }
 
   Index dof_ = 0;
@@ -182,6 +193,8 @@ class LinkGeometry {
 /// @param[in]     n      the direction (for a distance: its derivative with respect to x).
 /// @param[in]     sign   +1 or -1.
 /// @param[in,out] row    1 x dof row the product is added to (a block of the distance Jacobian).
+/// @throws vpc::InvalidArgument if row is not 1 x dof, data is for another arm, or the link's
+///         joints are beyond the model's (O(1) checks; s, x and n are not scanned: hot path).
 /// @note No allocation. The gradient of a distance: paper eq. (16) with the point Jacobians of the
 ///       closest points (envelope theorem: the closest-point parameters are held fixed).
 template <typename Scalar, typename Derived>
@@ -193,6 +206,16 @@ void add_link_point_gradient(const ArmModel<Scalar>& model,
                              const Vector3<Scalar>& n,
                              Scalar sign,
                              Eigen::MatrixBase<Derived> const& row) {
+  constexpr const char* kWhere = "add_link_point_gradient";
+  VPC_CHECK_SIZE(kWhere, "rows of the gradient row", 1, row.rows());
+  VPC_CHECK_SIZE(kWhere, "columns of the gradient row (one per joint)", model.dof(), row.cols());
+  VPC_CHECK_SIZE(kWhere, "ArmData joints (built for another arm?)", model.dof(),
+                 data.origins.cols());
+  VPC_CHECK(link.start_joint >= 0 && link.end_joint <= model.dof() && link.end_body < model.dof(),
+            kWhere,
+            "link '" + link.name + "' spans joints " + std::to_string(link.start_joint) + " .. " +
+                std::to_string(link.end_joint) + "; expected joints 0 .. " +
+                std::to_string(model.dof()) + " of this arm (a link of another arm?)");
   auto& out = const_cast<Eigen::MatrixBase<Derived>&>(row);  // Eigen's writable-expression idiom
   const Vector3<Scalar> q_end = link.end_joint < model.dof()
                                     ? Vector3<Scalar>(data.origins.col(link.end_joint))

@@ -60,8 +60,48 @@ struct Obstacle {
 
   /// @brief Pose of the obstacle frame in the base frame at time t: motion(t) if set, else the
   /// static base_T_obstacle.
-  /// @param[in] t  time, seconds.
-  Pose pose_at(double t) const { return motion ? motion(t) : base_T_obstacle; }
+  /// @param[in] t  time, seconds (finite when the obstacle moves).
+  /// @throws vpc::InvalidArgument if the obstacle moves and t is not finite, or motion(t) returns
+  ///         a non-finite pose (checked on every call: 16 comparisons).
+  Pose pose_at(double t) const {
+    if (!motion) return base_T_obstacle;
+    VPC_CHECK(
+        std::isfinite(t), "Obstacle::pose_at",
+        "obstacle '" + name + "': t = " + detail::to_text(t) + "; expected a finite time in s");
+    const Pose pose = motion(t);
+    VPC_CHECK(pose.matrix().allFinite(), "Obstacle::pose_at",
+              "obstacle '" + name + "': motion(t = " + detail::to_text(t) +
+                  ") is not finite; expected a finite rigid transform (check the motion "
+                  "function)");
+    return pose;
+  }
+
+  /// @brief Checks what the factories guarantee, for an Obstacle whose fields were set by hand:
+  /// the dimensions of its shape in range, a finite rigid base_T_obstacle.
+  /// @param[in] where  the public function, for the message.
+  /// @throws vpc::InvalidArgument naming the bad field and its expected range.
+  void validate(const char* where) const {
+    const std::string prefix = "obstacle '" + name + "' (" + to_string(shape) + "): ";
+    check_pose(where, base_T_obstacle, prefix);
+    switch (shape) {
+      case ObstacleShape::Sphere:
+        check_dimension(where, (prefix + "radius").c_str(), radius, true);
+        break;
+      case ObstacleShape::Box:
+        check_dimension(where, (prefix + "half_extents.x").c_str(), half_extents.x(), false);
+        check_dimension(where, (prefix + "half_extents.y").c_str(), half_extents.y(), false);
+        check_dimension(where, (prefix + "half_extents.z").c_str(), half_extents.z(), false);
+        break;
+      case ObstacleShape::Cylinder:
+        check_dimension(where, (prefix + "radius").c_str(), radius, false);
+        check_dimension(where, (prefix + "length").c_str(), length, false);
+        break;
+      case ObstacleShape::Capsule:
+        check_dimension(where, (prefix + "radius").c_str(), radius, false);
+        check_dimension(where, (prefix + "length").c_str(), length, true);
+        break;
+    }
+  }
 
   /// @brief A sphere (radius 0: a point obstacle, as in the paper).
   /// @param[in] base_center  centre in the base frame, metres (finite).
@@ -157,22 +197,35 @@ struct Obstacle {
  private:
   static void check_dimension(const char* where, const char* field, double value, bool zero_ok) {
     VPC_CHECK(std::isfinite(value) && (zero_ok ? value >= 0.0 : value > 0.0), where,
-              std::string(field) + " = " + std::to_string(value) + "; expected a finite value " +
-                  (zero_ok ? ">= 0" : "> 0"));
+              std::string(field) + " = " + detail::to_text(value) + "; expected a finite value " +
+                  (zero_ok ? ">= 0 m" : "> 0 m"));
   }
   static void check_finite_vector(const char* where, const char* field, const Vec3& v) {
-    VPC_CHECK(v.allFinite(), where, std::string(field) + " is not finite; expected finite metres");
+    VPC_CHECK(v.allFinite(), where,
+              std::string(field) + " = " + detail::vector_text(v) +
+                  "; expected finite coordinates in metres (base frame)");
   }
-  static void check_pose(const char* where, const Pose& pose) {
+  static void check_pose(const char* where, const Pose& pose, const std::string& prefix = "") {
     VPC_CHECK(pose.matrix().allFinite(), where,
-              "base_T_obstacle is not finite; expected a finite rigid transform");
+              prefix + "base_T_obstacle is not finite; expected a finite rigid transform");
     const double orthonormality =
         (pose.linear().transpose() * pose.linear() - Mat3::Identity()).cwiseAbs().maxCoeff();
     VPC_CHECK(orthonormality <= 1e-6 && pose.linear().determinant() > 0.0, where,
-              "base_T_obstacle rotation is not a rotation (|R^T R - I| = " +
-                  std::to_string(orthonormality) + "); expected an orthonormal R, det R = +1");
+              prefix + "base_T_obstacle rotation is not a rotation (|R^T R - I| = " +
+                  detail::to_text(orthonormality) +
+                  "); expected an orthonormal R with det R = +1 (build it from a quaternion or "
+                  "an angle-axis)");
   }
 };
+
+namespace detail {
+/// Radius check of the distance functions: finite and >= 0 metres. O(1).
+inline void check_radius(const char* where, const char* field, double radius) {
+  VPC_CHECK(std::isfinite(radius) && radius >= 0.0, where,
+            std::string(field) + " = " + to_text(radius) +
+                "; expected a finite radius >= 0 m (0 for a bare segment or a point)");
+}
+}  // namespace detail
 
 /// @brief Distance between a link (a capsule: a segment with a radius) and an obstacle, with the
 /// closest points in the base frame and the derivative of the distance.
@@ -202,13 +255,17 @@ struct LinkObstacleDistance {
 /// @param[in] link_radius    radius of the link capsule, metres (>= 0, 0 = a bare segment).
 /// @param[in] base_center    centre of the sphere, base frame, metres.
 /// @param[in] sphere_radius  radius of the sphere, metres (>= 0, 0 = the paper's point obstacle).
-/// @return the signed distance, closest points and normal; see LinkObstacleDistance.
+/// @return the signed distance, closest points and normal; see LinkObstacleDistance. Non-finite
+///         ends or centre give a non-finite distance (hot path: not scanned, no exception).
+/// @throws vpc::InvalidArgument if a radius is negative or not finite (O(1) checks).
 /// @note Paper Fig. 13 and 16: distance of the right arm links to the point obstacle.
 inline LinkObstacleDistance capsule_sphere_distance(const Vec3& a0,
                                                     const Vec3& a1,
                                                     double link_radius,
                                                     const Vec3& base_center,
                                                     double sphere_radius) {
+  detail::check_radius("capsule_sphere_distance", "link_radius", link_radius);
+  detail::check_radius("capsule_sphere_distance", "sphere_radius", sphere_radius);
   const PointSegmentDistance<double> ps = point_segment_distance(base_center, a0, a1);
   LinkObstacleDistance out;
   out.t = ps.t;
@@ -226,7 +283,8 @@ inline LinkObstacleDistance capsule_sphere_distance(const Vec3& a0,
 /// @param[in] sphere       an obstacle of shape Sphere.
 /// @param[in] t            time at which the obstacle pose is evaluated, seconds.
 /// @throws vpc::InvalidArgument if the obstacle is not a sphere (use capsule_obstacle_distance()
-///         of vpc/geometry/fcl_distance.hpp for the other shapes).
+///         of vpc/geometry/fcl_distance.hpp for the other shapes), for a bad radius, or as
+///         Obstacle::pose_at().
 inline LinkObstacleDistance capsule_sphere_distance(
     const Vec3& a0, const Vec3& a1, double link_radius, const Obstacle& sphere, double t = 0.0) {
   VPC_CHECK(sphere.shape == ObstacleShape::Sphere, "capsule_sphere_distance",

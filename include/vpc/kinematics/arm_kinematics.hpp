@@ -25,8 +25,13 @@ namespace vpc {
 template <typename Scalar = double>
 class ArmModel {
  public:
-  /// Builds the model from a chain read by parse_urdf_chain_file() or parse_urdf_chain_string().
+  /// Builds the model from a chain read by parse_urdf_chain_file() or parse_urdf_chain_string(),
+  /// or assembled by hand.
+  /// @throws vpc::ModelError if the chain breaks the invariants of ChainDescription (a non-finite
+  ///         transform, an axis that is not a unit vector, lower > upper or a NaN limit, a
+  ///         velocity limit that is not > 0), naming the joint.
   explicit ArmModel(ChainDescription chain) : chain_(std::move(chain)) {
+    validate(chain_);
     const Index n = static_cast<Index>(chain_.joints.size());
     lower_.resize(n);
     upper_.resize(n);
@@ -63,27 +68,80 @@ class ArmModel {
   const ChainDescription& chain() const { return chain_; }
   const std::string& base_link() const { return chain_.base_link; }
   const std::string& tip_link() const { return chain_.tip_link; }
-  const std::string& joint_name(Index i) const { return joint(i).name; }
+  /// URDF name of joint i. @throws vpc::InvalidArgument if i is not in [0, dof).
+  const std::string& joint_name(Index i) const {
+    check_joint_index("ArmModel::joint_name", i);
+    return joint(i).name;
+  }
+  /// Kind of joint i, i in [0, dof) (asserted in debug builds only: used by the hot paths).
   JointType joint_type(Index i) const { return joint(i).type; }
   /// True for a continuous joint, which has no position limits.
-  bool is_continuous(Index i) const { return joint(i).type == JointType::Continuous; }
+  /// @throws vpc::InvalidArgument if i is not in [0, dof).
+  bool is_continuous(Index i) const {
+    check_joint_index("ArmModel::is_continuous", i);
+    return joint(i).type == JointType::Continuous;
+  }
   /// Lower position limits (-inf for continuous joints).
   const VectorX<Scalar>& lower_limits() const { return lower_; }
   /// Upper position limits (+inf for continuous joints).
   const VectorX<Scalar>& upper_limits() const { return upper_; }
   /// Velocity limits from the URDF (+inf where none is given).
   const VectorX<Scalar>& velocity_limits() const { return velocity_; }
-  /// Previous joint frame (or base) to joint i's frame at q_i = 0.
+  /// Previous joint frame (or base) to joint i's frame at q_i = 0; i in [0, dof) (asserted).
   const Isometry3<Scalar>& parent_T_joint(Index i) const {
+    VPC_ASSERT(i >= 0 && i < dof(), "ArmModel::parent_T_joint: joint index out of range");
     return parent_T_joint_[static_cast<std::size_t>(i)];
   }
-  /// Unit axis of joint i in its own frame.
+  /// Unit axis of joint i in its own frame; i in [0, dof) (asserted).
   Vector3<Scalar> axis(Index i) const { return axis_.col(i); }
   /// Last joint frame to the tip (camera) frame.
   const Isometry3<Scalar>& last_T_tip() const { return last_T_tip_; }
 
  private:
-  const ChainJoint& joint(Index i) const { return chain_.joints[static_cast<std::size_t>(i)]; }
+  const ChainJoint& joint(Index i) const {
+    VPC_ASSERT(i >= 0 && i < dof(), "ArmModel: joint index out of range");
+    return chain_.joints[static_cast<std::size_t>(i)];
+  }
+
+  void check_joint_index(const char* where, Index i) const {
+    VPC_CHECK(i >= 0 && i < dof(), where,
+              "joint index " + std::to_string(i) + " out of range; expected 0 .. " +
+                  std::to_string(dof() - 1) + " (the model has " + std::to_string(dof()) +
+                  " joints)");
+  }
+
+  static void validate(const ChainDescription& chain) {
+    const char* where = "ArmModel";
+    const std::string in = "chain '" + chain.base_link + "' -> '" + chain.tip_link + "' of " +
+                           detail::where_in(chain.source);
+    for (std::size_t i = 0; i < chain.joints.size(); ++i) {
+      const ChainJoint& j = chain.joints[i];
+      const std::string joint = in + ": joint " + std::to_string(i) + " '" + j.name + "'";
+      if (!j.parent_T_joint.matrix().allFinite()) {
+        detail::raise<ModelError>(where, joint +
+                                             " has a non-finite parent_T_joint; expected a finite "
+                                             "rigid transform");
+      }
+      if (!j.axis.allFinite() || !(std::abs(j.axis.norm() - 1.0) <= 1e-9)) {
+        detail::raise<ModelError>(where, joint + " has axis " + detail::vector_text(j.axis) +
+                                             "; expected a finite unit vector (normalise it)");
+      }
+      if (std::isnan(j.lower) || std::isnan(j.upper) || !(j.lower <= j.upper)) {
+        detail::raise<ModelError>(
+            where, joint + " has limits [lower, upper] = [" + detail::to_text(j.lower) + ", " +
+                       detail::to_text(j.upper) + "]; expected lower <= upper (rad or m)");
+      }
+      if (!(j.velocity_limit > 0.0)) {
+        detail::raise<ModelError>(
+            where, joint + " has velocity_limit = " + detail::to_text(j.velocity_limit) +
+                       "; expected a value > 0 (inf for none)");
+      }
+    }
+    if (!chain.last_T_tip.matrix().allFinite()) {
+      detail::raise<ModelError>(
+          where, in + ": last_T_tip is not finite; expected a finite rigid transform");
+    }
+  }
 
   ChainDescription chain_;
   VectorX<Scalar> lower_, upper_, velocity_;
@@ -116,7 +174,10 @@ struct ArmData {
 /// @param[in]  model  the arm.
 /// @param[in]  q      joint vector (URDF convention), size dof().
 /// @param[out] data   results; must have been built for `model`.
-/// @throws vpc::InvalidArgument on a size mismatch.
+/// @throws vpc::InvalidArgument on a size mismatch. q is not scanned for NaN (hot path: the
+///         predictors call this at every stage); a non-finite q gives non-finite results, and the
+///         callers that take q from outside (FeaturePredictor::predict(), Simulator, the
+///         controller) validate it.
 /// @note Paper eq. (3): H_{b/c}(q).
 template <typename Scalar, typename Derived>
 void forward_kinematics(const ArmModel<Scalar>& model,
@@ -148,7 +209,8 @@ void forward_kinematics(const ArmModel<Scalar>& model,
 ///                     dof-1: the last link, e.g. a point of the wrist-to-tool segment).
 /// @param[in]  base_p  the point in F_b, at the configuration of the last FK call.
 /// @param[out] J       resized to 3 x dof; columns after `body` are zero.
-/// @throws vpc::InvalidArgument if body is out of range.
+/// @throws vpc::InvalidArgument if body is out of range or data was built for another model
+///         (base_p is not scanned for NaN: hot path).
 template <typename Scalar>
 void point_jacobian(const ArmModel<Scalar>& model,
                     const ArmData<Scalar>& data,
@@ -156,8 +218,11 @@ void point_jacobian(const ArmModel<Scalar>& model,
                     const Vector3<Scalar>& base_p,
                     Matrix3X<Scalar>& J) {
   VPC_CHECK(body >= -1 && body < model.dof(), "point_jacobian",
-            "body " + std::to_string(body) + " out of range; expected -1 .. " +
-                std::to_string(model.dof() - 1));
+            "body = " + std::to_string(body) + " out of range; expected -1 .. " +
+                std::to_string(model.dof() - 1) +
+                " (the last joint that moves the point; -1 for the base)");
+  VPC_CHECK_SIZE("point_jacobian", "ArmData joints (built for another model?)", model.dof(),
+                 data.axes.cols());
   J.setZero(3, model.dof());
   for (Index i = 0; i <= body; ++i) {
     if (model.joint_type(i) == JointType::Prismatic) {
@@ -172,11 +237,14 @@ void point_jacobian(const ArmModel<Scalar>& model,
 /// T_c = (v, w) of the camera expressed in the camera frame: the form that the interaction matrix
 /// multiplies (s_dot = L J q_dot, paper eq. 8).
 /// @param[out] J  resized to 6 x dof.
+/// @throws vpc::InvalidArgument if data was built for another model.
 /// @note Paper eq. (5).
 template <typename Scalar>
 void camera_jacobian(const ArmModel<Scalar>& model,
                      const ArmData<Scalar>& data,
                      Matrix6X<Scalar>& J) {
+  VPC_CHECK_SIZE("camera_jacobian", "ArmData joints (built for another model?)", model.dof(),
+                 data.axes.cols());
   J.resize(6, model.dof());
   const Matrix3<Scalar> tip_R_base = data.base_T_tip.linear().transpose();
   const Vector3<Scalar> p = data.base_T_tip.translation();

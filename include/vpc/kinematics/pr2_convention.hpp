@@ -57,12 +57,13 @@ namespace detail {
 inline void check_pr2_joint_vector(const char* where, const Eigen::Ref<const Eigen::VectorXd>& q) {
   if (q.size() == 0 || q.size() % kPr2ArmDof != 0) {
     raise(where, "joint vector: expected a multiple of 7 values (7 per PR2 arm), got " +
-                     std::to_string(q.size()));
+                     std::to_string(q.size()) + " (give 7 values for one arm, 14 for both)");
   }
   for (Index i = 0; i < q.size(); ++i) {
     if (!std::isfinite(q(i))) {
       std::ostringstream os;
-      os << "joint vector: entry " << i << " is not finite (" << q(i) << ")";
+      os << "joint vector: entry " << i << " (arm " << i / kPr2ArmDof + 1 << ", joint "
+         << i % kPr2ArmDof + 1 << ") = " << q(i) << "; expected a finite angle in rad";
       raise(where, os.str());
     }
   }

@@ -71,10 +71,16 @@ inline ChainDescription chain_from_model(const urdf::ModelInterface& model,
   const char* where = "urdf_chain";
   const std::string in = where_in(source);
   if (!model.getLink(base_link)) {
-    raise<ModelError>(where, in + ": base link '" + base_link + "' not found");
+    raise<ModelError>(where, in + ": base link '" + base_link +
+                                 "' not found; expected the name of a <link> of the model "
+                                 "(check its spelling)");
   }
   urdf::LinkConstSharedPtr link = model.getLink(tip_link);
-  if (!link) raise<ModelError>(where, in + ": tip link '" + tip_link + "' not found");
+  if (!link) {
+    raise<ModelError>(where, in + ": tip link '" + tip_link +
+                                 "' not found; expected the name of a <link> of the model "
+                                 "(check its spelling)");
+  }
 
   // Walk from the tip up to the base, collecting the joints on the way.
   std::vector<urdf::JointConstSharedPtr> path;
@@ -125,7 +131,8 @@ inline ChainDescription chain_from_model(const urdf::ModelInterface& model,
     }
     const Vec3 axis(j.axis.x, j.axis.y, j.axis.z);
     if (!(axis.norm() > 1e-12) || !axis.allFinite()) {
-      raise<ModelError>(where, in + ": joint '" + j.name + "' has a zero or non-finite axis");
+      raise<ModelError>(where, in + ": joint '" + j.name + "' has axis " + vector_text(axis) +
+                                   "; expected a finite, non-zero direction (e.g. 0 0 1)");
     }
     cj.axis = axis.normalized();
     cj.parent_T_joint = pending * origin;
@@ -140,8 +147,9 @@ inline ChainDescription chain_from_model(const urdf::ModelInterface& model,
       cj.upper = j.limits->upper;
       if (!(cj.lower <= cj.upper)) {
         std::ostringstream os;
-        os << in << ": joint '" << j.name << "' has lower limit " << cj.lower
-           << " above its upper limit " << cj.upper;
+        os << in << ": joint '" << j.name << "' has lower limit " << to_text(cj.lower)
+           << " above its upper limit " << to_text(cj.upper)
+           << "; expected lower <= upper (swap the two values in its <limit>)";
         raise<ModelError>(where, os.str());
       }
     }
@@ -168,7 +176,9 @@ inline ChainDescription parse_urdf_chain_string(const std::string& xml,
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) {
     detail::raise<ModelError>(
-        "urdf_chain", detail::where_in(source_name) + ": the XML does not parse as a URDF robot");
+        "urdf_chain", detail::where_in(source_name) +
+                          ": the XML does not parse as a URDF robot; expected a valid <robot> "
+                          "description (urdfdom prints the reason on the console)");
   }
   return detail::chain_from_model(*model, source_name, base_link, tip_link);
 }

@@ -113,8 +113,8 @@ class FeaturePredictor {
   FeaturePredictor(const ArmModel<Scalar>& model, Index points, Index horizon)
       : model_(model),
         n_(model.dof()),
-        points_(checked_positive(points, "points")),
-        horizon_(checked_positive(horizon, "horizon")) {
+        points_(checked_positive(points, "points (number N of target points)")),
+        horizon_(checked_positive(horizon, "horizon (prediction steps Np)")) {
     features_.setZero(2 * points_ * horizon_);
     depths_.setZero(points_ * horizon_);
     joints_.setZero(n_ * horizon_);
@@ -209,6 +209,18 @@ class FeaturePredictor {
     return value;
   }
 
+  // Names the first depth that is not finite and > 0. Cold: called once the fast check failed.
+  [[noreturn]] __attribute__((noinline, cold)) static void raise_bad_depth(
+      const char* where, const char* what, const Eigen::Ref<const VectorX<Scalar>>& z) {
+    Index i = 0;
+    using std::isfinite;
+    while (i + 1 < z.size() && isfinite(z(i)) && z(i) > Scalar(0)) ++i;
+    detail::raise(where, std::string(what) + "[" + std::to_string(i) +
+                             "] = " + detail::to_text(static_cast<double>(z(i))) +
+                             "; expected a finite depth > 0 m (the point must be in front of "
+                             "the camera)");
+  }
+
   void check_inputs(DepthPolicy depth,
                     const Eigen::Ref<const VectorX<Scalar>>& s0,
                     const Eigen::Ref<const VectorX<Scalar>>& z0,
@@ -224,18 +236,18 @@ class FeaturePredictor {
     VPC_CHECK_SIZE(kWhere, "dq (control sequence, dof*horizon)", n_ * horizon_, dq.size());
     using std::isfinite;
     VPC_CHECK(isfinite(dt) && dt > Scalar(0), kWhere,
-              "dt = " + std::to_string(static_cast<double>(dt)) + "; expected a finite value > 0");
-    VPC_CHECK(s0.allFinite(), kWhere, "s0 (measured features) has a non-finite entry");
-    VPC_CHECK(q0.allFinite(), kWhere, "q0 (joints) has a non-finite entry");
-    VPC_CHECK(dq.allFinite(), kWhere, "dq (control sequence) has a non-finite entry");
-    if (depth == DepthPolicy::Real) {
-      VPC_CHECK(z0.allFinite() && (z0.array() > Scalar(0)).all(), kWhere,
-                "z0 (measured depths) has a non-finite or non-positive entry; expected finite "
-                "depths > 0");
-    } else {
-      VPC_CHECK(z_star.allFinite() && (z_star.array() > Scalar(0)).all(), kWhere,
-                "z_star (desired depths) has a non-finite or non-positive entry; expected finite "
-                "depths > 0");
+              "dt = " + detail::to_text(static_cast<double>(dt)) +
+                  "; expected a finite sampling period T_s > 0 s");
+    // One pass over each input (a few dozen values): about 1% of the cheapest prediction.
+    VPC_CHECK_FINITE(s0, kWhere, "s0 (measured features)",
+                     "finite normalised coordinates (drop or re-measure the lost point)");
+    VPC_CHECK_FINITE(q0, kWhere, "q0 (joints)", "finite joint values (rad or m)");
+    VPC_CHECK_FINITE(dq, kWhere, "dq (control sequence)", "finite joint velocities (rad/s)");
+    const auto& z_used = depth == DepthPolicy::Real ? z0 : z_star;
+    if (!(z_used.allFinite() && (z_used.array() > Scalar(0)).all())) {
+      raise_bad_depth(
+          kWhere, depth == DepthPolicy::Real ? "z0 (measured depths)" : "z_star (desired depths)",
+          z_used);
     }
   }
 

@@ -8,9 +8,11 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <vpc/control/vpc_controller.hpp>
+#include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/simulation/simulator.hpp>
 
@@ -53,12 +55,35 @@ struct ClosedLoopResult {
   double final_feature_error = std::numeric_limits<double>::infinity();  ///< at the last period.
 };
 
+namespace detail {
+/// Checks that `sim` simulates the arms of `problem`: same number, same joints per arm.
+inline void check_same_arms(const char* where, const VpcProblem& problem, const Simulator& sim) {
+  VPC_CHECK(sim.arms() == problem.arms(), where,
+            "the simulator has " + std::to_string(sim.arms()) + " arms and the controller " +
+                std::to_string(problem.arms()) +
+                "; expected the same arms in the same order (one simulated arm per ArmTask)");
+  for (Index a = 0; a < sim.arms(); ++a) {
+    VPC_CHECK(sim.model(a).dof() == problem.task(a).model.dof(), where,
+              "arm " + std::to_string(a) + ": the simulator's arm has " +
+                  std::to_string(sim.model(a).dof()) + " joints and the controller's " +
+                  std::to_string(problem.task(a).model.dof()) +
+                  "; expected the same arms in the same order");
+  }
+}
+}  // namespace detail
+
 /// @brief True smallest inter-arm and arm-obstacle distances at the simulator's state, with the
 /// controller's distance set (the same pairs the constraints use).
+/// @throws vpc::InvalidArgument if an output is null or the simulator's arms are not the
+///         problem's.
 inline void true_distances(const VpcProblem& problem,
                            const Simulator& sim,
                            double* d_arms,
                            double* d_obstacle) {
+  constexpr const char* kWhere = "true_distances";
+  VPC_CHECK(d_arms != nullptr && d_obstacle != nullptr, kWhere,
+            "d_arms and d_obstacle must not be null; expected pointers to the two outputs");
+  detail::check_same_arms(kWhere, problem, sim);
   const DistanceSet& set = problem.distance_set();
   std::vector<const ArmData<double>*> data;
   for (Index a = 0; a < sim.arms(); ++a) data.push_back(&sim.data(a));
@@ -76,14 +101,30 @@ inline void true_distances(const VpcProblem& problem,
 /// @brief Runs `controller` against `sim` from the simulator's current state for
 /// options.duration seconds, one controller step per period dt of the controller's options.
 /// @param[in] on_step  optional callback after each period (progress printing, logging).
+/// @throws vpc::InvalidArgument if options.duration or options.convergence_tolerance is negative
+///         or not finite, or the simulator's arms are not the controller's. A controller step
+///         that fails is a status in the records, not an exception.
 inline ClosedLoopResult run_closed_loop(
     VpcController& controller,
     Simulator& sim,
     const ClosedLoopOptions& options,
     const std::function<void(const LoopRecord&)>& on_step = {}) {
+  constexpr const char* kWhere = "run_closed_loop";
+  VPC_CHECK(std::isfinite(options.duration) && options.duration >= 0.0, kWhere,
+            "options.duration = " + detail::to_text(options.duration) +
+                "; expected a finite simulated time >= 0 s");
+  VPC_CHECK(std::isfinite(options.convergence_tolerance) && options.convergence_tolerance >= 0.0,
+            kWhere,
+            "options.convergence_tolerance = " + detail::to_text(options.convergence_tolerance) +
+                "; expected a finite feature error >= 0 (normalised units)");
   ClosedLoopResult result;
   const VpcProblem& problem = controller.problem();
+  detail::check_same_arms(kWhere, problem, sim);
   const double dt = problem.options().dt;
+  VPC_CHECK(options.duration / dt <= 1e15, kWhere,
+            "options.duration = " + detail::to_text(options.duration) + " s is " +
+                detail::to_text(options.duration / dt) +
+                " periods; expected at most 1e15 periods (shorten the run)");
   const Index steps = static_cast<Index>(std::ceil(options.duration / dt - 1e-9));
   std::vector<ArmMeasurement> m(static_cast<std::size_t>(sim.arms()));
   for (Index k = 0; k <= steps; ++k) {

@@ -66,14 +66,17 @@ class Simulator {
     VPC_CHECK_SIZE(kWhere, "targets (one per arm)", arms_.size(), targets_.size());
     VPC_CHECK(std::isfinite(options_.feature_noise_std) && options_.feature_noise_std >= 0.0,
               kWhere,
-              "feature_noise_std = " + std::to_string(options_.feature_noise_std) +
-                  "; expected a finite value >= 0");
+              "options.feature_noise_std = " + detail::to_text(options_.feature_noise_std) +
+                  "; expected a finite standard deviation >= 0 (normalised units; 0 for none)");
     for (std::size_t i = 0; i < targets_.size(); ++i) {
       VPC_CHECK(!targets_[i].points.empty(), kWhere,
                 "target of arm " + std::to_string(i) + " has no point; expected at least one");
-      for (const Vec3& p : targets_[i].points) {
+      for (std::size_t k = 0; k < targets_[i].points.size(); ++k) {
+        const Vec3& p = targets_[i].points[k];
         VPC_CHECK(p.allFinite(), kWhere,
-                  "target of arm " + std::to_string(i) + " has a non-finite point");
+                  "target of arm " + std::to_string(i) + ": points[" + std::to_string(k) +
+                      "] = " + detail::vector_text(p) +
+                      "; expected finite coordinates in metres (base frame)");
       }
     }
     q_.reserve(arms_.size());
@@ -93,7 +96,8 @@ class Simulator {
   void reset(const std::vector<VecX>& q0, double t0 = 0.0) {
     constexpr const char* kWhere = "Simulator::reset";
     VPC_CHECK_SIZE(kWhere, "q0 (one joint vector per arm)", arms_.size(), q0.size());
-    VPC_CHECK(std::isfinite(t0), kWhere, "t0 is not finite");
+    VPC_CHECK(std::isfinite(t0), kWhere,
+              "t0 = " + detail::to_text(t0) + "; expected a finite time in s");
     for (std::size_t i = 0; i < arms_.size(); ++i) {
       check_arm_vector(kWhere, "q0", i, q0[i]);
     }
@@ -114,7 +118,7 @@ class Simulator {
     constexpr const char* kWhere = "Simulator::step";
     VPC_CHECK_SIZE(kWhere, "dq (one joint-velocity vector per arm)", arms_.size(), dq.size());
     VPC_CHECK(std::isfinite(dt) && dt > 0.0, kWhere,
-              "dt = " + std::to_string(dt) + "; expected a finite value > 0");
+              "dt = " + detail::to_text(dt) + "; expected a finite duration > 0 s");
     for (std::size_t i = 0; i < arms_.size(); ++i) check_arm_vector(kWhere, "dq", i, dq[i]);
     for (std::size_t i = 0; i < arms_.size(); ++i) {
       q_[i] += dq[i] * dt;
@@ -195,9 +199,9 @@ class Simulator {
   }
 
   void check_arm_vector(const char* where, const char* what, std::size_t i, const VecX& v) const {
-    const std::string name = std::string(what) + " of arm " + std::to_string(i);
+    const std::string name = "arm " + std::to_string(i) + ": " + what;
     VPC_CHECK_SIZE(where, name.c_str(), arms_[i].dof(), v.size());
-    VPC_CHECK(v.allFinite(), where, name + " has a non-finite entry");
+    VPC_CHECK_FINITE(v, where, name, "finite joint values");
   }
 
   std::vector<ArmModel<double>> arms_;

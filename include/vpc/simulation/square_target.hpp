@@ -24,12 +24,16 @@ struct SquareTarget {
 /// @brief Square of side `side` at distance `depth` along the optical axis of the camera pose
 /// base_T_camera, parallel to its image plane. Corners in the camera frame are
 /// (±side/2, ±side/2, depth), ordered (-,-), (+,-), (+,+), (-,+).
-/// @throws vpc::InvalidArgument if side or depth is not finite and positive.
+/// @throws vpc::InvalidArgument if side or depth is not finite and positive, or base_T_camera is
+///         not finite.
 inline SquareTarget square_target(const Pose& base_T_camera, double depth, double side) {
   VPC_CHECK(std::isfinite(depth) && depth > 0, "square_target",
-            "depth = " + std::to_string(depth) + "; expected a finite distance > 0 m");
+            "depth = " + detail::to_text(depth) +
+                "; expected a finite distance > 0 m (the target must be in front of the camera)");
   VPC_CHECK(std::isfinite(side) && side > 0, "square_target",
-            "side = " + std::to_string(side) + "; expected a finite length > 0 m");
+            "side = " + detail::to_text(side) + "; expected a finite length > 0 m");
+  VPC_CHECK_FINITE(base_T_camera.matrix(), "square_target", "base_T_camera",
+                   "a finite camera pose (forward kinematics at a finite configuration)");
   SquareTarget t;
   t.s_star.resize(8);
   t.z_star = VecX::Constant(4, depth);
