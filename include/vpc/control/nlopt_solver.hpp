@@ -95,7 +95,7 @@ class NloptSolver {
     VPC_CHECK(n > 0, "NloptSolver", "number of variables: expected > 0, got 0");
     VPC_CHECK(
         options.max_time_s > 0 && std::isfinite(options.max_time_s), "NloptSolver",
-        "max_time_s = " + std::to_string(options.max_time_s) + "; expected a finite value > 0");
+        "max_time_s = " + detail::to_text(options.max_time_s) + "; expected a finite value > 0");
     VPC_CHECK(options.max_evaluations > 0, "NloptSolver",
               "max_evaluations = " + std::to_string(options.max_evaluations) + "; expected > 0");
     opt_ = nlopt_create(options.algorithm, n);

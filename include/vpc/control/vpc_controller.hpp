@@ -362,15 +362,20 @@ class VpcController {
                 controller.solver),
         options_(controller) {
     problem_.set_gradient_mode(controller.gradients);
-    VPC_CHECK(std::isfinite(controller.precondition_regularization) &&
-                  controller.precondition_regularization > 0,
-              "VpcController", "precondition_regularization: expected a finite value > 0");
+    VPC_CHECK(
+        std::isfinite(controller.precondition_regularization) &&
+            controller.precondition_regularization > 0,
+        "VpcController",
+        "precondition_regularization = " + detail::to_text(controller.precondition_regularization) +
+            "; expected a finite value > 0 (1e-5 by default)");
     VPC_CHECK(
         std::isfinite(controller.feasibility_tolerance) && controller.feasibility_tolerance >= 0,
-        "VpcController", "feasibility_tolerance: expected a finite value >= 0");
+        "VpcController",
+        "feasibility_tolerance = " + detail::to_text(controller.feasibility_tolerance) +
+            "; expected a finite value >= 0 (natural units, 1e-6 by default)");
     VPC_CHECK(std::isfinite(controller.screening_margin) && controller.screening_margin > 0,
               "VpcController",
-              "screening_margin = " + std::to_string(controller.screening_margin) +
+              "screening_margin = " + detail::to_text(controller.screening_margin) +
                   "; expected a finite value > 0 (scaled row units, 0.5 by default)");
     const std::size_t n = static_cast<std::size_t>(problem_.variables());
     x_.assign(n, 0.0);
@@ -571,7 +576,7 @@ class VpcController {
       }
       res.message.append("NLopt: ").append(to_string(out.status));
       if (!out.message.empty()) res.message.append(" (").append(out.message).append(")");
-      res.message.append("; largest violation ").append(std::to_string(violation));
+      res.message.append("; largest violation ").append(detail::to_text(violation));
       if (!res.worst_constraint.empty()) res.message.append(" at ").append(res.worst_constraint);
       fallback();
       res.source = fallback_source_;
@@ -604,7 +609,7 @@ class VpcController {
   bool valid(const std::vector<ArmMeasurement>& m, double t, std::string* why) const {
     const char* where = "[vpc] VpcController::step: ";
     if (!std::isfinite(t)) {
-      *why = std::string(where) + "t = " + std::to_string(t) + "; expected a finite time in s";
+      *why = std::string(where) + "t = " + detail::to_text(t) + "; expected a finite time in s";
       return false;
     }
     if (static_cast<Index>(m.size()) != problem_.arms()) {
@@ -621,7 +626,7 @@ class VpcController {
         return false;
       };
       const auto bad_value = [&](const char* field, Index i, double v, const char* expected) {
-        *why = arm() + field + "[" + std::to_string(i) + "] = " + std::to_string(v) +
+        *why = arm() + field + "[" + std::to_string(i) + "] = " + detail::to_text(v) +
                "; expected " + expected + " (check the sensor that fills it)";
         return false;
       };

@@ -213,9 +213,9 @@ class VpcProblem {
           const double q = s.q0(i);
           if (q > model.upper_limits()(i) + tol || q < model.lower_limits()(i) - tol) {
             *why = "arm " + std::to_string(a + 1) + ": joint " + model.joint_name(i) + " = " +
-                   std::to_string(q) + " rad is outside its limits [" +
-                   std::to_string(model.lower_limits()(i)) + ", " +
-                   std::to_string(model.upper_limits()(i)) +
+                   detail::to_text(q) + " rad is outside its limits [" +
+                   detail::to_text(model.lower_limits()(i)) + ", " +
+                   detail::to_text(model.upper_limits()(i)) +
                    "]; bring the arm back inside its limits before starting the controller";
             return false;
           }
@@ -226,9 +226,9 @@ class VpcProblem {
           const double v = s.s0(f);
           if (v > options_.image_max(f % 2) + tol || v < options_.image_min(f % 2) - tol) {
             *why = "arm " + std::to_string(a + 1) + ": measured feature " + std::to_string(f) +
-                   " (" + (f % 2 == 0 ? "X" : "Y") + ") = " + std::to_string(v) +
-                   " is outside the image bounds [" + std::to_string(options_.image_min(f % 2)) +
-                   ", " + std::to_string(options_.image_max(f % 2)) +
+                   " (" + (f % 2 == 0 ? "X" : "Y") + ") = " + detail::to_text(v) +
+                   " is outside the image bounds [" + detail::to_text(options_.image_min(f % 2)) +
+                   ", " + detail::to_text(options_.image_max(f % 2)) +
                    "]; the target must be in view (widen image_min/image_max if it is)";
             return false;
           }
@@ -246,8 +246,8 @@ class VpcProblem {
     grad_valid_ = false;
     for (Index p = 0; p < nd; ++p) {
       if (d_(p) < options_.d_min - tol) {
-        *why = "distance " + distances_->label(p) + " = " + std::to_string(d_(p)) +
-               " m is already below d_min = " + std::to_string(options_.d_min) +
+        *why = "distance " + distances_->label(p) + " = " + detail::to_text(d_(p)) +
+               " m is already below d_min = " + detail::to_text(options_.d_min) +
                " m; move the arms apart (or lower d_min) before starting the controller";
         return false;
       }
@@ -578,26 +578,26 @@ class VpcProblem {
     VPC_CHECK(!tasks.empty(), w, "no arm; expected at least one ArmTask");
     VPC_CHECK(o.horizon >= 1, w, "horizon = " + std::to_string(o.horizon) + "; expected >= 1");
     VPC_CHECK(std::isfinite(o.dt) && o.dt > 0, w,
-              "dt = " + std::to_string(o.dt) + "; expected a finite period > 0 s");
+              "dt = " + detail::to_text(o.dt) + "; expected a finite period > 0 s");
     VPC_CHECK(std::isfinite(o.velocity_bound_first) && o.velocity_bound_first > 0, w,
-              "velocity_bound_first = " + std::to_string(o.velocity_bound_first) +
+              "velocity_bound_first = " + detail::to_text(o.velocity_bound_first) +
                   "; expected a finite value > 0 rad/s");
     VPC_CHECK(std::isfinite(o.velocity_bound_later) && o.velocity_bound_later > 0, w,
-              "velocity_bound_later = " + std::to_string(o.velocity_bound_later) +
+              "velocity_bound_later = " + detail::to_text(o.velocity_bound_later) +
                   "; expected a finite value > 0 rad/s");
     VPC_CHECK(o.image_min.allFinite() && o.image_max.allFinite() &&
                   (o.image_min.array() < o.image_max.array()).all(),
               w, "image bounds: expected finite image_min < image_max in X and Y");
     VPC_CHECK(std::isfinite(o.d_min) && o.d_min >= 0, w,
-              "d_min = " + std::to_string(o.d_min) + "; expected a finite value >= 0 m");
+              "d_min = " + detail::to_text(o.d_min) + "; expected a finite value >= 0 m");
     VPC_CHECK(std::isfinite(o.terminal_tolerance) && o.terminal_tolerance >= 0, w,
-              "terminal_tolerance = " + std::to_string(o.terminal_tolerance) +
+              "terminal_tolerance = " + detail::to_text(o.terminal_tolerance) +
                   "; expected a finite value >= 0");
     VPC_CHECK(
         std::isfinite(o.input_weight) && o.input_weight >= 0, w,
-        "input_weight = " + std::to_string(o.input_weight) + "; expected a finite value >= 0");
+        "input_weight = " + detail::to_text(o.input_weight) + "; expected a finite value >= 0");
     VPC_CHECK(std::isfinite(o.link_radius) && o.link_radius >= 0, w,
-              "link_radius = " + std::to_string(o.link_radius) + "; expected a finite value >= 0");
+              "link_radius = " + detail::to_text(o.link_radius) + "; expected a finite value >= 0");
     for (std::size_t a = 0; a < tasks.size(); ++a) {
       const ArmTask& t = tasks[a];
       const std::string arm = "arm " + std::to_string(a + 1) + ": ";
@@ -610,9 +610,9 @@ class VpcProblem {
       if (o.image_bounds) {
         for (Index f = 0; f < t.s_star.size(); ++f) {
           VPC_CHECK(t.s_star(f) >= o.image_min(f % 2) && t.s_star(f) <= o.image_max(f % 2), w,
-                    arm + "s_star[" + std::to_string(f) + "] = " + std::to_string(t.s_star(f)) +
-                        " is outside the image bounds [" + std::to_string(o.image_min(f % 2)) +
-                        ", " + std::to_string(o.image_max(f % 2)) +
+                    arm + "s_star[" + std::to_string(f) + "] = " + detail::to_text(t.s_star(f)) +
+                        " is outside the image bounds [" + detail::to_text(o.image_min(f % 2)) +
+                        ", " + detail::to_text(o.image_max(f % 2)) +
                         "]: the target can never be reached; move the target or widen the bounds");
         }
       }
