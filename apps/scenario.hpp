@@ -5,8 +5,10 @@
 ///
 /// App code, not part of the installed library: it includes yaml-cpp. The format is documented in
 /// docs/scenarios.md. Every problem in a file (YAML syntax, unknown or missing key, wrong type,
-/// out-of-range value, missing model file, bad expression, wrong vector size) throws one
-/// ScenarioError whose what() is a single line `<file>: <key.path>: <problem>`.
+/// out-of-range value, missing or malformed model file, bad expression, wrong vector size, a
+/// file too large or nested too deeply) throws one ScenarioError whose what() is a single line
+/// `<file>: <key.path>: <problem>`. Reading only parses and checks: it never runs a simulation,
+/// and the size limits below keep the controller that vpc_run builds from it of a modest size.
 #pragma once
 
 #include <algorithm>
@@ -19,6 +21,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -26,9 +29,14 @@
 #include <utility>
 #include <vector>
 
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <vpc/camera/pinhole_camera.hpp>
+#include <vpc/constraints/collision.hpp>
 #include <vpc/control/nlopt_solver.hpp>
 #include <vpc/control/vpc_controller.hpp>
 #include <vpc/control/vpc_problem.hpp>
@@ -37,6 +45,7 @@
 #include <vpc/geometry/obstacle.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
+#include <vpc/kinematics/urdf_chain.hpp>
 #include <vpc/prediction/feature_predictor.hpp>
 #include <vpc/simulation/closed_loop.hpp>
 #include <vpc/simulation/square_target.hpp>
@@ -61,6 +70,15 @@ class ScenarioError : public vpc::Error {
         key_path_(key_path),
         problem_(one_line(problem)) {}
 
+  /// @brief A failure that no check of the reader anticipated (an exception of a library the
+  /// reader did not catch where it happened). Still one line naming the file, but without a key
+  /// path: is_internal() is true, and the parser's fuzz target reports it as a finding.
+  static ScenarioError internal(const std::string& file, const std::string& what) {
+    ScenarioError e(file, "", "internal error of the scenario reader: " + what);
+    e.internal_ = true;
+    return e;
+  }
+
   /// A YAML syntax error at 1-based line and column.
   static ScenarioError syntax(const std::string& file,
                               int line,
@@ -72,11 +90,15 @@ class ScenarioError : public vpc::Error {
   const std::string& file() const { return file_; }
   const std::string& key_path() const { return key_path_; }
   const std::string& problem() const { return problem_; }
+  /// True for an unanticipated failure (see internal()); false for every diagnosed problem.
+  bool is_internal() const { return internal_; }
 
-  /// Replaces every line break (and tab) by a space.
+  /// Replaces every line break, tab and other control character by a space, so that the message
+  /// is one line and a hostile file cannot send terminal escape sequences.
   static std::string one_line(std::string s) {
     for (char& c : s) {
-      if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+      const unsigned char u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f) c = ' ';
     }
     return s;
   }
@@ -95,6 +117,7 @@ class ScenarioError : public vpc::Error {
   }
 
   std::string file_, key_path_, problem_;
+  bool internal_ = false;
 };
 
 /// An arithmetic expression that cannot be evaluated; the message names the text.
@@ -414,10 +437,126 @@ struct Scenario {
 };
 
 // ------------------------------------------------------------------------------------------------
+// Size limits
+// ------------------------------------------------------------------------------------------------
+
+/// @name Size limits of a scenario
+/// Checked by the reader, each with a message naming the key. They keep the reading itself
+/// bounded, and the controller vpc_run builds from a scenario of a modest size: its dense
+/// matrices grow as horizon² (§5.4's two arms, by controller_size(): about 220 MB at horizon
+/// 100, 22 GB at horizon 1000).
+/// @{
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{1} << 20;  ///< scenario file, 1 MiB.
+inline constexpr std::size_t kMaxModelBytes = std::size_t{16} << 20;    ///< URDF file, 16 MiB.
+inline constexpr long long kMaxHorizon = 100;         ///< controller.horizon: 1 .. 100.
+inline constexpr double kMaxPeriods = 100000;         ///< periods of a run, duration / dt.
+inline constexpr std::size_t kMaxArms = 8;            ///< entries of `arms`.
+inline constexpr std::size_t kMaxTargetPoints = 100;  ///< points of one target.
+inline constexpr std::size_t kMaxObstacles = 100;     ///< entries of `obstacles`.
+/// Dense matrices of the controller, estimated by controller_size(): 1 GiB.
+inline constexpr double kMaxControllerBytes = 1024.0 * 1024.0 * 1024.0;
+/// @}
+
+/// @brief The size of the controller vpc_run builds for a scenario (VpcProblem, VpcController
+/// and NLopt), estimated without building it.
+struct ControllerSize {
+  Index rows = 0;       ///< constraint rows, an upper bound of VpcProblem::rows() (continuous
+                        ///< joints have no limit rows).
+  Index variables = 0;  ///< VpcProblem::variables(): horizon times the total dof.
+  Index distances = 0;  ///< distance pairs per step (vpc::DistanceSet::size()).
+  double bytes = 0.0;   ///< dense matrices: the constraint Jacobian and the solver's copy
+                        ///< (rows x variables each), the Gauss-Newton Hessian and its factor
+                        ///< (variables² each) and each arm's prediction Jacobian.
+};
+
+/// @brief Estimates the controller of `sc` (see ControllerSize).
+/// @throws vpc::Error if the distance pairs cannot be built from the arms and obstacles.
+inline ControllerSize controller_size(const Scenario& sc) {
+  const VpcOptions& c = sc.controller;
+  const double np = c.horizon;
+  std::vector<const ArmModel<double>*> models;
+  double rows_per_step = 0.0, dof = 0.0, predictors = 0.0;
+  for (const ScenarioArm& a : sc.arms) {
+    models.push_back(a.model.get());
+    const double n = static_cast<double>(a.model->dof());
+    const double f = static_cast<double>(a.target.s_star.size());
+    if (c.joint_limits) rows_per_step += 2.0 * n;
+    if (c.image_bounds) rows_per_step += 2.0 * f;
+    dof += n;
+    predictors += (f * np) * (n * np);
+  }
+  DistanceSetOptions dopt;
+  dopt.inter_arm = c.arm_distances;
+  dopt.obstacles = c.obstacle_distances;
+  dopt.link_radius = c.link_radius;
+  ControllerSize size;
+  size.distances = DistanceSet(models, sc.obstacles, dopt).size();
+  const double rows = np * (rows_per_step + static_cast<double>(size.distances)) +
+                      (c.terminal ? static_cast<double>(sc.arms.size()) : 0.0);
+  const double vars = np * dof;
+  size.rows = static_cast<Index>(rows);
+  size.variables = static_cast<Index>(vars);
+  size.bytes = 8.0 * (2.0 * rows * vars + 2.0 * vars * vars + predictors);
+  return size;
+}
+
+// ------------------------------------------------------------------------------------------------
 // Loading
 // ------------------------------------------------------------------------------------------------
 
 namespace detail {
+
+/// The keys of every mapping of the format, by section (`arms[]` is any entry of `arms`).
+inline const std::vector<std::pair<std::string, std::vector<std::string>>>& section_keys() {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> sections = {
+      {"",
+       {"name", "description", "model_file", "joint_convention", "arms", "q_init", "q_star",
+        "obstacles", "controller", "solver", "simulation", "model_comparison"}},
+      {"controller",
+       {"model", "depth", "horizon", "dt", "velocity_bound_first", "velocity_bound_later",
+        "image_min", "image_max", "d_min", "terminal_tolerance", "link_radius", "input_weight",
+        "constraints"}},
+      {"controller.constraints",
+       {"joint_limits", "image_bounds", "arm_distances", "obstacle_distances", "terminal"}},
+      {"solver",
+       {"algorithm", "max_time_s", "max_evaluations", "ftol_rel", "ftol_abs", "xtol_rel",
+        "xtol_abs", "constraint_tolerance", "feasibility_tolerance", "warm_start", "precondition",
+        "precondition_regularization"}},
+      {"simulation",
+       {"duration", "convergence_tolerance", "stop_when_converged", "feature_noise_std", "seed"}},
+      {"arms[]", {"name", "base_link", "camera_link", "q_init", "q_star", "target"}},
+      {"arms[].target", {"square", "points", "s_star", "z_star"}},
+      {"arms[].target.square", {"side", "depth"}},
+      {"obstacles[]", {"name", "sphere", "box", "cylinder", "capsule"}},
+      {"obstacles[].sphere", {"center", "radius"}},
+      {"obstacles[].box", {"center", "rpy", "half_extents"}},
+      {"obstacles[].cylinder", {"center", "rpy", "radius", "length"}},
+      {"obstacles[].capsule", {"center", "rpy", "radius", "length"}},
+  };
+  return sections;
+}
+
+/// The keys of one section of section_keys().
+inline const std::vector<std::string>& keys_of(const std::string& section) {
+  for (const auto& s : section_keys()) {
+    if (s.first == section) return s.second;
+  }
+  throw std::logic_error("scenario reader: no section '" + section + "'");
+}
+
+/// The sections other than `allowed` where `key` is valid, as `controller` or `arms[]`
+/// (at most two, comma separated); empty when there is none.
+inline std::string sections_with(const std::string& key, const std::vector<std::string>& allowed) {
+  std::string found;
+  int n = 0;
+  for (const auto& s : section_keys()) {
+    if (&s.second == &allowed || n == 2) continue;
+    if (std::find(s.second.begin(), s.second.end(), key) != s.second.end()) {
+      found += (n++ ? ", " : "") + (s.first.empty() ? std::string("the top level") : s.first);
+    }
+  }
+  return found;
+}
 
 /// Strips the "[vpc] where: " prefix of a library message.
 inline std::string strip_vpc_prefix(const std::string& m) {
@@ -449,8 +588,38 @@ inline const char* node_kind(const YAML::Node& n) {
   }
 }
 
+/// `text` quoted, shortened to about 60 characters for a message.
+inline std::string quote_text(const std::string& text) {
+  constexpr std::size_t kMax = 60;
+  return "'" + (text.size() <= kMax ? text : text.substr(0, kMax - 3) + "...") + "'";
+}
+
 inline std::string scalar_text(const YAML::Node& n) {
-  return n.IsScalar() ? "'" + n.Scalar() + "'" : std::string(node_kind(n));
+  return n.IsScalar() ? quote_text(n.Scalar()) : std::string(node_kind(n));
+}
+
+/// A YAML spelling of infinity or NaN (`.inf`, `-.Inf`, `.nan`, `nan`, `infinity`, ...).
+inline bool is_non_finite_literal(std::string s) {
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.erase(0, 1);
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s == ".inf" || s == ".nan" || s == "inf" || s == "nan" || s == "infinity";
+}
+
+/// A bare word (`five`, `true`, `fast`) that is not the expression `pi`.
+inline bool is_word(const std::string& s) {
+  if (s.empty() || s == "pi" || s == "PI") return false;
+  if (!std::isalpha(static_cast<unsigned char>(s[0])) && s[0] != '_') return false;
+  return std::all_of(s.begin(), s.end(),
+                     [](unsigned char c) { return std::isalnum(c) || c == '_'; });
+}
+
+/// map[key], or an undefined node when `map` is not a mapping or has no such key. Never throws,
+/// unlike the type tests of a missing key's node (yaml-cpp throws InvalidNode for those).
+inline YAML::Node lookup(const YAML::Node& map, const std::string& key) {
+  if (!map.IsDefined() || !map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node v = map[key];
+  return v.IsDefined() ? v : YAML::Node(YAML::NodeType::Undefined);
 }
 
 /// Range predicates of the readers.
@@ -460,9 +629,13 @@ inline bool is_non_negative(double v) { return v >= 0.0; }
 /// What the readers share: the file name, for the messages, and the overridden key paths.
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  /// @param[in] file      the scenario's name in messages (its path, for a file).
+  /// @param[in] base_dir  the folder a relative model_file is resolved against.
+  Reader(std::string file, std::string base_dir)
+      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   const std::string& file() const { return file_; }
+  const std::string& base_dir() const { return base_dir_; }
   void mark_overridden(const std::string& path) { overridden_.insert(path); }
 
   /// Throws ScenarioError for `path`, with the node's line when it has one.
@@ -491,15 +664,22 @@ class Reader {
     if (!n.IsMap()) fail(path, n, std::string("expected a mapping, got ") + node_kind(n));
     std::set<std::string> seen;
     for (auto it = n.begin(); it != n.end(); ++it) {
-      if (!it->first.IsScalar()) fail(path, it->first, "keys must be plain names");
+      if (!it->first.IsScalar()) {
+        fail(path, it->first,
+             std::string("keys must be plain names, got a key that is ") + node_kind(it->first));
+      }
       const std::string key = it->first.Scalar();
-      const std::string kp = child_path(path, key);
+      const std::string kp = child_path(path, key.empty() ? "''" : key);
       if (!seen.insert(key).second) fail(kp, it->first, "duplicate key");
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         const std::string best = suggest_word(key, allowed);
+        const std::string elsewhere = sections_with(key, allowed);
         std::string msg = "unknown key";
         if (!best.empty()) {
           msg += "; did you mean '" + best + "'?";
+          if (!elsewhere.empty()) msg += " ('" + key + "' is a key of " + elsewhere + ")";
+        } else if (!elsewhere.empty()) {
+          msg += " here; it is a key of " + elsewhere;
         } else {
           msg += "; valid keys here:";
           for (std::size_t i = 0; i < allowed.size(); ++i) {
@@ -522,8 +702,17 @@ class Reader {
 
   double number(const YAML::Node& n, const std::string& path) const {
     if (!n.IsScalar()) fail(path, n, std::string("expected a number, got ") + node_kind(n));
+    const std::string& text = n.Scalar();
+    if (is_non_finite_literal(text)) {
+      fail(path, n, "expected a finite number, got " + quote_text(text));
+    }
+    if (is_word(text)) {
+      fail(path, n,
+           "expected a number (or an expression such as 3*pi/8), got the string " +
+               quote_text(text));
+    }
     try {
-      return evaluate_expression(n.Scalar());
+      return evaluate_expression(text);
     } catch (const ExpressionError& e) {
       fail(path, n, e.what());
     }
@@ -555,16 +744,19 @@ class Reader {
                      bool* out) const {
     if (map[key].IsDefined()) *out = boolean(map[key], child_path(path, key));
   }
+  /// An integer in lo .. hi; `why_max`, if given, explains the upper bound in the message.
   long long integer(const YAML::Node& n,
                     const std::string& path,
                     long long lo,
-                    long long hi) const {
+                    long long hi,
+                    const std::string& why_max = "") const {
     const double v = number(n, path);
     if (v != std::floor(v)) fail(path, n, "expected an integer, got " + scalar_text(n));
     if (v < static_cast<double>(lo) || v > static_cast<double>(hi)) {
       fail(path, n,
            "value " + format(v) + " is out of range; expected " + std::to_string(lo) + " .. " +
-               std::to_string(hi));
+               std::to_string(hi) +
+               (v > static_cast<double>(hi) && !why_max.empty() ? " (" + why_max + ")" : ""));
     }
     return static_cast<long long>(v);
   }
@@ -588,7 +780,7 @@ class Reader {
                      const std::vector<std::string>& choices) const {
     const std::string s = string(n, path);
     if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
-    std::string msg = "unknown value '" + s + "'; expected one of";
+    std::string msg = "unknown value " + quote_text(s) + "; expected one of";
     for (std::size_t i = 0; i < choices.size(); ++i) msg += (i ? ", " : " ") + choices[i];
     const std::string best = suggest_word(s, choices);
     if (!best.empty()) msg += "; did you mean '" + best + "'?";
@@ -621,7 +813,7 @@ class Reader {
   }
 
  private:
-  std::string file_;
+  std::string file_, base_dir_;
   std::set<std::string> overridden_;
 };
 
@@ -683,16 +875,17 @@ inline std::string apply_override(Reader& reader, YAML::Node& root, const std::s
     throw ScenarioError(reader.file(), key,
                         "--set value '" + value_text + "' is not valid YAML: " + e.msg);
   }
-  if (!root.IsMap()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   YAML::Node cur = root;
   std::string display;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::string& p = parts[i];
     const bool last = i + 1 == parts.size();
     if (cur.IsSequence()) {
-      if (!is_index(p) || std::stoul(p) >= cur.size()) {
+      // At most 9 digits: no overflow, and far beyond any list a scenario holds.
+      if (!is_index(p) || p.size() > 9 || std::stoul(p) >= cur.size()) {
         throw ScenarioError(reader.file(), display,
-                            "--set: '" + p + "' is not an index of this list of " +
+                            "--set: " + quote_text(p) + " is not an index of this list of " +
                                 std::to_string(cur.size()) + " entries");
       }
       const std::size_t idx = std::stoul(p);
@@ -705,8 +898,8 @@ inline std::string apply_override(Reader& reader, YAML::Node& root, const std::s
       }
     } else {
       if (!cur.IsMap() && !cur.IsNull()) {
-        throw ScenarioError(reader.file(), display,
-                            "--set: cannot set '" + p + "' inside " + node_kind(cur));
+        throw ScenarioError(reader.file(), display.empty() ? "(root)" : display,
+                            "--set: cannot set " + quote_text(p) + " inside " + node_kind(cur));
       }
       display = child_path(display, p);
       if (last) {
@@ -722,13 +915,14 @@ inline std::string apply_override(Reader& reader, YAML::Node& root, const std::s
   return display;
 }
 
-/// Projects base-frame points into the camera at configuration q; `ok` false if one is behind.
-inline bool project_points(const ArmModel<double>& model,
-                           const VecX& q,
-                           const std::vector<Vec3>& points,
-                           VecX* s,
-                           VecX* z,
-                           Index* bad) {
+/// Projects base-frame points into the camera at configuration q. Returns Ok, or the status of
+/// the first point without an image (behind the camera, or coordinates too large), in *bad.
+inline ProjectionStatus project_points(const ArmModel<double>& model,
+                                       const VecX& q,
+                                       const std::vector<Vec3>& points,
+                                       VecX* s,
+                                       VecX* z,
+                                       Index* bad) {
   ArmData<double> data(model);
   forward_kinematics(model, q, data);
   const Pose cam_T_base = data.base_T_tip.inverse();
@@ -739,13 +933,23 @@ inline bool project_points(const ArmModel<double>& model,
     const Index k = static_cast<Index>(i);
     (*z)(k) = cam_p.z();
     Vec2 si;
-    if (project(cam_p, &si) != ProjectionStatus::Ok) {
+    const ProjectionStatus st = project(cam_p, &si);
+    if (st != ProjectionStatus::Ok) {
       *bad = k;
-      return false;
+      return st;
     }
     s->segment<2>(2 * k) = si;
   }
-  return true;
+  return ProjectionStatus::Ok;
+}
+
+/// Why a target point has no image, for a message: `at` names the configuration.
+inline std::string no_image(ProjectionStatus st, double depth, const std::string& at) {
+  if (st == ProjectionStatus::BehindCamera) {
+    return "is not in front of the camera at " + at + " (depth " + Reader::format(depth) + " m)";
+  }
+  return std::string("has no image at ") + at + ": " + to_string(st) +
+         " (are the coordinates too large?)";
 }
 
 /// Rotation of URDF roll-pitch-yaw angles: R = Rz(yaw) Ry(pitch) Rx(roll).
@@ -760,7 +964,7 @@ inline Obstacle read_obstacle(const Reader& r,
                               const YAML::Node& n,
                               const std::string& path,
                               std::size_t index) {
-  r.check_map(n, path, {"name", "sphere", "box", "cylinder", "capsule"});
+  r.check_map(n, path, keys_of("obstacles[]"));
   std::string shape;
   for (const char* s : {"sphere", "box", "cylinder", "capsule"}) {
     if (n[s].IsDefined()) {
@@ -779,7 +983,7 @@ inline Obstacle read_obstacle(const Reader& r,
   const YAML::Node s = n[shape];
   try {
     if (shape == "sphere") {
-      r.check_map(s, sp, {"center", "radius"});
+      r.check_map(s, sp, keys_of("obstacles[].sphere"));
       const Vec3 c = r.vec3(r.required(s, sp, "center"), child_path(sp, "center"));
       const double radius =
           s["radius"].IsDefined()
@@ -788,10 +992,7 @@ inline Obstacle read_obstacle(const Reader& r,
               : 0.0;
       return Obstacle::sphere(c, radius, name);
     }
-    const std::vector<std::string> keys =
-        shape == "box" ? std::vector<std::string>{"center", "rpy", "half_extents"}
-                       : std::vector<std::string>{"center", "rpy", "radius", "length"};
-    r.check_map(s, sp, keys);
+    r.check_map(s, sp, keys_of("obstacles[]." + shape));
     Pose pose = Pose::Identity();
     pose.translation() = r.vec3(r.required(s, sp, "center"), child_path(sp, "center"));
     if (s["rpy"].IsDefined()) pose.linear() = rpy_rotation(r.vec3(s["rpy"], child_path(sp, "rpy")));
@@ -857,10 +1058,7 @@ inline void check_limits(const Reader& r,
 /// Reads the `controller` section into `c`.
 inline void read_controller(const Reader& r, const YAML::Node& n, VpcOptions* c) {
   const std::string p = "controller";
-  r.check_map(n, p,
-              {"model", "depth", "horizon", "dt", "velocity_bound_first", "velocity_bound_later",
-               "image_min", "image_max", "d_min", "terminal_tolerance", "link_radius",
-               "input_weight", "constraints"});
+  r.check_map(n, p, keys_of("controller"));
   if (n["model"].IsDefined()) {
     const std::string m =
         r.choice(n["model"], child_path(p, "model"), {"global", "local_euler", "local_rk4"});
@@ -874,7 +1072,9 @@ inline void read_controller(const Reader& r, const YAML::Node& n, VpcOptions* c)
                    : DepthPolicy::Desired;
   }
   if (n["horizon"].IsDefined()) {
-    c->horizon = static_cast<int>(r.integer(n["horizon"], child_path(p, "horizon"), 1, 1000));
+    c->horizon = static_cast<int>(
+        r.integer(n["horizon"], child_path(p, "horizon"), 1, kMaxHorizon,
+                  "the controller's matrices grow as horizon squared; the paper uses 5"));
   }
   r.optional_number(n, p, "dt", is_positive, "> 0 s", &c->dt);
   r.optional_number(n, p, "velocity_bound_first", is_positive, "> 0 rad/s",
@@ -903,8 +1103,7 @@ inline void read_controller(const Reader& r, const YAML::Node& n, VpcOptions* c)
   if (n["constraints"].IsDefined()) {
     const YAML::Node k = n["constraints"];
     const std::string kp = child_path(p, "constraints");
-    r.check_map(
-        k, kp, {"joint_limits", "image_bounds", "arm_distances", "obstacle_distances", "terminal"});
+    r.check_map(k, kp, keys_of("controller.constraints"));
     r.optional_bool(k, kp, "joint_limits", &c->joint_limits);
     r.optional_bool(k, kp, "image_bounds", &c->image_bounds);
     r.optional_bool(k, kp, "arm_distances", &c->arm_distances);
@@ -917,10 +1116,7 @@ inline void read_controller(const Reader& r, const YAML::Node& n, VpcOptions* c)
 /// own options).
 inline void read_solver(const Reader& r, const YAML::Node& n, ControllerOptions* s) {
   const std::string p = "solver";
-  r.check_map(n, p,
-              {"algorithm", "max_time_s", "max_evaluations", "ftol_rel", "ftol_abs", "xtol_rel",
-               "xtol_abs", "constraint_tolerance", "feasibility_tolerance", "warm_start",
-               "precondition", "precondition_regularization"});
+  r.check_map(n, p, keys_of("solver"));
   SolverOptions& o = s->solver;
   if (n["algorithm"].IsDefined()) {
     const std::string a =
@@ -948,9 +1144,7 @@ inline void read_solver(const Reader& r, const YAML::Node& n, ControllerOptions*
 /// Reads the `simulation` section into `s`.
 inline void read_simulation(const Reader& r, const YAML::Node& n, SimulationConfig* s) {
   const std::string p = "simulation";
-  r.check_map(
-      n, p,
-      {"duration", "convergence_tolerance", "stop_when_converged", "feature_noise_std", "seed"});
+  r.check_map(n, p, keys_of("simulation"));
   r.optional_number(n, p, "duration", is_positive, "> 0 s", &s->loop.duration);
   r.optional_number(n, p, "convergence_tolerance", is_non_negative, ">= 0",
                     &s->loop.convergence_tolerance);
@@ -963,30 +1157,143 @@ inline void read_simulation(const Reader& r, const YAML::Node& n, SimulationConf
   }
 }
 
-/// Resolves `model_file` relative to the directory of the scenario file and checks it exists.
-inline std::string read_model_file(const Reader& r, const YAML::Node& top) {
+/// @brief Collects what urdfdom reports through console_bridge while a UrdfLog is alive, instead
+/// of letting it print several lines to the standard error: the reader puts the first error in
+/// its one-line message and turns warnings into scenario warnings. One UrdfLog at a time (a
+/// mutex serialises them); the handler it installs lives as long as the program.
+class UrdfLog {
+ public:
+  UrdfLog() : lock_(mutex()) {
+    sink().clear();
+    previous_ = console_bridge::getOutputHandler();
+    console_bridge::useOutputHandler(&sink());
+  }
+  ~UrdfLog() { console_bridge::useOutputHandler(previous_); }
+  UrdfLog(const UrdfLog&) = delete;
+  UrdfLog& operator=(const UrdfLog&) = delete;
+
+  /// The first error reported, on one line; empty if none.
+  const std::string& first_error() const { return sink().error; }
+  /// The warnings reported, one line each, without repeats.
+  const std::vector<std::string>& warnings() const { return sink().warnings; }
+
+ private:
+  struct Sink : console_bridge::OutputHandler {
+    std::string error;
+    std::vector<std::string> warnings;
+    void clear() {
+      error.clear();
+      warnings.clear();
+    }
+    void log(const std::string& text,
+             console_bridge::LogLevel level,
+             const char* /*filename*/,
+             int /*line*/) override {
+      std::string t = ScenarioError::one_line(text);
+      const std::size_t b = t.find_first_not_of(' '), e = t.find_last_not_of(' ');
+      t = b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+      if (t.empty()) return;
+      if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+        if (error.empty()) error = t;
+      } else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN &&
+                 std::find(warnings.begin(), warnings.end(), t) == warnings.end()) {
+        warnings.push_back(t);
+      }
+    }
+  };
+  static Sink& sink() {
+    static Sink s;
+    return s;
+  }
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+
+  std::lock_guard<std::mutex> lock_;
+  console_bridge::OutputHandler* previous_ = nullptr;
+};
+
+/// @brief Reads a whole file, at most `max_bytes` of it, into *text.
+/// @param[in] regular_only  reject anything but a regular file (a pipe could block forever).
+/// @return empty on success, else why the file cannot be read ("does not exist", ...).
+inline std::string read_bounded_file(const std::string& path,
+                                     std::size_t max_bytes,
+                                     bool regular_only,
+                                     std::string* text) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) {
+    return ec && ec != std::errc::no_such_file_or_directory ? "cannot be read: " + ec.message()
+                                                            : "does not exist";
+  }
+  if (fs::is_directory(st)) return "is a folder, not a file";
+  if (regular_only && !fs::is_regular_file(st)) return "is not a regular file";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "cannot be opened (permissions?)";
+  text->clear();
+  std::vector<char> buf(std::size_t{1} << 16);
+  for (;;) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const std::streamsize got = in.gcount();
+    if (got <= 0) break;
+    text->append(buf.data(), static_cast<std::size_t>(got));
+    if (text->size() > max_bytes) {
+      return "is larger than " + std::to_string(max_bytes >> 20) + " MiB, the limit";
+    }
+  }
+  if (in.bad()) return "cannot be read (I/O error)";
+  return std::string();
+}
+
+/// The model file: its absolute path and its text, checked to parse as a URDF robot.
+struct ModelText {
+  std::string path;
+  std::string xml;
+};
+
+/// Resolves `model_file` relative to the reader's base folder (the scenario file's folder), reads
+/// it and checks that urdfdom parses it; urdfdom's warnings go to *warnings.
+inline ModelText read_model_file(const Reader& r,
+                                 const YAML::Node& top,
+                                 std::vector<std::string>* warnings) {
   namespace fs = std::filesystem;
   const YAML::Node n = r.required(top, "", "model_file");
-  const fs::path given = r.string(n, "model_file");
-  const fs::path resolved = given.is_absolute() ? given : fs::path(r.file()).parent_path() / given;
-  std::error_code ec;
-  if (!fs::is_regular_file(resolved, ec)) {
+  const std::string text = r.string(n, "model_file");
+  if (text.empty()) r.fail("model_file", n, "empty path; expected the URDF file of the robot");
+  const fs::path given = text;
+  const fs::path resolved = given.is_absolute() ? given : fs::path(r.base_dir()) / given;
+  ModelText model;
+  const std::string why = read_bounded_file(resolved.string(), kMaxModelBytes, true, &model.xml);
+  if (!why.empty()) {
     r.fail("model_file", n,
-           "model file '" + resolved.string() + "' does not exist" +
+           "model file '" + resolved.string() + "' " + why +
                (given.is_absolute() ? std::string()
                                     : " (resolved relative to the scenario's directory)"));
   }
+  std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(resolved, ec);
-  return (ec ? fs::absolute(resolved) : canonical).string();
+  model.path = (ec ? fs::absolute(resolved, ec) : canonical).string();
+  if (model.path.empty()) model.path = resolved.string();
+  UrdfLog log;
+  if (!urdf::parseURDF(model.xml)) {
+    r.fail("model_file", n,
+           "model file '" + model.path + "' is not a valid URDF robot" +
+               (log.first_error().empty() ? std::string() : ": " + log.first_error()));
+  }
+  for (const std::string& w : log.warnings()) warnings->push_back("model_file: " + w);
+  return model;
 }
 
 /// Reads the links of arms[i] and builds its model (joint vectors and target come later).
 inline ScenarioArm read_arm_links(const Reader& r,
                                   const YAML::Node& a,
                                   std::size_t i,
+                                  const ModelText& model,
                                   const Scenario& sc) {
   const std::string p = index_path("arms", i);
-  r.check_map(a, p, {"name", "base_link", "camera_link", "q_init", "q_star", "target"});
+  r.check_map(a, p, keys_of("arms[]"));
   ScenarioArm arm;
   arm.name = a["name"].IsDefined() ? r.string(a["name"], child_path(p, "name"))
                                    : "arm" + std::to_string(i);
@@ -1003,8 +1310,9 @@ inline ScenarioArm read_arm_links(const Reader& r,
                sc.arms.front().base_link + "'");
   }
   try {
+    UrdfLog log;  // the file parsed once already: nothing new to report.
     arm.model = std::make_shared<const ArmModel<double>>(
-        ArmModel<double>::from_urdf_file(sc.model_file, arm.base_link, arm.camera_link));
+        parse_urdf_chain_string(model.xml, arm.base_link, arm.camera_link, model.path));
   } catch (const vpc::Error& e) {
     // Name the link the model rejects when the message says which one it is.
     const std::string why = strip_vpc_prefix(e.what());
@@ -1013,6 +1321,11 @@ inline ScenarioArm read_arm_links(const Reader& r,
                                                                   : nullptr;
     r.fail(key ? child_path(p, key) : p, key ? a[key] : a,
            "cannot build the chain " + arm.base_link + " -> " + arm.camera_link + ": " + why);
+  }
+  if (arm.model->dof() == 0) {
+    r.fail(child_path(p, "camera_link"), a["camera_link"],
+           "the chain " + arm.base_link + " -> " + arm.camera_link +
+               " has no moving joint; an arm needs at least one");
   }
   if (sc.joint_convention == JointConvention::Pr2Paper && arm.model->dof() != kPr2ArmDof) {
     r.fail(child_path(p, "camera_link"), a["camera_link"],
@@ -1073,7 +1386,7 @@ inline void read_target(const Reader& r,
   const std::string ap = index_path("arms", i);
   const std::string p = child_path(ap, "target");
   const YAML::Node t = r.required(a, ap, "target");
-  r.check_map(t, p, {"square", "points", "s_star", "z_star"});
+  r.check_map(t, p, keys_of("arms[].target"));
   ScenarioTarget& target = arm->target;
   const bool has_square = t["square"].IsDefined(), has_points = t["points"].IsDefined();
   if (has_square == has_points) {
@@ -1089,7 +1402,7 @@ inline void read_target(const Reader& r,
     }
     const std::string sp = child_path(p, "square");
     const YAML::Node s = t["square"];
-    r.check_map(s, sp, {"side", "depth"});
+    r.check_map(s, sp, keys_of("arms[].target.square"));
     target.kind = TargetKind::Square;
     target.side =
         r.number_in(r.required(s, sp, "side"), child_path(sp, "side"), is_positive, "> 0 m");
@@ -1102,10 +1415,19 @@ inline void read_target(const Reader& r,
     }
     ArmData<double> data(*arm->model);
     forward_kinematics(*arm->model, *arm->q_star, data);
-    const SquareTarget sq = square_target(data.base_T_tip, target.depth, target.side);
-    target.points = sq.base_points;
-    target.s_star = sq.s_star;
-    target.z_star = sq.z_star;
+    // A tiny depth or a huge side leaves the corners without a finite image.
+    const std::string no_finite_image = "the square of side " + Reader::format(target.side) +
+                                        " m at depth " + Reader::format(target.depth) +
+                                        " m has no finite image (depth too small for the side)";
+    try {
+      const SquareTarget sq = square_target(data.base_T_tip, target.depth, target.side);
+      target.points = sq.base_points;
+      target.s_star = sq.s_star;
+      target.z_star = sq.z_star;
+    } catch (const vpc::Error&) {
+      r.fail(sp, s, no_finite_image);
+    }
+    if (!target.s_star.allFinite() || !target.z_star.allFinite()) r.fail(sp, s, no_finite_image);
   } else {
     target.kind = TargetKind::Points;
     const std::string pp = child_path(p, "points");
@@ -1115,6 +1437,11 @@ inline void read_target(const Reader& r,
              std::string("expected a non-empty list of [x, y, z] points, got ") +
                  (pts.IsSequence() ? "an empty list" : node_kind(pts)));
     }
+    if (pts.size() > kMaxTargetPoints) {
+      r.fail(pp, pts,
+             std::to_string(pts.size()) + " points; a target has at most " +
+                 std::to_string(kMaxTargetPoints));
+    }
     for (std::size_t k = 0; k < pts.size(); ++k) {
       target.points.push_back(r.vec3(pts[k], index_path(pp, k)));
     }
@@ -1122,10 +1449,11 @@ inline void read_target(const Reader& r,
     VecX s_q, z_q;
     if (arm->q_star) {
       Index bad = -1;
-      if (!project_points(*arm->model, *arm->q_star, target.points, &s_q, &z_q, &bad)) {
+      const ProjectionStatus st =
+          project_points(*arm->model, *arm->q_star, target.points, &s_q, &z_q, &bad);
+      if (st != ProjectionStatus::Ok) {
         r.fail(index_path(pp, static_cast<std::size_t>(bad)), pts,
-               "point is not in front of the camera at q_star (depth " + Reader::format(z_q(bad)) +
-                   " m)");
+               "point " + no_image(st, z_q(bad), "q_star"));
       }
     }
     if (t["s_star"].IsDefined()) {
@@ -1152,10 +1480,11 @@ inline void read_target(const Reader& r,
   }
   // What the camera sees at q_init: every point must be in front of it.
   Index bad = -1;
-  if (!project_points(*arm->model, arm->q_init, target.points, &arm->s_init, &arm->z_init, &bad)) {
+  const ProjectionStatus st =
+      project_points(*arm->model, arm->q_init, target.points, &arm->s_init, &arm->z_init, &bad);
+  if (st != ProjectionStatus::Ok) {
     r.fail(p, t,
-           "target point " + std::to_string(bad) + " is not in front of the camera at q_init " +
-               "(depth " + Reader::format(arm->z_init(bad)) + " m)");
+           "target point " + std::to_string(bad) + " " + no_image(st, arm->z_init(bad), "q_init"));
   }
   for (Index k = 0; k < arm->s_init.size(); ++k) {
     const double v = arm->s_init(k), d = target.s_star(k);
@@ -1171,16 +1500,46 @@ inline void read_target(const Reader& r,
   }
 }
 
+/// Rejects a scenario whose controller would exceed kMaxControllerBytes.
+inline void check_controller_size(const Reader& r, const YAML::Node& top, const Scenario& sc) {
+  ControllerSize size;
+  try {
+    size = controller_size(sc);
+  } catch (const vpc::Error& e) {
+    r.fail(
+        "obstacles", lookup(top, "obstacles"),
+        "cannot build the distance pairs of the arms and obstacles: " + strip_vpc_prefix(e.what()));
+  }
+  if (size.bytes > kMaxControllerBytes) {
+    const auto mb = [](double b) { return std::to_string(static_cast<long long>(b / 1048576.0)); };
+    r.fail("controller.horizon", lookup(lookup(top, "controller"), "horizon"),
+           "the controller would need about " + mb(size.bytes) + " MB of dense matrices (" +
+               std::to_string(size.rows) + " constraint rows x " + std::to_string(size.variables) +
+               " variables at horizon " + std::to_string(sc.controller.horizon) +
+               "); the limit is " + mb(kMaxControllerBytes) +
+               " MB: lower the horizon, or use fewer target points, obstacles or arms");
+  }
+}
+
 /// Resolves a parsed (and overridden) tree.
 inline Scenario resolve(const Reader& r, const YAML::Node& top, Scenario sc) {
-  r.check_map(top, "",
-              {"name", "description", "model_file", "joint_convention", "arms", "q_init", "q_star",
-               "obstacles", "controller", "solver", "simulation", "model_comparison"});
+  if (!top.IsDefined() || top.IsNull()) {
+    r.fail("", top,
+           "the file holds no YAML mapping (empty, or only comments); expected a mapping with at "
+           "least the keys model_file, arms and q_init");
+  }
+  if (!top.IsMap()) {
+    r.fail("", top,
+           std::string("expected a mapping of the scenario's keys (model_file, arms, ...), got ") +
+               (top.IsScalar() ? "the scalar " + scalar_text(top) : node_kind(top)));
+  }
+  r.check_map(top, "", keys_of(""));
   sc.name = top["name"].IsDefined() ? r.string(top["name"], "name")
                                     : std::filesystem::path(r.file()).stem().string();
   if (top["description"].IsDefined()) sc.description = r.string(top["description"], "description");
   r.optional_bool(top, "", "model_comparison", &sc.model_comparison);
-  sc.model_file = read_model_file(r, top);
+  const ModelText model = read_model_file(r, top, &sc.warnings);
+  sc.model_file = model.path;
   if (top["joint_convention"].IsDefined()) {
     sc.joint_convention =
         r.choice(top["joint_convention"], "joint_convention", {"urdf", "pr2_paper"}) == "pr2_paper"
@@ -1190,11 +1549,25 @@ inline Scenario resolve(const Reader& r, const YAML::Node& top, Scenario sc) {
   if (top["controller"].IsDefined()) read_controller(r, top["controller"], &sc.controller);
   if (top["solver"].IsDefined()) read_solver(r, top["solver"], &sc.solver);
   if (top["simulation"].IsDefined()) read_simulation(r, top["simulation"], &sc.simulation);
+  // Blame the key that is set (simulation.duration, else controller.dt), never a missing section.
+  const YAML::Node duration_node = lookup(lookup(top, "simulation"), "duration");
+  const YAML::Node dt_node = lookup(lookup(top, "controller"), "dt");
+  const bool blame_dt = !duration_node.IsDefined() && dt_node.IsDefined();
+  const std::string duration_text =
+      "duration " + Reader::format(sc.simulation.loop.duration) + " s" +
+      (duration_node.IsDefined() ? std::string() : std::string(" (the default)"));
   if (sc.simulation.loop.duration < sc.controller.dt) {
-    r.fail("simulation.duration", top["simulation"]["duration"],
-           "duration " + Reader::format(sc.simulation.loop.duration) +
-               " s is shorter than one period controller.dt = " + Reader::format(sc.controller.dt) +
-               " s");
+    r.fail(blame_dt ? "controller.dt" : "simulation.duration", blame_dt ? dt_node : duration_node,
+           duration_text + " is shorter than one period controller.dt = " +
+               Reader::format(sc.controller.dt) + " s");
+  }
+  // Counted as run_closed_loop() counts them.
+  const double periods = std::ceil(sc.simulation.loop.duration / sc.controller.dt - 1e-9);
+  if (!(periods <= kMaxPeriods)) {
+    r.fail(blame_dt ? "controller.dt" : "simulation.duration", blame_dt ? dt_node : duration_node,
+           duration_text + " is " + Reader::format(periods) +
+               " periods of controller.dt = " + Reader::format(sc.controller.dt) +
+               " s; a run has at most " + Reader::format(kMaxPeriods));
   }
 
   // Arms: links and models first, so that the joint vectors can be sized and checked.
@@ -1204,8 +1577,13 @@ inline Scenario resolve(const Reader& r, const YAML::Node& top, Scenario sc) {
            std::string("expected a non-empty list of arms, got ") +
                (arms.IsSequence() ? "an empty list" : node_kind(arms)));
   }
+  if (arms.size() > kMaxArms) {
+    r.fail(
+        "arms", arms,
+        std::to_string(arms.size()) + " arms; a scenario has at most " + std::to_string(kMaxArms));
+  }
   for (std::size_t i = 0; i < arms.size(); ++i) {
-    sc.arms.push_back(read_arm_links(r, arms[i], i, sc));
+    sc.arms.push_back(read_arm_links(r, arms[i], i, model, sc));
   }
   read_joint_vectors(r, top, arms, "q_init", &sc);
   read_joint_vectors(r, top, arms, "q_star", &sc);
@@ -1218,39 +1596,116 @@ inline Scenario resolve(const Reader& r, const YAML::Node& top, Scenario sc) {
     if (!n.IsSequence() && !n.IsNull()) {
       r.fail("obstacles", n, std::string("expected a list of obstacles, got ") + node_kind(n));
     }
+    if (n.IsSequence() && n.size() > kMaxObstacles) {
+      r.fail("obstacles", n,
+             std::to_string(n.size()) + " obstacles; a scenario has at most " +
+                 std::to_string(kMaxObstacles));
+    }
     for (std::size_t i = 0; n.IsSequence() && i < n.size(); ++i) {
       sc.obstacles.push_back(read_obstacle(r, n[i], index_path("obstacles", i), i));
     }
   }
+  check_controller_size(r, top, sc);
   return sc;
 }
 
 }  // namespace detail
 
-/// @brief Reads, checks and resolves a scenario file.
-/// @param[in] path       the YAML file.
-/// @param[in] overrides  `key.path=value` strings (vpc_run's `--set`), applied to the YAML tree
-///                       before it is resolved; the value is read as YAML (`3`, `[1, 2]`, `pi/8`).
-///                       List entries are addressed as `arms[0].q_init` or `arms.0.q_init`.
+namespace detail {
+
+/// Records where each YAML document starts, and nothing else.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> marks;
+
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&,
+                const std::string&,
+                YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&,
+                       const std::string&,
+                       YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&,
+                  const std::string&,
+                  YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+/// @brief Parses the one YAML document of `text`.
+/// Not YAML::LoadAll(): on a document that starts with a token it cannot use (a lone ',')
+/// yaml-cpp 0.7 makes no progress and LoadAll() loops for ever, adding empty documents. So the
+/// first two documents are scanned with a parser, a second start at the same place is a syntax
+/// error, and only then is the text loaded.
+/// @throws ScenarioError for more than one document or a stuck parser; YAML::ParserException.
+inline YAML::Node load_one_document(const std::string& text, const std::string& name) {
+  {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentStarts starts;
+    while (starts.marks.size() < 2 && parser.HandleNextDocument(starts)) {
+    }
+    if (starts.marks.size() == 2) {
+      const YAML::Mark& m = starts.marks[1];
+      if (m.pos == starts.marks[0].pos) {
+        const std::size_t at = static_cast<std::size_t>(std::max(m.pos, 0));
+        throw ScenarioError::syntax(name, m.line + 1, m.column + 1,
+                                    at < text.size()
+                                        ? "unexpected " + quote_text(text.substr(at, 1))
+                                        : std::string("unexpected token"));
+      }
+      throw ScenarioError(name, "",
+                          "the file holds several YAML documents (a second one starts at line " +
+                              std::to_string(m.line + 1) + "); a scenario is one");
+    }
+  }
+  return YAML::Load(text);
+}
+
+}  // namespace detail
+
+/// @brief Reads, checks and resolves a scenario held in memory: what load_scenario() does after
+/// reading the file. Entry point of the parser's fuzz target too.
+/// @param[in] text       the YAML text, at most kMaxScenarioBytes.
+/// @param[in] name       the scenario's name in messages (load_scenario() passes the file's path);
+///                       its stem is the default `name`, and Scenario::source_file is set to it.
+/// @param[in] base_dir   the folder a relative `model_file` is resolved against (the file's
+///                       folder, for load_scenario()); "" is the current folder.
+/// @param[in] overrides  as for load_scenario().
 /// @return the fully resolved scenario.
-/// @throws ScenarioError for every problem (one line naming the file, the key path and the
-///         problem); no other exception escapes.
-inline Scenario load_scenario(const std::string& path,
-                              const std::vector<std::string>& overrides = {}) {
-  detail::Reader r(path);
+/// @throws ScenarioError for every problem (one line naming `name`, the key path and the
+///         problem); no other exception escapes. It only parses and checks: it never runs a
+///         simulation, and the size limits (kMaxHorizon, ...) bound what it reads and builds.
+inline Scenario load_scenario_string(const std::string& text,
+                                     const std::string& name,
+                                     const std::string& base_dir,
+                                     const std::vector<std::string>& overrides = {}) {
+  detail::Reader r(name, base_dir);
   try {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ScenarioError(path, "", "cannot open the scenario file");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
+    if (text.size() > kMaxScenarioBytes) {
+      throw ScenarioError(name, "",
+                          "the file is " + std::to_string(text.size()) +
+                              " bytes; a scenario file is at most " +
+                              std::to_string(kMaxScenarioBytes) + " bytes (1 MiB)");
+    }
     YAML::Node root;
     try {
-      root = YAML::Load(buffer.str());
+      root = detail::load_one_document(text, name);
+    } catch (const YAML::DeepRecursion& e) {
+      throw ScenarioError::syntax(
+          name, e.mark.line + 1, e.mark.column + 1,
+          "the document is nested more than " + std::to_string(e.depth() - 1) + " levels deep");
     } catch (const YAML::ParserException& e) {
-      throw ScenarioError::syntax(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+      throw ScenarioError::syntax(name, e.mark.line + 1, e.mark.column + 1, e.msg);
     }
     Scenario sc;
-    sc.source_file = path;
+    sc.source_file = name;
     for (const std::string& o : overrides) {
       detail::apply_override(r, root, o);
       sc.overrides.push_back(o);
@@ -1259,13 +1714,36 @@ inline Scenario load_scenario(const std::string& path,
     return detail::resolve(r, top, std::move(sc));
   } catch (const ScenarioError&) {
     throw;
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(path, "", std::string("YAML error: ") + e.what());
   } catch (const vpc::Error& e) {
-    throw ScenarioError(path, "", detail::strip_vpc_prefix(e.what()));
+    throw ScenarioError::internal(name, detail::strip_vpc_prefix(e.what()));
   } catch (const std::exception& e) {
-    throw ScenarioError(path, "", e.what());
+    throw ScenarioError::internal(name, e.what());
+  } catch (...) {
+    throw ScenarioError::internal(name, "unknown exception");
   }
+}
+
+/// @brief Reads, checks and resolves a scenario file.
+/// @param[in] path       the YAML file (at most kMaxScenarioBytes); a relative `model_file` in it
+///                       is resolved against its folder.
+/// @param[in] overrides  `key.path=value` strings (vpc_run's `--set`), applied to the YAML tree
+///                       before it is resolved; the value is read as YAML (`3`, `[1, 2]`, `pi/8`).
+///                       List entries are addressed as `arms[0].q_init` or `arms.0.q_init`.
+/// @return the fully resolved scenario.
+/// @throws ScenarioError for every problem (one line naming the file, the key path and the
+///         problem); no other exception escapes.
+inline Scenario load_scenario(const std::string& path,
+                              const std::vector<std::string>& overrides = {}) {
+  std::string text;
+  std::string why;
+  try {
+    why = detail::read_bounded_file(path, kMaxScenarioBytes, false, &text);
+  } catch (const std::exception& e) {
+    throw ScenarioError::internal(path, e.what());
+  }
+  if (!why.empty()) throw ScenarioError(path, "", "the scenario file " + why);
+  return load_scenario_string(text, path, std::filesystem::path(path).parent_path().string(),
+                              overrides);
 }
 
 // ------------------------------------------------------------------------------------------------

@@ -15,16 +15,104 @@ if(TARGET vpc_run)
                      ${CMAKE_CURRENT_SOURCE_DIR}/run_vpc_run.cmake)
   endfunction()
   set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad)
+  # One malformed file per case: exit code 2 and one line `<file>: <key.path>: <problem>`.
+  # bad_case(<name> <expected text>...): runs vpc_run on bad/<name>.yaml.
+  function(bad_case name)
+    vpc_run_test(${name} 2 "${_bad}/${name}.yaml" "${ARGN}")
+  endfunction()
+  # YAML syntax, and files that are not one mapping.
   vpc_run_test(syntax_error 2 "${_bad}/syntax.yaml" "syntax.yaml:;YAML syntax error")
-  vpc_run_test(unknown_key 2 "${_bad}/unknown_key.yaml"
-               "unknown_key.yaml: controller.horizn: unknown key;did you mean 'horizon'")
-  vpc_run_test(missing_model 2 "${_bad}/missing_model.yaml" "missing_model.yaml: model_file;no_such_robot.urdf")
-  vpc_run_test(out_of_range 2 "${_bad}/out_of_range.yaml" "out_of_range.yaml: controller.d_min")
-  vpc_run_test(missing_file 2 "${_bad}/nonexistent.yaml" "nonexistent.yaml")
+  bad_case(lone_comma "lone_comma.yaml:1:1: YAML syntax error: unexpected ','")
+  bad_case(empty "empty.yaml: (root): the file holds no YAML mapping")
+  bad_case(scalar "scalar.yaml: (root): expected a mapping of the scenario's keys"
+           "got the scalar 'just a sentence")
+  bad_case(list "list.yaml: (root): expected a mapping of the scenario's keys" "got a list")
+  bad_case(two_documents "two_documents.yaml: the file holds several YAML documents"
+           "a second one starts at line 8")
+  bad_case(duplicate_key "duplicate_key.yaml: controller.horizon: duplicate key (line 10)")
+  # Missing and unknown keys, with the nearest valid key.
+  bad_case(missing_arms "missing_arms.yaml: arms: missing required key")
+  bad_case(unknown_key "unknown_key.yaml: controller.horizn: unknown key; did you mean 'horizon'?")
+  bad_case(unknown_key_top "unknown_key_top.yaml: controler: unknown key; did you mean 'controller'?")
+  bad_case(unknown_key_constraints
+           "unknown_key_constraints.yaml: controller.constraints.terminl: unknown key; did you mean 'terminal'?")
+  bad_case(unknown_key_deep
+           "unknown_key_deep.yaml: arms[0].target.square.dept: unknown key; did you mean 'depth'? (line 5)")
+  bad_case(misplaced_key "misplaced_key.yaml: horizon: unknown key here; it is a key of controller")
+  bad_case(control_chars "control_chars.yaml: controller. [31mhorizon: unknown key")
+  # Wrong types and sizes.
+  bad_case(string_for_number
+           "string_for_number.yaml: controller.dt: expected a number (or an expression such as 3*pi/8), got the string 'fast'")
+  bad_case(map_for_list "map_for_list.yaml: q_init: expected a list of numbers, got a mapping")
+  bad_case(list_for_map "list_for_map.yaml: simulation: expected a mapping, got a list")
+  bad_case(string_for_bool
+           "string_for_bool.yaml: controller.constraints.terminal: expected true or false, got 'maybe'")
+  bad_case(unknown_choice "unknown_choice.yaml: controller.model: unknown value 'rk4'"
+           "did you mean 'local_rk4'?")
+  bad_case(horizon_fraction "horizon_fraction.yaml: controller.horizon: expected an integer, got '2.5'")
+  bad_case(q_init_length "q_init_length.yaml: q_init: expected 7 values, got 6")
+  bad_case(image_min_length "image_min_length.yaml: controller.image_min: expected 2 values, got 3")
+  # Values out of range, not finite, or beyond the size limits.
+  bad_case(horizon_zero "horizon_zero.yaml: controller.horizon: value 0 is out of range; expected 1 .. 100")
+  bad_case(horizon_huge "horizon_huge.yaml: controller.horizon: value 1000000000 is out of range; expected 1 .. 100"
+           "grow as horizon squared")
+  bad_case(dt_zero "dt_zero.yaml: controller.dt: value 0 is out of range; expected > 0 s")
+  bad_case(dt_negative "dt_negative.yaml: controller.dt: value -0.05 is out of range; expected > 0 s")
+  bad_case(out_of_range "out_of_range.yaml: controller.d_min: value -0.1 is out of range; expected >= 0 m")
+  bad_case(image_bounds_reversed
+           "image_bounds_reversed.yaml: controller.image_min[0]: image_min[0] = 4 must be < image_max[0] = -4")
+  bad_case(terminal_tolerance_negative
+           "terminal_tolerance_negative.yaml: controller.terminal_tolerance: value -0.5 is out of range; expected >= 0")
+  bad_case(nan_value "nan_value.yaml: controller.d_min: expected a finite number, got '.nan'")
+  bad_case(inf_value "inf_value.yaml: simulation.duration: expected a finite number, got '.inf'")
+  bad_case(overflow_value "overflow_value.yaml: controller.link_radius: cannot evaluate '1e999': the result is not finite")
+  bad_case(joint_beyond_limits
+           "joint_beyond_limits.yaml: q_init[3]: joint r_elbow_flex_joint = 1 rad is outside the model's limits [-2.3213, 0]")
+  bad_case(duration_huge "duration_huge.yaml: simulation.duration: duration 1000000000 s is 20000000000 periods"
+           "a run has at most 100000")
+  bad_case(dt_above_duration
+           "dt_above_duration.yaml: controller.dt: duration 10 s (the default) is shorter than one period controller.dt = 20 s")
+  # The model file: missing, a folder, not a URDF, without the link or without a joint.
+  bad_case(missing_model "missing_model.yaml: model_file: model file '"
+           "no_such_robot.urdf' does not exist")
+  bad_case(model_is_folder "model_is_folder.yaml: model_file: model file '" "is a folder, not a file")
+  bad_case(broken_urdf "broken_urdf.yaml: model_file: model file '" "broken.urdf' is not a valid URDF robot: Error reading end tag.")
+  bad_case(unknown_link "unknown_link.yaml: arms[0].camera_link: cannot build the chain" "tip link 'r_camera' not found")
+  bad_case(no_joint_chain "no_joint_chain.yaml: arms[0].camera_link: the chain torso_lift_link -> torso_lift_link has no moving joint")
+  vpc_run_test(missing_file 2 "${_bad}/nonexistent.yaml" "nonexistent.yaml: the scenario file does not exist")
+  vpc_run_test(folder_as_file 2 "${_bad}" "bad: the scenario file is a folder, not a file")
+
+  # Generated cases, too large or too deep to keep as files: a 1.1 MB file, 600 nested lists,
+  # a 100001-value q_init, a target of 101 points and 101 obstacles.
+  set(_gen ${CMAKE_CURRENT_BINARY_DIR}/bad)
+  set(_arm "model_file: ${VPC_MODELS_DIR}/pr2_arms.urdf\narms:\n  - {name: right, base_link: torso_lift_link, camera_link: r_camera_optical_frame,\n     target: {square: {side: 0.1, depth: 1.0}}}\nq_star: [-0.2, 0, 0, 0, 0, 0, 0]\n")
+  string(REPEAT "# a scenario file far larger than any real one\n" 24000 _text)
+  file(WRITE ${_gen}/huge_file.yaml "${_text}")
+  string(REPEAT "[" 600 _open)
+  string(REPEAT "]" 600 _close)
+  file(WRITE ${_gen}/deep_nesting.yaml "model_file: ${_open}${_close}\n")
+  string(REPEAT "0, " 100000 _text)
+  file(WRITE ${_gen}/huge_list.yaml "${_arm}q_init: [${_text}0]\n")
+  string(REPEAT "[2, 0, 0], " 100 _text)
+  string(REPLACE "{square: {side: 0.1, depth: 1.0}}" "{points: [${_text}[2, 0, 0.1]]}" _points "${_arm}")
+  file(WRITE ${_gen}/too_many_points.yaml "${_points}q_init: [0, 0, 0, 0, 0, 0, 0]\n")
+  string(REPEAT "  - sphere: {center: [1, 0, 0]}\n" 101 _text)
+  file(WRITE ${_gen}/too_many_obstacles.yaml "${_arm}q_init: [0, 0, 0, 0, 0, 0, 0]\nobstacles:\n${_text}")
+  vpc_run_test(huge_file 2 "${_gen}/huge_file.yaml" "huge_file.yaml: the scenario file is larger than 1 MiB, the limit")
+  vpc_run_test(deep_nesting 2 "${_gen}/deep_nesting.yaml"
+               "deep_nesting.yaml:1:;YAML syntax error: the document is nested more than 499 levels deep")
+  vpc_run_test(huge_list 2 "${_gen}/huge_list.yaml" "huge_list.yaml: q_init: expected 7 values, got 100001")
+  vpc_run_test(too_many_points 2 "${_gen}/too_many_points.yaml"
+               "too_many_points.yaml: arms[0].target.points: 101 points; a target has at most 100")
+  vpc_run_test(too_many_obstacles 2 "${_gen}/too_many_obstacles.yaml"
+               "too_many_obstacles.yaml: obstacles: 101 obstacles; a scenario has at most 100")
   vpc_run_test(bad_option 2 "--frobnicate" "unknown option '--frobnicate'")
   vpc_run_test(bad_override 2
                "${PROJECT_SOURCE_DIR}/examples/scenarios/5.2-collision-free.yaml;--set;controller.horizon=0"
                "controller.horizon")
+  vpc_run_test(bad_override_index 2
+               "${PROJECT_SOURCE_DIR}/examples/scenarios/5.2-collision-free.yaml;--set;arms[99999999999999999999].name=x"
+               "5.2-collision-free.yaml: arms: --set: '99999999999999999999' is not an index of this list of 2 entries")
   # A short run of section 5.1 writes every output (not converged in 0.5 s: exit code 1).
   set(_out ${CMAKE_CURRENT_BINARY_DIR}/run-5.1)
   vpc_run_test(writes_outputs 1

@@ -280,6 +280,7 @@ class ScenarioFiles : public ::testing::Test {
       EXPECT_NE(what.find(problem), std::string::npos) << what;
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
       EXPECT_EQ(what.find("[vpc]"), std::string::npos) << what;
+      EXPECT_FALSE(e.is_internal()) << what;
     } catch (const std::exception& e) {
       ADD_FAILURE() << "not a ScenarioError: " << e.what();
     }
@@ -573,6 +574,219 @@ TEST_F(ScenarioFiles, OverridesApplyAndBadKeysAreReported) {
   expect_error(base_yaml(), "arms", "not an index", {"arms[5].name=x"});
   expect_error(base_yaml(), "controller.horizon", "cannot set", {"controller.horizon.x=1"});
   expect_error(base_yaml(), "controller.dt", "not valid YAML", {"controller.dt=[1, "});
+  // An index too long for any integer type is an index error, not an overflow.
+  expect_error(base_yaml(), "arms", "'99999999999999999999' is not an index of this list of 2",
+               {"arms[99999999999999999999].name=x"});
+  expect_error("42\n", "(root)", "--set: cannot set 'controller' inside a scalar",
+               {"controller.horizon=3"});
+}
+
+// --- Malformed files (tests/apps/bad/ holds one file per class, run through vpc_run) -----------
+
+// The text entry point reads like the file one; a relative model_file is resolved against the
+// folder it is given, and messages name the name it is given.
+TEST_F(ScenarioFiles, StringEntryPointReadsLikeTheFile) {
+  const Scenario from_file = load_scenario(write(base_yaml()));
+  const Scenario from_text = vpc::app::load_scenario_string(base_yaml(), "inline.yaml", "");
+  EXPECT_EQ(from_text.name, "inline");
+  EXPECT_EQ(from_text.source_file, "inline.yaml");
+  ASSERT_EQ(from_text.arms.size(), from_file.arms.size());
+  EXPECT_EQ(from_text.arms[1].target.s_star, from_file.arms[1].target.s_star);
+  EXPECT_EQ(from_text.model_file, from_file.model_file);
+
+  const std::string relative =
+      edited(std::string(VPC_MODELS_DIR) + "/pr2_arms.urdf", "pr2_arms.urdf");
+  const Scenario sc = vpc::app::load_scenario_string(relative, "relative.yaml", VPC_MODELS_DIR);
+  EXPECT_EQ(sc.model_file, from_file.model_file);
+  try {
+    vpc::app::load_scenario_string(relative, "relative.yaml", dir_.string());
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(
+        what.rfind("relative.yaml: model_file: model file '" + (dir_ / "pr2_arms.urdf").string() +
+                       "' does not exist (resolved relative to the scenario's directory)",
+                   0),
+        0u)
+        << what;
+    EXPECT_EQ(e.key_path(), "model_file");
+    EXPECT_FALSE(e.is_internal());
+  }
+}
+
+// Files that are not one YAML mapping, or too large or too deep to read.
+TEST_F(ScenarioFiles, FilesThatAreNotOneMappingAreNamed) {
+  expect_error("", "(root)", "the file holds no YAML mapping (empty, or only comments)");
+  expect_error("# only a comment\n", "(root)", "the file holds no YAML mapping");
+  expect_error(
+      "42\n", "(root)",
+      "expected a mapping of the scenario's keys (model_file, arms, ...), got the scalar '42'");
+  expect_error("- a\n- b\n", "(root)", "got a list");
+  expect_error(base_yaml() + "---\n" + base_yaml(), "", "several YAML documents");
+  // yaml-cpp's LoadAll() loops for ever on a lone ',' (found by the fuzz target).
+  expect_error(",\n", "", ":1:1: YAML syntax error: unexpected ','");
+  expect_error("model_file: " + std::string(600, '[') + std::string(600, ']') + "\n", "",
+               "YAML syntax error: the document is nested more than 499 levels deep");
+  expect_error(std::string(vpc::app::kMaxScenarioBytes + 1, '#'), "",
+               "the scenario file is larger than 1 MiB, the limit");
+  expect_error(base_yaml() + "? [a, b]\n: 1\n", "(root)", "keys must be plain names");
+  const std::string folder = dir_.string();
+  try {
+    load_scenario(folder);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()), folder + ": the scenario file is a folder, not a file");
+  }
+}
+
+// Non-finite numbers and bare words are named as such, not as failed expressions.
+TEST_F(ScenarioFiles, NonFiniteNumbersAndWordsAreNamed) {
+  for (const std::string v : {".nan", ".NaN", ".inf", "-.inf", "+.Inf", "nan", "inf", "Infinity"}) {
+    expect_error(edited("  dt: 0.05", "  dt: " + v), "controller.dt",
+                 "expected a finite number, got '" + v + "'");
+  }
+  expect_error(edited("  dt: 0.05", "  dt: fast"), "controller.dt",
+               "expected a number (or an expression such as 3*pi/8), got the string 'fast'");
+  expect_error(edited("  horizon: 5", "  horizon: true"), "controller.horizon",
+               "got the string 'true'");
+  expect_error(edited("  dt: 0.05", "  dt: 1e999"), "controller.dt", "the result is not finite");
+  expect_error(edited("  dt: 0.05", "  dt: " + std::string(200, 'x')), "controller.dt",
+               "got the string '" + std::string(57, 'x') + "...'");
+  EXPECT_DOUBLE_EQ(load_scenario(write(edited("  dt: 0.05", "  dt: pi/60"))).controller.dt,
+                   kPi / 60);
+}
+
+// A valid key in the wrong section says where it belongs.
+TEST_F(ScenarioFiles, MisplacedKeysNameTheirSection) {
+  expect_error(base_yaml() + "horizon: 5\n", "horizon",
+               "unknown key here; it is a key of controller");
+  expect_error(edited("  duration: 2", "  duration: 2\n  dt: 0.05"), "simulation.dt",
+               "unknown key here; it is a key of controller");
+  expect_error(edited("  horizon: 5", "  horizon: 5\n  duration: 3"), "controller.duration",
+               "it is a key of simulation");
+  expect_error(base_yaml() + "side: 1\n", "side", "it is a key of arms[].target.square");
+}
+
+// What the file holds never puts a control character (a terminal escape) in the message.
+TEST_F(ScenarioFiles, MessagesHoldNoControlCharacters) {
+  const std::string path = write(base_yaml() + "solver: {\"\\e[2J\\a\\x01x\\ty\": 1}\n");
+  try {
+    load_scenario(path);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    for (const char c : what) EXPECT_GE(static_cast<unsigned char>(c), 0x20) << what;
+    EXPECT_NE(what.find("solver. [2J  x y: unknown key"), std::string::npos) << what;
+  }
+}
+
+// The model file: a folder, not a URDF (urdfdom's report in the one line, nothing printed),
+// empty, a chain without a joint.
+TEST_F(ScenarioFiles, BadModelFilesAreNamed) {
+  const std::string model = std::string(VPC_MODELS_DIR) + "/pr2_arms.urdf";
+  expect_error(edited(model, VPC_MODELS_DIR), "model_file", "is a folder, not a file");
+  const std::string broken =
+      write("<robot name=\"broken\">\n  <link name=\"torso_lift_link\"/>\n", "broken.urdf");
+  ::testing::internal::CaptureStderr();
+  expect_error(edited(model, broken), "model_file",
+               "model file '" + broken + "' is not a valid URDF robot: ");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  expect_error(edited(model, write("", "empty.urdf")), "model_file", "is not a valid URDF robot");
+  expect_error(edited("camera_link: r_camera_optical_frame", "camera_link: torso_lift_link"),
+               "arms[0].camera_link",
+               "the chain torso_lift_link -> torso_lift_link has no moving joint");
+}
+
+// Without a simulation section the default duration is checked against controller.dt, and the
+// message names dt (yaml-cpp used to throw "invalid node" here: an internal error).
+TEST_F(ScenarioFiles, DefaultDurationIsCheckedAgainstDt) {
+  std::string y = edited("  dt: 0.05", "  dt: 20");
+  y.erase(y.find("simulation:\n"));
+  expect_error(y, "controller.dt",
+               "duration 10 s (the default) is shorter than one period controller.dt = 20 s");
+  expect_error(
+      edited("  dt: 0.05", "  dt: 1e-6"), "simulation.duration",
+      "duration 2 s is 2000000 periods of controller.dt = 1e-06 s; a run has at most 100000");
+}
+
+// The size limits: horizon, length of the run, arms, points, obstacles, controller memory.
+TEST_F(ScenarioFiles, SizeLimitsAreNamed) {
+  EXPECT_EQ(load_scenario(write(edited("  horizon: 5", "  horizon: 100"))).controller.horizon, 100);
+  expect_error(edited("  horizon: 5", "  horizon: 101"), "controller.horizon",
+               "value 101 is out of range; expected 1 .. 100 (the controller's matrices grow as "
+               "horizon squared; the paper uses 5)");
+  // 5000 s at 50 ms is exactly the limit of 100000 periods.
+  EXPECT_NO_THROW(load_scenario(write(edited("  duration: 2", "  duration: 5000"))));
+  expect_error(edited("  duration: 2", "  duration: 5000.1"), "simulation.duration",
+               "100002 periods of controller.dt = 0.05 s; a run has at most 100000");
+
+  std::string arms = "model_file: " + std::string(VPC_MODELS_DIR) + "/pr2_arms.urdf\narms:\n";
+  for (int i = 0; i < 9; ++i) {
+    arms += "  - {name: a" + std::to_string(i) +
+            ", base_link: torso_lift_link, camera_link: r_camera_optical_frame,\n"
+            "     target: {square: {side: 0.1, depth: 1}}}\n";
+  }
+  expect_error(arms, "arms", "9 arms; a scenario has at most 8");
+
+  const auto points = [](int n) {
+    std::string list;
+    for (int i = 0; i < n; ++i)
+      list += (i ? ", [2, 0, " : "[2, 0, ") + std::to_string(i * 0.001) + "]";
+    return list;
+  };
+  const std::string one_arm = "model_file: " + std::string(VPC_MODELS_DIR) +
+                              "/pr2_arms.urdf\n"
+                              "arms:\n"
+                              "  - base_link: torso_lift_link\n"
+                              "    camera_link: r_camera_optical_frame\n"
+                              "    q_init: [0, 0, 0, 0, 0, 0, 0]\n"
+                              "    q_star: [-pi/8, 0, 0, 0, 0, 0, 0]\n"
+                              "    target: {points: [POINTS]}\n";
+  std::string text = one_arm;
+  text.replace(text.find("POINTS"), 6, points(101));
+  expect_error(text, "arms[0].target.points", "101 points; a target has at most 100");
+
+  std::string obstacles = "obstacles:\n";
+  for (int i = 0; i < 101; ++i) obstacles += "  - sphere: {center: [1, 0, 0]}\n";
+  expect_error(base_yaml() + obstacles, "obstacles", "101 obstacles; a scenario has at most 100");
+
+  // Two arms of 100 points at horizon 100: each limit holds, but the controller would need about
+  // 1.5 GB.
+  text = one_arm + one_arm.substr(one_arm.find("  - base_link"));
+  text.replace(text.rfind("r_camera_optical_frame"), 22, "l_camera_optical_frame");
+  text.replace(text.find("POINTS"), 6, points(100));
+  text.replace(text.find("POINTS"), 6, points(100));
+  EXPECT_NO_THROW(load_scenario(write(text)));
+  expect_error(text + "controller: {horizon: 100}\n", "controller.horizon",
+               "the controller would need about");
+  expect_error(text + "controller: {horizon: 100}\n", "controller.horizon",
+               "MB: lower the horizon, or use fewer target points, obstacles or arms");
+}
+
+// controller_size() bounds the controller that is built from the scenario.
+TEST(Scenario, ControllerSizeBoundsTheController) {
+  for (const std::string& file : paper_files()) {
+    SCOPED_TRACE(file);
+    const Scenario sc = load_scenario(scenario_path(file));
+    std::vector<vpc::ArmTask> tasks;
+    for (const auto& a : sc.arms) tasks.push_back({*a.model, a.target.s_star, a.target.z_star});
+    const vpc::VpcProblem problem(tasks, sc.obstacles, sc.controller);
+    const vpc::app::ControllerSize size = vpc::app::controller_size(sc);
+    EXPECT_EQ(size.variables, problem.variables());
+    EXPECT_GE(size.rows, problem.rows());
+    EXPECT_EQ(size.distances, problem.distance_set().size());
+    EXPECT_GT(size.bytes, 8.0 * static_cast<double>(problem.rows() * problem.variables()));
+    EXPECT_LT(size.bytes, vpc::app::kMaxControllerBytes);
+  }
+}
+
+// Unanticipated failures are flagged, and only they.
+TEST(Scenario, InternalErrorsAreFlagged) {
+  const ScenarioError e = ScenarioError::internal("f.yaml", "boom");
+  EXPECT_TRUE(e.is_internal());
+  EXPECT_STREQ(e.what(), "f.yaml: internal error of the scenario reader: boom");
+  EXPECT_FALSE(ScenarioError("f.yaml", "a", "b").is_internal());
+  EXPECT_FALSE(ScenarioError::syntax("f.yaml", 1, 2, "x").is_internal());
 }
 
 // --- JSON ---------------------------------------------------------------------------------------

@@ -1,0 +1,2 @@
+- model_file: ../../../models/pr2_arms.urdf
+- arms: []

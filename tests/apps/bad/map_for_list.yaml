@@ -1,0 +1,7 @@
+# Malformed scenario (ctest vpc_run_map_for_list): a mapping where a list is expected
+model_file: ../../../models/pr2_arms.urdf
+arms:
+  - {name: right, base_link: torso_lift_link, camera_link: r_camera_optical_frame,
+     target: {square: {side: 0.1, depth: 1.0}}}
+q_init: {r_shoulder_pan_joint: 0}
+q_star: [-0.2, 0, 0, 0, 0, 0, 0]

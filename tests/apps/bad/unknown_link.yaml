@@ -1,0 +1,7 @@
+# Malformed scenario (ctest vpc_run_unknown_link): a camera link that is not in the model
+model_file: ../../../models/pr2_arms.urdf
+arms:
+  - {name: right, base_link: torso_lift_link, camera_link: r_camera,
+     target: {square: {side: 0.1, depth: 1.0}}}
+q_init: [0, 0, 0, 0, 0, 0, 0]
+q_star: [-0.2, 0, 0, 0, 0, 0, 0]
