@@ -521,7 +521,7 @@ inline const std::vector<std::pair<std::string, std::vector<std::string>>>& sect
       {"solver",
        {"algorithm", "max_time_s", "max_evaluations", "ftol_rel", "ftol_abs", "xtol_rel",
         "xtol_abs", "constraint_tolerance", "feasibility_tolerance", "warm_start", "precondition",
-        "precondition_regularization"}},
+        "precondition_regularization", "screening", "screening_margin"}},
       {"simulation",
        {"duration", "convergence_tolerance", "stop_when_converged", "feature_noise_std", "seed"}},
       {"arms[]", {"name", "base_link", "camera_link", "q_init", "q_star", "target"}},
@@ -1139,6 +1139,8 @@ inline void read_solver(const Reader& r, const YAML::Node& n, ControllerOptions*
   r.optional_bool(n, p, "precondition", &s->precondition);
   r.optional_number(n, p, "precondition_regularization", is_positive, "> 0",
                     &s->precondition_regularization);
+  r.optional_bool(n, p, "screening", &s->screening);
+  r.optional_number(n, p, "screening_margin", is_positive, "> 0", &s->screening_margin);
 }
 
 /// Reads the `simulation` section into `s`.
@@ -2063,6 +2065,10 @@ inline std::string to_json(const Scenario& sc) {
   w.value(sc.solver.precondition);
   w.key("precondition_regularization");
   w.value(sc.solver.precondition_regularization);
+  w.key("screening");
+  w.value(sc.solver.screening);
+  w.key("screening_margin");
+  w.value(sc.solver.screening_margin);
   w.end_object();
 
   const SimulationConfig& sim = sc.simulation;

@@ -330,7 +330,9 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
                                  "  feasibility_tolerance: 1e-5\n"
                                  "  warm_start: false\n"
                                  "  precondition: false\n"
-                                 "  precondition_regularization: 1e-3\n")),
+                                 "  precondition_regularization: 1e-3\n"
+                                 "  screening: true\n"
+                                 "  screening_margin: 0.25\n")),
                     {"controller.input_weight=0.01", "controller.link_radius=0.02"});
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, 0.01);
   EXPECT_DOUBLE_EQ(sc.controller.link_radius, 0.02);
@@ -347,6 +349,8 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
   EXPECT_FALSE(s.warm_start);
   EXPECT_FALSE(s.precondition);
   EXPECT_DOUBLE_EQ(s.precondition_regularization, 1e-3);
+  EXPECT_TRUE(s.screening);
+  EXPECT_DOUBLE_EQ(s.screening_margin, 0.25);
   EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, 2.0);
   EXPECT_DOUBLE_EQ(sc.simulation.loop.convergence_tolerance, 1e-3);
   EXPECT_FALSE(sc.simulation.loop.stop_when_converged);
