@@ -11,3 +11,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vpc_run.cpp)
   target_link_libraries(vpc_run PRIVATE vpc_app vpc_warnings)
   target_compile_definitions(vpc_run PRIVATE VPC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 endif()
+
+# vpc_campaign: randomized closed-loop campaigns (apps/campaign.hpp, docs/robustness-campaign.md).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vpc_campaign.cpp)
+  find_package(Threads REQUIRED)
+  add_executable(vpc_campaign vpc_campaign.cpp)
+  target_link_libraries(vpc_campaign PRIVATE vpc_app vpc_warnings Threads::Threads)
+  target_compile_definitions(vpc_campaign PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")
+endif()

@@ -121,3 +121,25 @@ if(TARGET vpc_run)
                ${_out}/model_errors.csv ${_out}/features_arm0.png ${_out}/joints.png
                ${_out}/distances.png ${_out}/arms_3d.png ${_out}/model_errors.png)
 endif()
+
+# vpc_campaign (apps/campaign.hpp): the generator, the ground-truth counters, the command line, and
+# a short campaign that must finish with no ground-truth violation and write campaign.json.
+if(TARGET vpc_app)
+  find_package(Threads REQUIRED)
+  vpc_add_test(test_campaign test_campaign.cpp)
+  target_link_libraries(test_campaign PRIVATE vpc_app Threads::Threads)
+endif()
+if(TARGET vpc_campaign)
+  set(_campaign ${CMAKE_CURRENT_BINARY_DIR}/campaign-short)
+  add_test(NAME vpc_campaign_short
+           COMMAND ${CMAKE_COMMAND} -DVPC_RUN=$<TARGET_FILE:vpc_campaign>
+                   "-DARGS=--n;8;--jobs;2;--seed;1;--duration;2;--quiet;--out;${_campaign}" -DRC=0
+                   "-DEXPECT=d_min 0, joint limits 0, velocity bound 0"
+                   "-DFILES=${_campaign}/campaign.json;${_campaign}/runs.csv" -P
+                   ${CMAKE_CURRENT_SOURCE_DIR}/run_vpc_run.cmake)
+  set_tests_properties(vpc_campaign_short PROPERTIES TIMEOUT 300)
+  add_test(NAME vpc_campaign_bad_option
+           COMMAND ${CMAKE_COMMAND} -DVPC_RUN=$<TARGET_FILE:vpc_campaign> "-DARGS=--n;zero" -DRC=2
+                   "-DEXPECT=vpc_campaign: --n: expected an integer >= 1, got 'zero'" -P
+                   ${CMAKE_CURRENT_SOURCE_DIR}/run_vpc_run.cmake)
+endif()
