@@ -12,7 +12,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vpc_run.cpp)
   target_compile_definitions(vpc_run PRIVATE VPC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 endif()
 
-# vpc_campaign: randomized closed-loop campaigns (apps/campaign.hpp, docs/robustness-campaign.md).
+# vpc_campaign: randomized closed-loop campaigns (apps/campaign.hpp, docs/robustness.md).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vpc_campaign.cpp)
   find_package(Threads REQUIRED)
   add_executable(vpc_campaign vpc_campaign.cpp)

@@ -1,6 +1,6 @@
 /// @file
 /// @brief vpc_campaign: randomized closed-loop campaigns of the two PR2 arms against the
-/// ground-truth simulator (docs/robustness-campaign.md).
+/// ground-truth simulator (docs/robustness.md).
 ///
 /// Scenario i of a campaign is a pure function of (seed, i): random starts near the paper's
 /// q_init, 1-3 targets per arm in the shared zone in front of the robot (each seen at S* from a

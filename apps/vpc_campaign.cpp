@@ -1,7 +1,7 @@
 // vpc_campaign: N randomized closed-loop scenarios of the two PR2 arms (random starts, sequences
 // of targets in the shared zone, obstacles, feature noise, depth error, swaying targets), run in
 // parallel, every applied step checked in the simulator's ground truth
-// (docs/robustness-campaign.md).
+// (docs/robustness.md).
 //
 // Usage: vpc_campaign [--n N] [--seed S] [--jobs J] [--out DIR] [--duration T] [--only I]
 //                     [--model URDF] [--quiet]
