@@ -72,6 +72,76 @@ TEST(NloptSolver, EvaluationCapAndReversedBounds) {
   EXPECT_EQ(solver2.solve(p, y, {1, 1}, {-1, -1}).status, vpc::SolverStatus::InvalidArguments);
 }
 
+// A problem given by two functions, for the faults that need their own objective or constraints.
+template <class F, class C>
+struct Functions {
+  F f;
+  C c;
+  vpc::Index m;
+  vpc::Index rows() const { return m; }
+  double objective(const double* x, double* g) { return f(x, g); }
+  void constraints(const double* x, double* r, double* g) { c(x, r, g); }
+};
+template <class F, class C>
+Functions<F, C> functions(F f, C c, vpc::Index m) {
+  return {f, c, m};
+}
+
+// A gradient that points uphill (a poisoned derivative): every line search fails, the run ends at
+// the evaluation cap with a finite point, and nothing claims convergence.
+TEST(NloptSolver, UphillGradientEndsAtTheCapWithAFinitePoint) {
+  vpc::SolverOptions o;
+  o.max_evaluations = 50;
+  vpc::NloptSolver solver(2, 1, o);
+  auto p = functions(
+      [](const double* x, double* g) {
+        if (g != nullptr) {
+          g[0] = -2 * (x[0] - 1);
+          g[1] = -2 * (x[1] - 2);
+        }
+        return (x[0] - 1) * (x[0] - 1) + (x[1] - 2) * (x[1] - 2);
+      },
+      [](const double* x, double* r, double* g) {
+        r[0] = x[0] + x[1] - 2;
+        if (g != nullptr) g[0] = g[1] = 1;
+      },
+      1);
+  std::vector<double> x{0, 0};
+  const auto out = solver.solve(p, x, {-10, -10}, {10, 10});
+  EXPECT_EQ(out.status, vpc::SolverStatus::MaxEvaluations) << out.nlopt_code;
+  EXPECT_EQ(out.evaluations, 50);
+  EXPECT_TRUE(std::isfinite(x[0]) && std::isfinite(x[1]));
+}
+
+// x0 <= -1 and x0 >= 1: the linearised constraints cannot hold together. SLSQP relaxes them, its
+// subproblem becomes singular, and NLopt says roundoff limited.
+TEST(NloptSolver, IncompatibleConstraintsAreRoundoffLimited) {
+  vpc::NloptSolver solver(2, 2, vpc::SolverOptions{});
+  auto p = functions(
+      [](const double* x, double* g) {
+        if (g != nullptr) {
+          g[0] = 2 * x[0];
+          g[1] = 2 * x[1];
+        }
+        return x[0] * x[0] + x[1] * x[1];
+      },
+      [](const double* x, double* r, double* g) {
+        r[0] = x[0] + 1;
+        r[1] = 1 - x[0];
+        if (g != nullptr) {
+          g[0] = 1;
+          g[1] = 0;
+          g[2] = -1;
+          g[3] = 0;
+        }
+      },
+      2);
+  std::vector<double> x{0, 0};
+  const auto out = solver.solve(p, x, {-10, -10}, {10, 10});
+  EXPECT_EQ(out.status, vpc::SolverStatus::RoundoffLimited) << out.nlopt_code;
+  EXPECT_TRUE(std::isfinite(x[0]) && std::isfinite(x[1]));
+}
+
 TEST(NloptSolver, BadOptionsThrowAtConstruction) {
   vpc::SolverOptions o;
   o.max_time_s = 0;

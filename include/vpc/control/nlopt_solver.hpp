@@ -26,12 +26,13 @@ enum class SolverStatus {
   Converged,  ///< NLOPT_SUCCESS, FTOL/XTOL/STOPVAL reached: a local optimum (check feasibility).
   MaxEvaluations,    ///< NLOPT_MAXEVAL_REACHED: the evaluation cap stopped the run.
   MaxTime,           ///< NLOPT_MAXTIME_REACHED: the time budget stopped the run.
-  RoundoffLimited,   ///< NLOPT_ROUNDOFF_LIMITED: no further progress in floating point.
+  RoundoffLimited,   ///< NLOPT_ROUNDOFF_LIMITED: no further progress in floating point; SLSQP
+                     ///< gives it for singular subproblems, e.g. incompatible linearised
+                     ///< constraints.
   CallbackError,     ///< a callback threw or produced a non-finite value; the run was stopped.
   InvalidArguments,  ///< NLOPT_INVALID_ARGS (e.g. x0 outside the bounds, reversed bounds).
   OutOfMemory,       ///< NLOPT_OUT_OF_MEMORY.
-  Failure,           ///< NLOPT_FAILURE or NLOPT_FORCED_STOP without a callback error; also
-                     ///< SLSQP's "incompatible linearised constraints" and singular subproblems.
+  Failure,           ///< NLOPT_FAILURE or NLOPT_FORCED_STOP without a callback error.
 };
 
 /// Human-readable name of a SolverStatus.
