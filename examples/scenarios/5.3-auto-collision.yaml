@@ -44,6 +44,11 @@ controller:
   image_max: [4, 4]         # S_max
   d_min: 0.1                # D_min, metres
   terminal_tolerance: 0.5   # delta_tc (not given by the paper)
+  # lambda of lambda |x|^2 added to eq. (11): not in the paper. Eq. (11) is flat along whole
+  # directions (the arms' redundancy, the later inputs), so its minimiser is not unique and a solve
+  # truncated at the evaluation cap wanders there; 1e-7 makes it unique and small enough that the loops still converge to
+  # 1e-4 (docs/benchmarks.md, "Levers"). 0 gives the paper's cost.
+  input_weight: 1e-7
   constraints: {joint_limits: true, image_bounds: true, arm_distances: true,
                 obstacle_distances: true, terminal: true}
 

@@ -90,7 +90,8 @@ TEST(Scenario, PaperFilesHaveThePapersValues) {
     EXPECT_DOUBLE_EQ(c.d_min, 0.1);
     EXPECT_TRUE(c.joint_limits && c.image_bounds && c.arm_distances && c.obstacle_distances &&
                 c.terminal);
-    EXPECT_DOUBLE_EQ(c.input_weight, 0.0);
+    // Sections 5.2-5.5 add 1e-7 |x|^2 to eq. (11) (the file says why); 5.1 keeps the paper's cost.
+    EXPECT_DOUBLE_EQ(c.input_weight, f == 0 ? 0.0 : 1e-7);
     EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, durations[f]);
     // An evaluation cap, not wall time, bounds each solve.
     EXPECT_EQ(sc.solver.solver.algorithm, NLOPT_LD_SLSQP);
@@ -915,7 +916,7 @@ TEST(Scenario, JsonIsValidAndComplete) {
                           "\"max_time_s\": 1",
                           "\"max_evaluations\": 60",
                           "\"precondition\": true",
-                          "\"input_weight\": 0",
+                          "\"input_weight\": 1e-07",
                           "\"simulation\"",
                           "\"duration\": 15",
                           "\"r_camera_optical_frame\"",
