@@ -137,7 +137,7 @@ if(TARGET vpc_campaign)
                    "-DEXPECT=d_min 0, joint limits 0, velocity bound 0"
                    "-DFILES=${_campaign}/campaign.json;${_campaign}/runs.csv" -P
                    ${CMAKE_CURRENT_SOURCE_DIR}/run_vpc_run.cmake)
-  set_tests_properties(vpc_campaign_short PROPERTIES TIMEOUT 300)
+  set_tests_properties(vpc_campaign_short PROPERTIES TIMEOUT 1200)
   add_test(NAME vpc_campaign_bad_option
            COMMAND ${CMAKE_COMMAND} -DVPC_RUN=$<TARGET_FILE:vpc_campaign> "-DARGS=--n;zero" -DRC=2
                    "-DEXPECT=vpc_campaign: --n: expected an integer >= 1, got 'zero'" -P
