@@ -1153,9 +1153,9 @@ inline void read_simulation(const Reader& r, const YAML::Node& n, SimulationConf
   r.optional_bool(n, p, "stop_when_converged", &s->loop.stop_when_converged);
   r.optional_number(n, p, "feature_noise_std", is_non_negative, ">= 0", &s->feature_noise_std);
   if (n["seed"].IsDefined()) {
-    // 2^53: every integer up to it is exact in the double the expression evaluates to.
-    s->seed = static_cast<std::uint64_t>(
-        r.integer(n["seed"], child_path(p, "seed"), 0, 9007199254740992LL));
+    // The simulator's std::mt19937 takes a 32-bit seed: a larger one would be truncated.
+    s->seed =
+        static_cast<std::uint64_t>(r.integer(n["seed"], child_path(p, "seed"), 0, 4294967295LL));
   }
 }
 

@@ -178,7 +178,7 @@ int run(const Args& args) {
   vpc::VpcController controller(tasks, sc.obstacles, o, sc.solver);
   vpc::SimulatorOptions so;
   so.feature_noise_std = sc.simulation.feature_noise_std;
-  so.seed = static_cast<unsigned>(sc.simulation.seed);
+  so.seed = static_cast<unsigned>(sc.simulation.seed);  // 0 ... 2^32 - 1, checked by the reader
   vpc::Simulator sim(models, targets, so);
   sim.reset(q0);
 

@@ -449,6 +449,9 @@ TEST_F(ScenarioFiles, OutOfRangeValuesAreNamed) {
   expect_error(edited("  dt: 0.05", "  dt: 0.05\n  terminal_tolerance: -1"),
                "controller.terminal_tolerance", "expected >= 0");
   expect_error(edited("  duration: 2", "  duration: 0"), "simulation.duration", "expected > 0");
+  // The simulator's generator takes a 32-bit seed: 2^32 would be truncated to 0.
+  expect_error(edited("  duration: 2", "  duration: 2\n  seed: 4294967296"), "simulation.seed",
+               "out of range");
   expect_error(edited("  duration: 2", "  duration: 0.01"), "simulation.duration",
                "shorter than one period");
   expect_error(edited("  dt: 0.05", "  dt: 0.05\n  input_weight: -1e-3"), "controller.input_weight",
