@@ -158,10 +158,18 @@ class VpcProblem {
   Index variables() const { return nx_; }
   Index rows() const { return static_cast<Index>(rows_.size()); }
   Index total_dof() const { return nq_; }
-  const ArmTask& task(Index a) const { return slots_[static_cast<std::size_t>(a)]->task; }
-  Index x_offset(Index a) const { return slots_[static_cast<std::size_t>(a)]->x_offset; }
-  Index q_offset(Index a) const { return slots_[static_cast<std::size_t>(a)]->q_offset; }
-  const RowInfo& row(Index r) const { return rows_[static_cast<std::size_t>(r)]; }
+  /// Task, offset in x and offset in q of arm a (0-based; throws InvalidArgument out of range).
+  const ArmTask& task(Index a) const { return slot("VpcProblem::task", a).task; }
+  Index x_offset(Index a) const { return slot("VpcProblem::x_offset", a).x_offset; }
+  Index q_offset(Index a) const { return slot("VpcProblem::q_offset", a).q_offset; }
+  /// What constraint row r is (0-based; throws InvalidArgument out of range).
+  const RowInfo& row(Index r) const {
+    VPC_CHECK(r >= 0 && r < rows(), "VpcProblem::row",
+              "row " + std::to_string(r) + " out of range; expected 0 .. " +
+                  std::to_string(rows() - 1) + " (the problem has " + std::to_string(rows()) +
+                  " constraint rows)");
+    return rows_[static_cast<std::size_t>(r)];
+  }
   const DistanceSet& distance_set() const { return *distances_; }
   /// Box bounds of eq. (13): first step and later steps.
   const std::vector<double>& lower_bounds() const { return lower_; }
@@ -572,6 +580,14 @@ class VpcProblem {
     VecX q0, s0, z0;
     VecX e;  // feature error of one predicted step (work space)
   };
+
+  const Slot& slot(const char* where, Index a) const {
+    VPC_CHECK(a >= 0 && a < arms(), where,
+              "arm " + std::to_string(a) + " out of range; expected 0 .. " +
+                  std::to_string(arms() - 1) + " (the problem has " + std::to_string(arms()) +
+                  " arms)");
+    return *slots_[static_cast<std::size_t>(a)];
+  }
 
   static void validate(const std::vector<ArmTask>& tasks, const VpcOptions& o) {
     const char* w = "VpcProblem";
