@@ -550,7 +550,7 @@ TEST(Simulator, NonFiniteTargetPointNamesTheArmAndThePoint) {
   std::vector<Vec3> points = points_in_front();
   points[1].y() = kNan;
   EXPECT_INVALID(vpc::Simulator({right_arm()}, {vpc::SimulatedTarget{points, {}}}),
-                 "[vpc] Simulator: target of arm 0: points[1] = (1.5, nan, 0)",
+                 "[vpc] Simulator: targets[0].points[1] = (1.5, nan, 0)",
                  "expected finite coordinates in metres");
 }
 
@@ -565,9 +565,9 @@ TEST(Simulator, NonFiniteJointVectorNamesTheArmAndTheEntry) {
   vpc::Simulator sim({right_arm()}, {vpc::SimulatedTarget{points_in_front(), {}}});
   VecX q = VecX::Zero(7);
   q(4) = kNan;
-  EXPECT_INVALID(sim.reset({q}), "[vpc] Simulator::reset: arm 0: q0[4] = nan",
+  EXPECT_INVALID(sim.reset({q}), "[vpc] Simulator::reset: arms[0]: q0[4] = nan",
                  "expected finite joint values");
-  EXPECT_INVALID(sim.step({q}, 0.05), "[vpc] Simulator::step: arm 0: dq[4] = nan");
+  EXPECT_INVALID(sim.step({q}, 0.05), "[vpc] Simulator::step: arms[0]: dq[4] = nan");
   EXPECT_INVALID(sim.reset({VecX::Zero(7)}, kInf), "t0 = inf; expected a finite time in s");
 }
 
@@ -631,7 +631,7 @@ TEST(RunClosedLoop, SimulatorOfOtherArmsThrows) {
   vpc::Simulator planar({planar_arm()}, {vpc::SimulatedTarget{points_in_front(), {}}});
   double d_arms = 0.0, d_obstacle = 0.0;
   EXPECT_INVALID(vpc::true_distances(controller.problem(), planar, &d_arms, &d_obstacle),
-                 "[vpc] true_distances: arm 0: the simulator's arm has 2 joints and the "
+                 "[vpc] true_distances: arms[0]: the simulator's arm has 2 joints and the "
                  "controller's 7");
 }
 

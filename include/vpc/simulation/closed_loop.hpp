@@ -64,7 +64,7 @@ inline void check_same_arms(const char* where, const VpcProblem& problem, const 
                 "; expected the same arms in the same order (one simulated arm per ArmTask)");
   for (Index a = 0; a < sim.arms(); ++a) {
     VPC_CHECK(sim.model(a).dof() == problem.task(a).model.dof(), where,
-              "arm " + std::to_string(a) + ": the simulator's arm has " +
+              "arms[" + std::to_string(a) + "]: the simulator's arm has " +
                   std::to_string(sim.model(a).dof()) + " joints and the controller's " +
                   std::to_string(problem.task(a).model.dof()) +
                   "; expected the same arms in the same order");

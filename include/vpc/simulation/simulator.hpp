@@ -70,11 +70,11 @@ class Simulator {
                   "; expected a finite standard deviation >= 0 (normalised units; 0 for none)");
     for (std::size_t i = 0; i < targets_.size(); ++i) {
       VPC_CHECK(!targets_[i].points.empty(), kWhere,
-                "target of arm " + std::to_string(i) + " has no point; expected at least one");
+                "targets[" + std::to_string(i) + "] has no point; expected at least one");
       for (std::size_t k = 0; k < targets_[i].points.size(); ++k) {
         const Vec3& p = targets_[i].points[k];
         VPC_CHECK(p.allFinite(), kWhere,
-                  "target of arm " + std::to_string(i) + ": points[" + std::to_string(k) +
+                  "targets[" + std::to_string(i) + "].points[" + std::to_string(k) +
                       "] = " + detail::vector_text(p) +
                       "; expected finite coordinates in metres (base frame)");
       }
@@ -199,7 +199,7 @@ class Simulator {
   }
 
   void check_arm_vector(const char* where, const char* what, std::size_t i, const VecX& v) const {
-    const std::string name = "arm " + std::to_string(i) + ": " + what;
+    const std::string name = "arms[" + std::to_string(i) + "]: " + what;
     VPC_CHECK_SIZE(where, name.c_str(), arms_[i].dof(), v.size());
     VPC_CHECK_FINITE(v, where, name, "finite joint values");
   }
