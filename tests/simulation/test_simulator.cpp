@@ -183,7 +183,7 @@ TEST(Simulator, BadArgumentsThrow) {
   } catch (const vpc::InvalidArgument& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("[vpc] Simulator::reset: "), std::string::npos) << msg;
-    EXPECT_NE(msg.find("arm 1"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("arms[1]: q0"), std::string::npos) << msg;
     EXPECT_NE(msg.find("expected size 7, got 6"), std::string::npos) << msg;
   }
   EXPECT_THROW(sim.reset({kQr}), vpc::InvalidArgument);
