@@ -1,5 +1,6 @@
 // The receding-horizon controller in closed loop against the ground-truth simulator: it
 // converges, and every constraint holds in the simulator's truth at every applied step.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -180,6 +181,58 @@ TEST(VpcController, InfeasibleStateGivesZeroCommand) {
   EXPECT_EQ(r.source, vpc::CommandSource::Zero);
   EXPECT_EQ(r.command[0].norm(), 0.0);
   EXPECT_NE(r.message.find("r_elbow_flex_joint"), std::string::npos) << r.message;
+}
+
+// The applied command is the first input: q0 + T_s u0 must be inside the joint limits, not only
+// to the solver's feasibility tolerance. A state on the tolerance band beyond the elbow's upper
+// limit (accepted by the state check) and a solver stopped at its first point: the command moves
+// the joint back onto its limit, and stays inside the velocity box.
+TEST(VpcController, FirstInputKeepsTheNextJointStateInsideItsLimits) {
+  for (const int evaluations : {1, 60}) {
+    SCOPED_TRACE("max_evaluations = " + std::to_string(evaluations));
+    Scene s;
+    add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+    vpc::ControllerOptions co = deterministic();
+    co.solver.max_evaluations = evaluations;
+    const vpc::VpcOptions o;
+    vpc::VpcController controller(s.tasks, {}, o, co);
+    const vpc::ArmModel<double>& model = s.models[0];
+    vpc::VecX q = vpc::VecX::Zero(7);
+    q(3) = model.upper_limits()(3) + 0.5 * co.feasibility_tolerance;
+    vpc::Simulator sim(s.models, s.targets);
+    sim.reset({q});
+    const vpc::CameraMeasurement m = sim.measure(0);
+    const vpc::StepResult r = controller.step({{q, m.s, m.z}}, 0.0);
+    ASSERT_NE(r.source, vpc::CommandSource::Zero) << vpc::to_string(r.status) << ": " << r.message;
+    const vpc::VecX q1 = q + o.dt * r.command[0];
+    for (vpc::Index i = 0; i < model.dof(); ++i) {
+      if (model.is_continuous(i)) continue;
+      EXPECT_LE(q1(i), model.upper_limits()(i) + 1e-15) << model.joint_name(i);
+      EXPECT_GE(q1(i), model.lower_limits()(i) - 1e-15) << model.joint_name(i);
+    }
+    EXPECT_LE(r.command[0].cwiseAbs().maxCoeff(), o.velocity_bound_first);
+  }
+}
+
+// A goal the arm reaches only with the elbow beyond its upper limit: the loop presses the joint
+// against the limit for many periods, and the ground truth never crosses it by more than
+// rounding (the solver alone leaves it up to 1e-12 rad beyond, and up to its tolerance).
+TEST(VpcController, PressingAgainstAJointLimitNeverCrossesIt) {
+  Scene s;
+  const vpc::ArmModel<double> model = pr2_arm("r");
+  vpc::VecX q_star = pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0);
+  q_star(3) = model.upper_limits()(3) + 0.3;
+  vpc::VecX q0 = q_star;
+  q0(3) = model.upper_limits()(3) - 0.02;
+  add_arm(s, model, q0, q_star);
+  const vpc::ClosedLoopResult r = run(s, {}, vpc::VpcOptions{}, 1.5);
+  int pressing = 0;
+  for (const vpc::LoopRecord& rec : r.records) {
+    EXPECT_GE(rec.min_joint_margin, -1e-14) << "t=" << rec.t;
+    if (rec.min_joint_margin < 1e-9) ++pressing;
+  }
+  EXPECT_GE(pressing, 5) << "the elbow should work against its limit; " << r.records.size()
+                         << " periods";
 }
 
 // Any number of arms: the two PR2 arms and a third, smaller arm above them.

@@ -702,6 +702,7 @@ class VpcController {
         const std::size_t k = static_cast<std::size_t>(i);
         x[k] = std::min(std::max(xv_(i), problem_.lower_bounds()[k]), problem_.upper_bounds()[k]);
       }
+      limit_first_input(x);
       const bool broken = out.status == SolverStatus::CallbackError ||
                           out.status == SolverStatus::InvalidArguments ||
                           out.status == SolverStatus::OutOfMemory;
@@ -722,6 +723,34 @@ class VpcController {
     solver_.set_max_time(options_.solver.max_time_s);
     out.evaluations = evaluations;
     return out;
+  }
+
+  // The joint-limit rows of eq. (14) are met by SLSQP only to its tolerance, and the applied
+  // command is the first input: move it so that q0 + T_s u0 is inside the limits of every
+  // non-continuous joint, then inside the velocity box again (which wins, so the applied velocity
+  // bound always holds). It is a no-op for a point already inside, and moves a point the re-check
+  // would accept by at most feasibility_tolerance / T_s; every constraint is re-checked
+  // afterwards at the moved point. Used on the solver's point, the initial guess and the
+  // fallback plan, so that every applied command keeps the next joint state inside.
+  void limit_first_input(std::vector<double>& x) const {
+    if (!problem_.options().joint_limits) return;
+    const double dt = problem_.options().dt;
+    for (Index a = 0; a < problem_.arms(); ++a) {
+      const ArmModel<double>& model = problem_.task(a).model;
+      const VecX& q0 = q_[static_cast<std::size_t>(a)];
+      const Index off = problem_.x_offset(a);
+      for (Index i = 0; i < model.dof(); ++i) {
+        if (model.is_continuous(i)) continue;
+        const std::size_t k = static_cast<std::size_t>(off + i);
+        const double q1 = q0(i) + dt * x[k];
+        if (q1 > model.upper_limits()(i)) {
+          x[k] = (model.upper_limits()(i) - q0(i)) / dt;
+        } else if (q1 < model.lower_limits()(i)) {
+          x[k] = (model.lower_limits()(i) - q0(i)) / dt;
+        }
+        x[k] = std::min(std::max(x[k], problem_.lower_bounds()[k]), problem_.upper_bounds()[k]);
+      }
+    }
   }
 
   double recheck(const Eigen::Ref<const VecX>& x, Index* worst) {
@@ -745,11 +774,15 @@ class VpcController {
     return worst;
   }
 
-  // x0_ = the last plan shifted by one step (the last input repeated), inside the bounds.
+  // x0_ = the last plan shifted by one step (the last input repeated), inside the bounds, with its
+  // first input inside the joint limits; zero without a plan.
   void initial_guess() {
     const Index np = problem_.options().horizon;
     std::fill(x0_.begin(), x0_.end(), 0.0);
-    if (!options_.warm_start || !have_plan_) return;
+    if (!options_.warm_start || !have_plan_) {
+      limit_first_input(x0_);
+      return;
+    }
     for (Index a = 0; a < problem_.arms(); ++a) {
       const Index n = problem_.task(a).model.dof();
       const Index off = problem_.x_offset(a);
@@ -763,6 +796,7 @@ class VpcController {
         }
       }
     }
+    limit_first_input(x0_);
   }
 
   // The remainder of the last feasible plan if it is still feasible from this state, else zero.
@@ -782,6 +816,7 @@ class VpcController {
         }
       }
     }
+    limit_first_input(shifted);
     Index worst = -2;
     const double v = recheck(Eigen::Map<const VecX>(shifted.data(), problem_.variables()), &worst);
     if (v <= options_.feasibility_tolerance) {
