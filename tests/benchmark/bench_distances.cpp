@@ -13,16 +13,14 @@
 #include <vpc/geometry/segment_distance.hpp>
 
 #include "bench_common.hpp"
+#include "support/pr2_setup.hpp"
 #include "support/random.hpp"
 
 namespace {
 
-constexpr vpc::Index kHorizon = 5;
+using vpc::test::pr2_arm;
 
-vpc::ArmModel<double> pr2(const std::string& side) {
-  return vpc::ArmModel<double>::from_urdf_file(std::string(VPC_MODELS_DIR) + "/pr2_arms.urdf",
-                                               "torso_lift_link", side + "_camera_optical_frame");
-}
+constexpr vpc::Index kHorizon = 5;
 
 // One segment–segment distance with closest points (random pairs, cycled).
 void BM_SegmentSegmentDistance(benchmark::State& state) {
@@ -76,7 +74,7 @@ BENCHMARK(BM_LinkObstacleDistance)->DenseRange(0, 3)->Apply(vpc::bench::spread);
 // Arg 0: FK done beforehand (compute() only); arg 1: FK of both arms included at every step.
 void BM_DistanceSetHorizon(benchmark::State& state) {
   const bool with_fk = state.range(0) != 0;
-  const vpc::ArmModel<double> right = pr2("r"), left = pr2("l");
+  const vpc::ArmModel<double> right = pr2_arm("r"), left = pr2_arm("l");
   const vpc::DistanceSet set(
       {&right, &left}, {vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")});
   vpc::test::Random rng(11);
@@ -121,7 +119,7 @@ BENCHMARK(BM_DistanceSetHorizon)->ArgName("fk")->Arg(0)->Arg(1)->Apply(vpc::benc
 enum class SetKind { InterArm, Sphere, Box, Cylinder, Capsule };
 
 void bm_distance_set(benchmark::State& state, SetKind kind) {
-  const vpc::ArmModel<double> right = pr2("r"), left = pr2("l");
+  const vpc::ArmModel<double> right = pr2_arm("r"), left = pr2_arm("l");
   const vpc::Pose pose(Eigen::Translation3d(0.79, -0.27, -0.08));
   std::vector<vpc::Obstacle> obstacles;
   vpc::DistanceSetOptions options;

@@ -10,6 +10,7 @@
 #include <vpc/kinematics/arm_kinematics.hpp>
 
 #include "bench_common.hpp"
+#include "support/pr2_setup.hpp"
 #include "support/random.hpp"
 
 namespace {
@@ -17,8 +18,7 @@ namespace {
 constexpr std::size_t kSamples = 256;  // random configurations, cycled
 
 const vpc::ArmModel<double>& pr2_right() {
-  static const vpc::ArmModel<double> model = vpc::ArmModel<double>::from_urdf_file(
-      std::string(VPC_MODELS_DIR) + "/pr2_arms.urdf", "torso_lift_link", "r_camera_optical_frame");
+  static const vpc::ArmModel<double> model = vpc::test::pr2_arm("r");
   return model;
 }
 

@@ -8,6 +8,7 @@
 #include <vpc/prediction/feature_predictor.hpp>
 
 #include "bench_common.hpp"
+#include "support/pr2_setup.hpp"
 #include "support/random.hpp"
 
 namespace {
@@ -17,8 +18,7 @@ constexpr vpc::Index kHorizon = 5;
 constexpr double kDt = 0.05;
 
 const vpc::ArmModel<double>& pr2_right() {
-  static const vpc::ArmModel<double> model = vpc::ArmModel<double>::from_urdf_file(
-      std::string(VPC_MODELS_DIR) + "/pr2_arms.urdf", "torso_lift_link", "r_camera_optical_frame");
+  static const vpc::ArmModel<double> model = vpc::test::pr2_arm("r");
   return model;
 }
 

@@ -17,7 +17,7 @@
 
 #include <vpc/vpc.hpp>
 
-#include "control/pr2_setup.hpp"
+#include "support/pr2_setup.hpp"
 
 namespace {
 

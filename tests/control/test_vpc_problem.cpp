@@ -7,9 +7,9 @@
 
 #include <vpc/vpc.hpp>
 
-#include "control/pr2_setup.hpp"
 #include "support/matrix_compare.hpp"
 #include "support/num_diff.hpp"
+#include "support/pr2_setup.hpp"
 #include "support/random.hpp"
 
 namespace {

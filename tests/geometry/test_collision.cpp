@@ -22,9 +22,12 @@
 
 #include "support/matrix_compare.hpp"
 #include "support/num_diff.hpp"
+#include "support/pr2_setup.hpp"
 #include "support/random.hpp"
 
 namespace {
+
+using vpc::test::pr2_arm;
 
 using vpc::DistancePairKind;
 using vpc::DistanceSet;
@@ -37,15 +40,10 @@ using vpc::VecX;
 
 const std::string kModels = VPC_MODELS_DIR;
 
-vpc::ArmModel<double> pr2(const std::string& side) {
-  return vpc::ArmModel<double>::from_urdf_file(kModels + "/pr2_arms.urdf", "torso_lift_link",
-                                               side + "_camera_optical_frame");
-}
-
 // The paper's setting: right arm first, left arm second (pr2_convention.hpp).
 struct TwoArms {
-  vpc::ArmModel<double> right = pr2("r");
-  vpc::ArmModel<double> left = pr2("l");
+  vpc::ArmModel<double> right = pr2_arm("r");
+  vpc::ArmModel<double> left = pr2_arm("l");
   std::vector<const vpc::ArmModel<double>*> models() const { return {&right, &left}; }
 };
 

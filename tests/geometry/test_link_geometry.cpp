@@ -9,25 +9,23 @@
 
 #include "support/matrix_compare.hpp"
 #include "support/num_diff.hpp"
+#include "support/pr2_setup.hpp"
 #include "support/random.hpp"
 
 namespace {
+
+using vpc::test::pr2_arm;
 
 using vpc::Index;
 using vpc::Vec3;
 
 const std::string kModels = VPC_MODELS_DIR;
 
-vpc::ArmModel<double> pr2(const std::string& side) {
-  return vpc::ArmModel<double>::from_urdf_file(kModels + "/pr2_arms.urdf", "torso_lift_link",
-                                               side + "_camera_optical_frame");
-}
-
 // PR2: shoulder offset 0.1, upper arm 0.4, forearm 0.321, wrist to tool 0.18 (camera at the tool
 // frame), moved by the pan, upper-arm roll, forearm roll and wrist roll frames.
 TEST(LinkGeometry, Pr2HasFourLinksPerArm) {
   for (const std::string side : {"r", "l"}) {
-    const vpc::ArmModel<double> model = pr2(side);
+    const vpc::ArmModel<double> model = pr2_arm(side);
     const vpc::LinkGeometry<double> links(model);
     ASSERT_EQ(links.size(), 4) << side;
     const Index start[] = {0, 1, 3, 5}, end[] = {1, 3, 5, 7}, body[] = {0, 2, 4, 6};
@@ -98,7 +96,7 @@ TEST(LinkGeometry, PrismaticJointStretchesALink) {
 }
 
 TEST(LinkGeometry, RadiiAndNamesCanBeOverridden) {
-  const vpc::ArmModel<double> model = pr2("r");
+  const vpc::ArmModel<double> model = pr2_arm("r");
   vpc::LinkGeometry<double> links(model, 0.02);
   links.set_radius(1, 0.06).set_radius("r_forearm_roll", 0.05).set_name(3, "r_gripper");
   EXPECT_EQ(links.link(0).radius, 0.02);
@@ -126,7 +124,7 @@ TEST(LinkGeometry, PointGradientMatchesPointJacobianAndFiniteDifferences) {
   vpc::test::Random rng;
   for (const std::string file : {"pr2", "planar_prismatic"}) {
     const vpc::ArmModel<double> model =
-        file == "pr2" ? pr2("l")
+        file == "pr2" ? pr2_arm("l")
                       : vpc::ArmModel<double>::from_urdf_file(kModels + "/planar_prismatic.urdf",
                                                               "base", "camera_optical_frame");
     const vpc::LinkGeometry<double> links(model);

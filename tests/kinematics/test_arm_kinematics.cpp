@@ -9,9 +9,12 @@
 
 #include "support/matrix_compare.hpp"
 #include "support/num_diff.hpp"
+#include "support/pr2_setup.hpp"
 #include "support/random.hpp"
 
 namespace {
+
+using vpc::test::pr2_arm;
 
 const std::string kModels = VPC_MODELS_DIR;
 constexpr double kPi = 3.14159265358979323846;
@@ -19,10 +22,6 @@ constexpr double kPi = 3.14159265358979323846;
 vpc::ArmModel<double> planar() {
   return vpc::ArmModel<double>::from_urdf_file(kModels + "/planar_2dof.urdf", "base",
                                                "camera_optical_frame");
-}
-vpc::ArmModel<double> pr2(const std::string& side) {
-  return vpc::ArmModel<double>::from_urdf_file(kModels + "/pr2_arms.urdf", "torso_lift_link",
-                                               side + "_camera_optical_frame");
 }
 
 // Rotation vector of a rotation matrix close to identity (for finite differences of poses).
@@ -98,8 +97,8 @@ vpc::Vec3 pr2_tool_by_hand(const vpc::VecX& q, double shoulder_y) {
 }
 
 TEST(ArmKinematics, Pr2AtThePapersConfigurations) {
-  const auto right = pr2("r");
-  const auto left = pr2("l");
+  const auto right = pr2_arm("r");
+  const auto left = pr2_arm("l");
   ASSERT_EQ(right.dof(), 7);
   ASSERT_EQ(left.dof(), 7);
   vpc::ArmData<double> dr(right), dl(left);
@@ -127,8 +126,8 @@ TEST(ArmKinematics, Pr2AtThePapersConfigurations) {
 }
 
 TEST(ArmKinematics, Pr2LimitsAndContinuousJoints) {
-  const auto right = pr2("r");
-  const auto left = pr2("l");
+  const auto right = pr2_arm("r");
+  const auto left = pr2_arm("l");
   EXPECT_NEAR(right.lower_limits()(0), -kPi / 4 - 1.5, 1e-9);
   EXPECT_NEAR(left.upper_limits()(0), kPi / 4 + 1.5, 1e-9);
   EXPECT_NEAR(right.lower_limits()(2), -3.9, 1e-12);
@@ -147,7 +146,7 @@ TEST(ArmKinematics, Pr2LimitsAndContinuousJoints) {
 TEST(ArmKinematics, CameraJacobianMatchesFiniteDifferences) {
   vpc::test::Random rng;
   for (const std::string side : {"r", "l"}) {
-    const auto model = pr2(side);
+    const auto model = pr2_arm(side);
     vpc::ArmData<double> data(model);
     vpc::Mat6X J;
     for (int trial = 0; trial < vpc::test::test_trials(100); ++trial) {
@@ -172,7 +171,7 @@ TEST(ArmKinematics, CameraJacobianMatchesFiniteDifferences) {
 // Point Jacobian of a point attached to each body, against finite differences.
 TEST(ArmKinematics, PointJacobianMatchesFiniteDifferences) {
   vpc::test::Random rng;
-  const auto model = pr2("r");
+  const auto model = pr2_arm("r");
   vpc::ArmData<double> data(model);
   vpc::Mat3X J;
   for (int trial = 0; trial < vpc::test::test_trials(50); ++trial) {
@@ -240,7 +239,7 @@ TEST(ArmKinematics, SizeErrors) {
   } catch (const vpc::InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("expected size 2, got 3"), std::string::npos) << e.what();
   }
-  const auto other = pr2("r");
+  const auto other = pr2_arm("r");
   EXPECT_THROW(vpc::forward_kinematics(other, vpc::VecX::Zero(7), data), vpc::InvalidArgument);
 }
 

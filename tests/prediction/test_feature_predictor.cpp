@@ -23,9 +23,12 @@
 
 #include "support/matrix_compare.hpp"
 #include "support/num_diff.hpp"
+#include "support/pr2_setup.hpp"
 #include "support/random.hpp"
 
 namespace {
+
+using vpc::test::pr2_arm;
 
 using vpc::DepthPolicy;
 using vpc::Index;
@@ -38,11 +41,6 @@ const std::string kModels = VPC_MODELS_DIR;
 constexpr PredictionModel kModelsList[] = {PredictionModel::Global, PredictionModel::LocalEuler,
                                            PredictionModel::LocalRK4};
 constexpr DepthPolicy kDepths[] = {DepthPolicy::Real, DepthPolicy::Desired};
-
-vpc::ArmModel<double> pr2(const std::string& side) {
-  return vpc::ArmModel<double>::from_urdf_file(kModels + "/pr2_arms.urdf", "torso_lift_link",
-                                               side + "_camera_optical_frame");
-}
 
 std::string name(PredictionModel m, DepthPolicy d) {
   return std::string(vpc::to_string(m)) + "/" + vpc::to_string(d);
@@ -134,7 +132,7 @@ TEST(FeaturePredictor, ToStringNamesEveryEnumerator) {
 // revolute-prismatic arm; J against camera_jacobian().
 TEST(CameraTwistDerivative, MatchesNumericalDerivative) {
   const std::vector<vpc::ArmModel<double>> models = {
-      pr2("r"), pr2("l"),
+      pr2_arm("r"), pr2_arm("l"),
       vpc::ArmModel<double>::from_urdf_file(kModels + "/planar_prismatic.urdf", "base",
                                             "camera_optical_frame")};
   vpc::test::Random rng;
@@ -165,7 +163,7 @@ TEST(CameraTwistDerivative, MatchesNumericalDerivative) {
 
 // Every combination runs, stays finite, and Q(k+j) follows eq. (2).
 TEST(FeaturePredictor, AllCombinationsRunWithConsistentSizes) {
-  const auto model = pr2("r");
+  const auto model = pr2_arm("r");
   vpc::test::Random rng;
   const Index N = 4, np = 5;
   vpc::FeaturePredictor<double> pred(model, N, np);
@@ -202,7 +200,7 @@ TEST(FeaturePredictor, AllCombinationsRunWithConsistentSizes) {
 
 // With zero input every model is the identity (features and depths).
 TEST(FeaturePredictor, ZeroInputIsIdentity) {
-  const auto model = pr2("l");
+  const auto model = pr2_arm("l");
   vpc::test::Random rng;
   const Index N = 4, np = 5;
   vpc::FeaturePredictor<double> pred(model, N, np);
@@ -226,7 +224,7 @@ TEST(FeaturePredictor, ZeroInputIsIdentity) {
 TEST(FeaturePredictor, GlobalRealDepthEqualsSimulatorTruth) {
   vpc::test::Random rng;
   for (const std::string side : {"r", "l"}) {
-    const auto model = pr2(side);
+    const auto model = pr2_arm(side);
     const Index N = 4, np = 5;
     vpc::FeaturePredictor<double> pred(model, N, np);
     for (int trial = 0; trial < vpc::test::test_trials(20); ++trial) {
@@ -246,7 +244,7 @@ TEST(FeaturePredictor, GlobalRealDepthEqualsSimulatorTruth) {
 
 // Order of accuracy against the truth, 0.25 s ahead with h then h/2: RK4 error / 16, Euler / 2.
 TEST(FeaturePredictor, LocalModelsHaveTheirOrderOfAccuracy) {
-  const auto model = pr2("r");
+  const auto model = pr2_arm("r");
   vpc::test::Random rng;
   const Index N = 4;
   const double horizon_time = 0.25, h = 0.05;
@@ -303,7 +301,7 @@ TEST(FeaturePredictor, SensitivitiesMatchCentralDifferences) {
   vpc::test::Random rng;
   double worst_overall = 0.0;
   for (const std::string side : {"r", "l"}) {
-    const auto model = pr2(side);
+    const auto model = pr2_arm(side);
     const Index N = 4, np = 5, n = 7;
     vpc::FeaturePredictor<double> pred(model, N, np), fd(model, N, np);
     for (PredictionModel m : kModelsList) {
@@ -346,7 +344,7 @@ TEST(FeaturePredictor, SensitivitiesMatchCentralDifferences) {
 
 // The local models agree with the global one to first order in dt (small dt, real depth).
 TEST(FeaturePredictor, LocalAndGlobalAgreeForSmallPeriods) {
-  const auto model = pr2("r");
+  const auto model = pr2_arm("r");
   vpc::test::Random rng;
   vpc::FeaturePredictor<double> pred(model, 4, 3);
   const Scenario sc = make_scenario(model, rng, 4, 3, 0.5);
@@ -363,7 +361,7 @@ TEST(FeaturePredictor, LocalAndGlobalAgreeForSmallPeriods) {
 
 // Bad inputs throw vpc::InvalidArgument with a message naming the argument.
 TEST(FeaturePredictor, BadInputsThrowNamingTheArgument) {
-  const auto model = pr2("r");
+  const auto model = pr2_arm("r");
   vpc::test::Random rng;
   const Index N = 4, np = 5;
   vpc::FeaturePredictor<double> pred(model, N, np);
@@ -416,7 +414,7 @@ TEST(FeaturePredictor, BadInputsThrowNamingTheArgument) {
 
 // A point driven behind the camera returns PointBehindCamera, without throwing, finite outputs.
 TEST(FeaturePredictor, PointBehindCameraReturnsStatus) {
-  const auto model = pr2("r");
+  const auto model = pr2_arm("r");
   const Index N = 2, np = 5;
   vpc::FeaturePredictor<double> pred(model, N, np);
   const VecX q0 = (VecX(7) << -0.3, 0.4, -0.5, -1.2, 0.3, -0.8, 0.2).finished();
@@ -450,7 +448,7 @@ TEST(FeaturePredictor, PointBehindCameraReturnsStatus) {
 
 // predict() does not allocate, with or without sensitivities, for every combination.
 TEST(FeaturePredictor, PredictDoesNotAllocate) {
-  const auto model = pr2("r");
+  const auto model = pr2_arm("r");
   vpc::test::Random rng;
   const Index N = 4, np = 5;
   vpc::FeaturePredictor<double> pred(model, N, np);

@@ -9,6 +9,7 @@
 #include <vpc/simulation/simulator.hpp>
 
 #include "support/matrix_compare.hpp"
+#include "support/pr2_setup.hpp"
 #include "support/random.hpp"
 
 namespace {
@@ -16,13 +17,7 @@ namespace {
 using vpc::Index;
 using vpc::Vec3;
 using vpc::VecX;
-
-const std::string kModels = VPC_MODELS_DIR;
-
-vpc::ArmModel<double> pr2(const std::string& side) {
-  return vpc::ArmModel<double>::from_urdf_file(kModels + "/pr2_arms.urdf", "torso_lift_link",
-                                               side + "_camera_optical_frame");
-}
+using vpc::test::pr2_arm;
 
 // Four points 0.6-0.8 m in front of the camera of `model` at q.
 std::vector<Vec3> points_in_front(const vpc::ArmModel<double>& model, const VecX& q) {
@@ -39,7 +34,7 @@ const VecX kQr = (VecX(7) << -0.4, 0.3, -0.6, -1.1, 0.4, -0.9, 0.3).finished();
 const VecX kQl = (VecX(7) << 0.4, 0.3, 0.6, -1.1, -0.4, -0.9, -0.3).finished();
 
 vpc::Simulator two_arms(vpc::SimulatorOptions options = {}) {
-  const auto r = pr2("r"), l = pr2("l");
+  const auto r = pr2_arm("r"), l = pr2_arm("l");
   std::vector<vpc::SimulatedTarget> targets = {{points_in_front(r, kQr), {}},
                                                {points_in_front(l, kQl), {}}};
   vpc::Simulator sim({r, l}, targets, options);
@@ -129,7 +124,7 @@ TEST(Simulator, NoiseIsSeededAndReproducible) {
 
 // A moving target: base_p(t) = motion(t) * p, seen at the simulator's time.
 TEST(Simulator, MovingTargetFollowsItsMotion) {
-  const auto r = pr2("r");
+  const auto r = pr2_arm("r");
   const std::vector<Vec3> pts = points_in_front(r, kQr);
   vpc::SimulatedTarget target{pts, [](double t) {
                                 vpc::Pose T = vpc::Pose::Identity();
@@ -151,7 +146,7 @@ TEST(Simulator, MovingTargetFollowsItsMotion) {
 
 // A point behind the camera gives a non-Ok status and NaN features for that point only.
 TEST(Simulator, PointBehindCameraIsReported) {
-  const auto r = pr2("r");
+  const auto r = pr2_arm("r");
   vpc::ArmData<double> data(r);
   vpc::forward_kinematics(r, kQr, data);
   std::vector<Vec3> pts = points_in_front(r, kQr);
@@ -167,7 +162,7 @@ TEST(Simulator, PointBehindCameraIsReported) {
 
 // Bad configuration throws vpc::InvalidArgument naming the arm and sizes.
 TEST(Simulator, BadArgumentsThrow) {
-  const auto r = pr2("r"), l = pr2("l");
+  const auto r = pr2_arm("r"), l = pr2_arm("l");
   const vpc::SimulatedTarget t{points_in_front(r, kQr), {}};
   EXPECT_THROW(vpc::Simulator({r, l}, {t}), vpc::InvalidArgument);
   EXPECT_THROW(vpc::Simulator({}, {}), vpc::InvalidArgument);

@@ -1,5 +1,5 @@
-// Shared set-up of the control tests: the PR2 arms with the paper's configurations and square
-// targets at z* = 1 m in front of each camera at q*.
+// Shared set-up of the tests and benchmarks: the PR2 arms of models/pr2_arms.urdf, the paper's
+// configurations in the model's convention, and square targets at z* = 1 m in front of a camera.
 #pragma once
 
 #include <string>
