@@ -43,7 +43,13 @@
 #include <vpc/simulation/simulator.hpp>
 #include <vpc/simulation/square_target.hpp>
 
+#include "report_format.hpp"
+
 namespace vpc::campaign {
+
+using vpc::app::json_num;
+using vpc::app::num;
+using vpc::app::percentile;
 
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr int kArms = 2;  ///< arm 0 = right arm (the paper's arm 1), arm 1 = left arm.
@@ -1036,16 +1042,6 @@ inline std::vector<RunResult> run_campaign(
 
 // --- Summary -------------------------------------------------------------------------------------
 
-/// Linear-interpolated percentile p in [0, 1]; NaN for an empty sample.
-inline double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 /// The figures of a campaign.
 struct Summary {
   int runs = 0;
@@ -1117,14 +1113,7 @@ inline Summary summarize(const std::vector<RunResult>& results) {
 
 // --- Output --------------------------------------------------------------------------------------
 
-/// Number text for CSV (empty when not finite) and JSON (null when not finite).
-inline std::string num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-inline std::string json_num(double v) { return std::isfinite(v) ? num(v) : "null"; }
+/// JSON string literal of s: quotes, backslashes and control characters escaped.
 inline std::string json_str(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {

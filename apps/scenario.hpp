@@ -1778,6 +1778,12 @@ class JsonWriter {
   void value(bool v) { raw(v ? "true" : "false"); }
   void value(const std::string& v) { raw(quote(v)); }
   void value(const char* v) { raw(quote(v)); }
+  /// key(k) then value(v): one member of an object.
+  template <typename T>
+  void member(const std::string& k, const T& v) {
+    key(k);
+    value(v);
+  }
   void null() { raw("null"); }
   void vector(const VecX& v) {
     begin_array(true);
@@ -1887,34 +1893,23 @@ class JsonWriter {
 inline std::string to_json(const Scenario& sc) {
   detail::JsonWriter w;
   w.begin_object();
-  w.key("name");
-  w.value(sc.name);
-  w.key("description");
-  w.value(sc.description);
-  w.key("source_file");
-  w.value(sc.source_file);
-  w.key("model_file");
-  w.value(sc.model_file);
-  w.key("joint_convention");
-  w.value(to_string(sc.joint_convention));
-  w.key("model_comparison");
-  w.value(sc.model_comparison);
-  w.key("total_dof");
-  w.value(static_cast<long long>(sc.total_dof()));
+  w.member("name", sc.name);
+  w.member("description", sc.description);
+  w.member("source_file", sc.source_file);
+  w.member("model_file", sc.model_file);
+  w.member("joint_convention", to_string(sc.joint_convention));
+  w.member("model_comparison", sc.model_comparison);
+  w.member("total_dof", static_cast<long long>(sc.total_dof()));
 
   w.key("arms");
   w.begin_array();
   for (const ScenarioArm& a : sc.arms) {
     const ArmModel<double>& m = *a.model;
     w.begin_object();
-    w.key("name");
-    w.value(a.name);
-    w.key("base_link");
-    w.value(a.base_link);
-    w.key("camera_link");
-    w.value(a.camera_link);
-    w.key("dof");
-    w.value(static_cast<long long>(m.dof()));
+    w.member("name", a.name);
+    w.member("base_link", a.base_link);
+    w.member("camera_link", a.camera_link);
+    w.member("dof", static_cast<long long>(m.dof()));
     w.key("joint_names");
     std::vector<std::string> names;
     for (Index i = 0; i < m.dof(); ++i) names.push_back(m.joint_name(i));
@@ -1945,13 +1940,10 @@ inline std::string to_json(const Scenario& sc) {
     }
     w.key("target");
     w.begin_object();
-    w.key("kind");
-    w.value(a.target.kind == TargetKind::Square ? "square" : "points");
+    w.member("kind", a.target.kind == TargetKind::Square ? "square" : "points");
     if (a.target.kind == TargetKind::Square) {
-      w.key("side");
-      w.value(a.target.side);
-      w.key("depth");
-      w.value(a.target.depth);
+      w.member("side", a.target.side);
+      w.member("depth", a.target.depth);
     }
     w.key("points");
     w.begin_array();
@@ -1974,22 +1966,18 @@ inline std::string to_json(const Scenario& sc) {
   w.begin_array();
   for (const Obstacle& o : sc.obstacles) {
     w.begin_object();
-    w.key("name");
-    w.value(o.name);
-    w.key("shape");
-    w.value(to_string(o.shape));
+    w.member("name", o.name);
+    w.member("shape", to_string(o.shape));
     w.key("center");
     w.vec(o.base_T_obstacle.translation());
     w.key("rotation");
     w.begin_array();
     for (Index r = 0; r < 3; ++r) w.vec(o.base_T_obstacle.linear().row(r));
     w.end_array();
-    w.key("radius");
-    w.value(o.radius);
+    w.member("radius", o.radius);
     w.key("half_extents");
     w.vec(o.half_extents);
-    w.key("length");
-    w.value(o.length);
+    w.member("length", o.length);
     w.end_object();
   }
   w.end_array();
@@ -2001,89 +1989,56 @@ inline std::string to_json(const Scenario& sc) {
   w.value(c.model == PredictionModel::Global       ? "global"
           : c.model == PredictionModel::LocalEuler ? "local_euler"
                                                    : "local_rk4");
-  w.key("depth");
-  w.value(c.depth == DepthPolicy::Real ? "real" : "desired");
-  w.key("horizon");
-  w.value(c.horizon);
-  w.key("dt");
-  w.value(c.dt);
-  w.key("velocity_bound_first");
-  w.value(c.velocity_bound_first);
-  w.key("velocity_bound_later");
-  w.value(c.velocity_bound_later);
+  w.member("depth", c.depth == DepthPolicy::Real ? "real" : "desired");
+  w.member("horizon", c.horizon);
+  w.member("dt", c.dt);
+  w.member("velocity_bound_first", c.velocity_bound_first);
+  w.member("velocity_bound_later", c.velocity_bound_later);
   w.key("image_min");
   w.vec(c.image_min);
   w.key("image_max");
   w.vec(c.image_max);
-  w.key("d_min");
-  w.value(c.d_min);
-  w.key("terminal_tolerance");
-  w.value(c.terminal_tolerance);
-  w.key("link_radius");
-  w.value(c.link_radius);
-  w.key("input_weight");
-  w.value(c.input_weight);
+  w.member("d_min", c.d_min);
+  w.member("terminal_tolerance", c.terminal_tolerance);
+  w.member("link_radius", c.link_radius);
+  w.member("input_weight", c.input_weight);
   w.key("constraints");
   w.begin_object();
-  w.key("joint_limits");
-  w.value(c.joint_limits);
-  w.key("image_bounds");
-  w.value(c.image_bounds);
-  w.key("arm_distances");
-  w.value(c.arm_distances);
-  w.key("obstacle_distances");
-  w.value(c.obstacle_distances);
-  w.key("terminal");
-  w.value(c.terminal);
+  w.member("joint_limits", c.joint_limits);
+  w.member("image_bounds", c.image_bounds);
+  w.member("arm_distances", c.arm_distances);
+  w.member("obstacle_distances", c.obstacle_distances);
+  w.member("terminal", c.terminal);
   w.end_object();
   w.end_object();
 
   const SolverOptions& o = sc.solver.solver;
   w.key("solver");
   w.begin_object();
-  w.key("algorithm");
-  w.value(algorithm_name(o.algorithm));
-  w.key("max_time_s");
-  w.value(o.max_time_s);
-  w.key("max_evaluations");
-  w.value(o.max_evaluations);
-  w.key("ftol_rel");
-  w.value(o.ftol_rel);
-  w.key("ftol_abs");
-  w.value(o.ftol_abs);
-  w.key("xtol_rel");
-  w.value(o.xtol_rel);
-  w.key("xtol_abs");
-  w.value(o.xtol_abs);
-  w.key("constraint_tolerance");
-  w.value(o.constraint_tolerance);
-  w.key("feasibility_tolerance");
-  w.value(sc.solver.feasibility_tolerance);
-  w.key("warm_start");
-  w.value(sc.solver.warm_start);
-  w.key("precondition");
-  w.value(sc.solver.precondition);
-  w.key("precondition_regularization");
-  w.value(sc.solver.precondition_regularization);
-  w.key("screening");
-  w.value(sc.solver.screening);
-  w.key("screening_margin");
-  w.value(sc.solver.screening_margin);
+  w.member("algorithm", algorithm_name(o.algorithm));
+  w.member("max_time_s", o.max_time_s);
+  w.member("max_evaluations", o.max_evaluations);
+  w.member("ftol_rel", o.ftol_rel);
+  w.member("ftol_abs", o.ftol_abs);
+  w.member("xtol_rel", o.xtol_rel);
+  w.member("xtol_abs", o.xtol_abs);
+  w.member("constraint_tolerance", o.constraint_tolerance);
+  w.member("feasibility_tolerance", sc.solver.feasibility_tolerance);
+  w.member("warm_start", sc.solver.warm_start);
+  w.member("precondition", sc.solver.precondition);
+  w.member("precondition_regularization", sc.solver.precondition_regularization);
+  w.member("screening", sc.solver.screening);
+  w.member("screening_margin", sc.solver.screening_margin);
   w.end_object();
 
   const SimulationConfig& sim = sc.simulation;
   w.key("simulation");
   w.begin_object();
-  w.key("duration");
-  w.value(sim.loop.duration);
-  w.key("convergence_tolerance");
-  w.value(sim.loop.convergence_tolerance);
-  w.key("stop_when_converged");
-  w.value(sim.loop.stop_when_converged);
-  w.key("feature_noise_std");
-  w.value(sim.feature_noise_std);
-  w.key("seed");
-  w.value(sim.seed);
+  w.member("duration", sim.loop.duration);
+  w.member("convergence_tolerance", sim.loop.convergence_tolerance);
+  w.member("stop_when_converged", sim.loop.stop_when_converged);
+  w.member("feature_noise_std", sim.feature_noise_std);
+  w.member("seed", sim.seed);
   w.end_object();
 
   w.key("overrides");

@@ -21,11 +21,15 @@
 
 #include <vpc/vpc.hpp>
 
+#include "report_format.hpp"
 #include "scenario.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using vpc::app::json_num;
+using vpc::app::num;
+using vpc::app::percentile;
 
 struct Args {
   std::string scenario;
@@ -76,24 +80,6 @@ std::string slug(const std::string& name) {
   std::string s;
   for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) || c == '.' ? c : '-';
   return s;
-}
-
-// Shortest round-trip text of a double, "nan"/"inf" never appear in the outputs we write.
-std::string num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-std::string json_num(double v) { return std::isfinite(v) ? num(v) : "null"; }
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 // Section 5.1: the optimal sequence of this period fed to all six model/depth combinations,
