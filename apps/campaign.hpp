@@ -114,15 +114,22 @@ inline Robot load_pr2(const std::string& urdf_file) {
 
 /// The controller settings of the paper's scenarios (section 5; examples/scenarios/5.5-*.yaml):
 /// local RK4 model with z*, Np = 5, T_s = 50 ms, |dq| <= 0.2 / 5 rad/s, image bounds +-4,
-/// d_min = 0.1 m, every constraint group on.
-inline VpcOptions paper_vpc_options() { return VpcOptions{}; }
+/// d_min = 0.1 m, every constraint group on, and the files' two added cost terms (lambda = 1e-7,
+/// input rate rho = 1e-4).
+inline VpcOptions paper_vpc_options() {
+  VpcOptions o;
+  o.input_weight = 1e-7;
+  o.input_rate_weight = 1e-4;
+  return o;
+}
 
 /// The solver settings of the paper's scenarios: an evaluation cap of 60 (the same run on any
-/// machine) and a 1 s time budget per step.
+/// machine), a 1 s time budget per step and row screening.
 inline ControllerOptions paper_controller_options() {
   ControllerOptions c;
   c.solver.max_evaluations = 60;
   c.solver.max_time_s = 1.0;
+  c.screening = true;
   return c;
 }
 

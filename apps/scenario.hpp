@@ -515,7 +515,7 @@ inline const std::vector<std::pair<std::string, std::vector<std::string>>>& sect
       {"controller",
        {"model", "depth", "horizon", "dt", "velocity_bound_first", "velocity_bound_later",
         "image_min", "image_max", "d_min", "terminal_tolerance", "link_radius", "input_weight",
-        "constraints"}},
+        "input_rate_weight", "constraints"}},
       {"controller.constraints",
        {"joint_limits", "image_bounds", "arm_distances", "obstacle_distances", "terminal"}},
       {"solver",
@@ -1100,6 +1100,7 @@ inline void read_controller(const Reader& r, const YAML::Node& n, VpcOptions* c)
   r.optional_number(n, p, "terminal_tolerance", is_non_negative, ">= 0", &c->terminal_tolerance);
   r.optional_number(n, p, "link_radius", is_non_negative, ">= 0 m", &c->link_radius);
   r.optional_number(n, p, "input_weight", is_non_negative, ">= 0", &c->input_weight);
+  r.optional_number(n, p, "input_rate_weight", is_non_negative, ">= 0", &c->input_rate_weight);
   if (n["constraints"].IsDefined()) {
     const YAML::Node k = n["constraints"];
     const std::string kp = child_path(p, "constraints");
@@ -2002,6 +2003,7 @@ inline std::string to_json(const Scenario& sc) {
   w.member("terminal_tolerance", c.terminal_tolerance);
   w.member("link_radius", c.link_radius);
   w.member("input_weight", c.input_weight);
+  w.member("input_rate_weight", c.input_rate_weight);
   w.key("constraints");
   w.begin_object();
   w.member("joint_limits", c.joint_limits);

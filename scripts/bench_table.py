@@ -210,7 +210,7 @@ def controller_table(results):
     warm = by_scenario(results, "BM_ControllerStep")
     cold = by_scenario(results, "BM_ControllerStepCold")
     fd = by_scenario(results, "BM_ControllerStepFiniteDifference")
-    scr = by_scenario(results, "BM_ControllerStepScreened")
+    scr = by_scenario(results, "BM_ControllerStepUnscreened")
     scenarios = sorted(set(warm) | set(cold) | set(fd))
     if not scenarios:
         return ""
@@ -228,13 +228,13 @@ def controller_table(results):
             s, cell(w), cell(c), cell(f),
             fmt_ratio(f and f.seconds(), w and w.seconds()),
             fmt_ratio(c and c.seconds(), w and w.seconds()),
-            cell(sc), fmt_ratio(w and w.seconds(), sc and sc.seconds()),
+            cell(sc), fmt_ratio(sc and sc.seconds(), w and w.seconds()),
             " / ".join(evals(r) for r in (w, c, f)),
             fmt_fraction(w and w.counter("from_solution")),
             fmt_fraction(w and w.counter("replay_match")),
         ])
     return table(["scenario", "warm (analytic)", "cold (analytic)", "warm, finite differences",
-                  "FD / analytic", "cold / warm", "warm, screened", "warm / screened",
+                  "FD / analytic", "cold / warm", "warm, unscreened", "unscreened / warm",
                   "evaluations warm / cold / FD",
                   "command from solution (warm)", "replay = loop"], rows)
 

@@ -49,11 +49,17 @@ controller:
   # truncated at the evaluation cap wanders there; 1e-7 makes it unique and small enough that the loops still converge to
   # 1e-4 (docs/benchmarks.md, "Levers"). 0 gives the paper's cost.
   input_weight: 1e-7
+  # rho of rho sum_j |u_j - u_{j-1}|^2 added to eq. (11): not in the paper either. It ties the
+  # later inputs (bounded only by 5 rad/s) to the first, so a solve converges in a few iterations
+  # instead of wandering to the cap, and it vanishes on a constant plan, so the goal is unchanged
+  # (docs/benchmarks.md, "Levers").
+  input_rate_weight: 1e-4
   constraints: {joint_limits: true, image_bounds: true, arm_distances: true,
                 obstacle_distances: true, terminal: true}
 
 # an evaluation cap, not wall time, bounds each solve, so that a run gives the same result on any machine; the step times are measured and reported
-solver: {algorithm: slsqp, max_time_s: 1.0, max_evaluations: 60}
+# screening: SLSQP gets the rows near active and one guard row (an upper bound) for the others.
+solver: {algorithm: slsqp, max_time_s: 1.0, max_evaluations: 60, screening: true}
 
 # About 4 s at |dq| <= 0.2 rad/s (largest joint move pi/4 = 0.785 rad): 15 s leaves room.
 simulation: {duration: 15, convergence_tolerance: 1e-4, stop_when_converged: true}

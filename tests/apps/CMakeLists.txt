@@ -128,6 +128,8 @@ if(TARGET vpc_app)
   find_package(Threads REQUIRED)
   vpc_add_test(test_campaign test_campaign.cpp)
   target_link_libraries(test_campaign PRIVATE vpc_app Threads::Threads)
+  target_compile_definitions(test_campaign
+                             PRIVATE VPC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 endif()
 if(TARGET vpc_campaign)
   set(_campaign ${CMAKE_CURRENT_BINARY_DIR}/campaign-short)

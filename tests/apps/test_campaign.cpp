@@ -13,10 +13,26 @@
 #include <vpc/simulation/simulator.hpp>
 
 #include "campaign.hpp"
+#include "scenario.hpp"
 
 namespace {
 
 namespace vc = vpc::campaign;
+
+// The campaign runs the controller of the paper's files: the same added cost terms, evaluation
+// cap, time budget and screening as section 5.5's file.
+TEST(CampaignSettings, AreThoseOfThePaperFiles) {
+  const vpc::app::Scenario sc =
+      vpc::app::load_scenario(std::string(VPC_SCENARIOS_DIR) + "/5.5-auto-external-collision.yaml");
+  const vpc::VpcOptions o = vc::paper_vpc_options();
+  const vpc::ControllerOptions c = vc::paper_controller_options();
+  EXPECT_DOUBLE_EQ(o.input_weight, sc.controller.input_weight);
+  EXPECT_DOUBLE_EQ(o.input_rate_weight, sc.controller.input_rate_weight);
+  EXPECT_EQ(o.horizon, sc.controller.horizon);
+  EXPECT_EQ(c.solver.max_evaluations, sc.solver.solver.max_evaluations);
+  EXPECT_DOUBLE_EQ(c.solver.max_time_s, sc.solver.solver.max_time_s);
+  EXPECT_EQ(c.screening, sc.solver.screening);
+}
 using vpc::Index;
 using vpc::Vec2;
 using vpc::Vec3;

@@ -90,8 +90,11 @@ TEST(Scenario, PaperFilesHaveThePapersValues) {
     EXPECT_DOUBLE_EQ(c.d_min, 0.1);
     EXPECT_TRUE(c.joint_limits && c.image_bounds && c.arm_distances && c.obstacle_distances &&
                 c.terminal);
-    // Sections 5.2-5.5 add 1e-7 |x|^2 to eq. (11) (the file says why); 5.1 keeps the paper's cost.
+    // Sections 5.2-5.5 add 1e-7 |x|^2 and the input rate 1e-4 sum |u_j - u_j-1|^2 to eq. (11) and
+    // screen rows (the file says why); 5.1 keeps the paper's cost and every row.
     EXPECT_DOUBLE_EQ(c.input_weight, f == 0 ? 0.0 : 1e-7);
+    EXPECT_DOUBLE_EQ(c.input_rate_weight, f == 0 ? 0.0 : 1e-4);
+    EXPECT_EQ(sc.solver.screening, f != 0);
     EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, durations[f]);
     // An evaluation cap, not wall time, bounds each solve.
     EXPECT_EQ(sc.solver.solver.algorithm, NLOPT_LD_SLSQP);
@@ -303,6 +306,7 @@ TEST_F(ScenarioFiles, BaseFileLoads) {
   EXPECT_EQ(sc.solver.precondition, lib_solver.precondition);
   EXPECT_DOUBLE_EQ(sc.solver.precondition_regularization, lib_solver.precondition_regularization);
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, vpc::VpcOptions().input_weight);
+  EXPECT_DOUBLE_EQ(sc.controller.input_rate_weight, vpc::VpcOptions().input_rate_weight);
   const vpc::ClosedLoopOptions lib_loop;
   EXPECT_DOUBLE_EQ(sc.simulation.loop.convergence_tolerance, lib_loop.convergence_tolerance);
   EXPECT_EQ(sc.simulation.loop.stop_when_converged, lib_loop.stop_when_converged);
@@ -312,30 +316,31 @@ TEST_F(ScenarioFiles, BaseFileLoads) {
 
 // Every key of the controller, solver and simulation sections lands in the library's structs.
 TEST_F(ScenarioFiles, EveryOptionIsRead) {
-  const Scenario sc =
-      load_scenario(write(edited("  duration: 2",
-                                 "  duration: 2\n"
-                                 "  convergence_tolerance: 1e-3\n"
-                                 "  stop_when_converged: false\n"
-                                 "  feature_noise_std: 0.001\n"
-                                 "  seed: 42\n"
-                                 "solver:\n"
-                                 "  algorithm: mma\n"
-                                 "  max_time_s: 2\n"
-                                 "  max_evaluations: 30\n"
-                                 "  ftol_rel: 1e-5\n"
-                                 "  ftol_abs: 1e-12\n"
-                                 "  xtol_rel: 1e-4\n"
-                                 "  xtol_abs: 1e-8\n"
-                                 "  constraint_tolerance: 1e-7\n"
-                                 "  feasibility_tolerance: 1e-5\n"
-                                 "  warm_start: false\n"
-                                 "  precondition: false\n"
-                                 "  precondition_regularization: 1e-3\n"
-                                 "  screening: true\n"
-                                 "  screening_margin: 0.25\n")),
-                    {"controller.input_weight=0.01", "controller.link_radius=0.02"});
+  const Scenario sc = load_scenario(write(edited("  duration: 2",
+                                                 "  duration: 2\n"
+                                                 "  convergence_tolerance: 1e-3\n"
+                                                 "  stop_when_converged: false\n"
+                                                 "  feature_noise_std: 0.001\n"
+                                                 "  seed: 42\n"
+                                                 "solver:\n"
+                                                 "  algorithm: mma\n"
+                                                 "  max_time_s: 2\n"
+                                                 "  max_evaluations: 30\n"
+                                                 "  ftol_rel: 1e-5\n"
+                                                 "  ftol_abs: 1e-12\n"
+                                                 "  xtol_rel: 1e-4\n"
+                                                 "  xtol_abs: 1e-8\n"
+                                                 "  constraint_tolerance: 1e-7\n"
+                                                 "  feasibility_tolerance: 1e-5\n"
+                                                 "  warm_start: false\n"
+                                                 "  precondition: false\n"
+                                                 "  precondition_regularization: 1e-3\n"
+                                                 "  screening: true\n"
+                                                 "  screening_margin: 0.25\n")),
+                                    {"controller.input_weight=0.01", "controller.link_radius=0.02",
+                                     "controller.input_rate_weight=0.003"});
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, 0.01);
+  EXPECT_DOUBLE_EQ(sc.controller.input_rate_weight, 0.003);
   EXPECT_DOUBLE_EQ(sc.controller.link_radius, 0.02);
   const vpc::ControllerOptions& s = sc.solver;
   EXPECT_EQ(s.solver.algorithm, NLOPT_LD_MMA);
@@ -454,6 +459,8 @@ TEST_F(ScenarioFiles, OutOfRangeValuesAreNamed) {
                "out of range");
   expect_error(edited("  duration: 2", "  duration: 0.01"), "simulation.duration",
                "shorter than one period");
+  expect_error(edited("  dt: 0.05", "  dt: 0.05\n  input_rate_weight: -1"),
+               "controller.input_rate_weight", ">= 0");
   expect_error(edited("  dt: 0.05", "  dt: 0.05\n  input_weight: -1e-3"), "controller.input_weight",
                "expected >= 0");
   expect_error(base_yaml() + "solver: {precondition_regularization: 0}\n",

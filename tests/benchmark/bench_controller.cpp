@@ -261,7 +261,7 @@ struct Variant {
   int horizon = 0;                           // 0: the scenario's Np
   std::optional<nlopt_algorithm> algorithm;  // none: the scenario's
   std::optional<bool> precondition;          // none: the scenario's
-  bool screening = false;                    // ControllerOptions::screening
+  std::optional<bool> screening;             // none: the scenario's
   bool replay = false;                       // the loop's own step: check it
 };
 
@@ -274,7 +274,7 @@ void bm_controller_step(benchmark::State& state, const Variant& v) {
     copt.gradients = v.gradients;
     if (v.algorithm) copt.solver.algorithm = *v.algorithm;
     if (v.precondition) copt.precondition = *v.precondition;
-    copt.screening = v.screening;
+    if (v.screening) copt.screening = *v.screening;
     if (v.gradients == vpc::GradientMode::CentralDifference) {
       copt.solver.max_time_s = std::max(copt.solver.max_time_s, kUnboundedTimeS);
     }
@@ -339,13 +339,13 @@ const bool kRegistered = [] {
     v.cold = true;
     add(std::string("BM_ControllerStepCold/") + kScenarios[s].tag, v);
   }
-  // Row screening (ControllerOptions::screening): the same warm steps, SLSQP given only the rows
-  // near active.
+  // Without row screening (ControllerOptions::screening): the same warm steps, SLSQP given every
+  // row.
   for (std::size_t s = 0; s < kScenarioCount; ++s) {
     Variant v;
     v.scenario = s;
-    v.screening = true;
-    add(std::string("BM_ControllerStepScreened/") + kScenarios[s].tag, v);
+    v.screening = false;
+    add(std::string("BM_ControllerStepUnscreened/") + kScenarios[s].tag, v);
   }
   for (std::size_t s = 0; s < kScenarioCount; ++s) {
     Variant v;

@@ -281,10 +281,10 @@ TEST(ControllerFaults, BadOptionsThrowNamingTheField) {
   EXPECT_THROW(c.set_warm_start(vpc::VecX::Constant(70, std::nan(""))), vpc::InvalidArgument);
 }
 
-// Screening gives the solver only the rows near active; at the returned point every row is
-// checked. The screened steps are feasible and as good as the steps given every row (within the
-// evaluation cap both are truncated solves, so their points differ), and a margin so small that
-// rows the solution needs are dropped makes the controller add them and solve again.
+// Screening gives the solver only the rows near active and a guard row for the others; at the
+// returned point every row is checked. The screened steps are feasible and as good as the steps
+// given every row (within the evaluation cap both are truncated solves, so their points differ),
+// even with a margin so small that nearly every row is behind the guard.
 TEST(ControllerScreening, FeasibleAsGoodAndResolvesWhenADroppedRowIsViolated) {
   TwoArms s;
   vpc::VpcOptions o;
@@ -317,8 +317,61 @@ TEST(ControllerScreening, FeasibleAsGoodAndResolvesWhenADroppedRowIsViolated) {
     c_tiny.set_warm_start(a.plan);
   }
   EXPECT_LE(cost_scr, 1.1 * cost_all);
-  EXPECT_GT(c_tiny.screening_resolves(), 0);
   EXPECT_EQ(c_all.screening_resolves(), 0);
+}
+
+// A point obstacle where the plan of a cold step without obstacles takes the camera at the end
+// of the horizon: at the start every distance row is beyond the screening margin (left out,
+// behind the guard), and the step's plan, pulled towards the goal, reaches d_min within the
+// horizon. The guard binds (comes within 10 % of the margin), the controller adds the rows near
+// active and solves again, and the plan it applies keeps d_min.
+TEST(ControllerScreening, GuardBindingAddsTheRowsNearActiveAndSolvesAgain) {
+  vpc::ArmModel<double> m = pr2_arm("r");
+  const vpc::SquareTarget t = target_at(m, pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+  const std::vector<vpc::ArmTask> tasks = {{m, t.s_star, t.z_star}};
+  vpc::Simulator sim({m}, {{t.base_points, {}}});
+  sim.reset({vpc::VecX::Zero(7)});
+  const vpc::CameraMeasurement cm = sim.measure(0);
+  const std::vector<vpc::ArmMeasurement> start = {{sim.q(0), cm.s, cm.z}};
+  vpc::VpcOptions o;
+  vpc::Vec3 end;
+  {
+    vpc::VpcController free(tasks, {}, o, capped(60));
+    const vpc::StepResult r = free.step(start, 0.0);
+    ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+    free.problem().evaluate(r.plan, false);
+    vpc::ArmData<double> data(m);
+    vpc::forward_kinematics(m, vpc::VecX(free.problem().predicted_joints(0).tail(7)), data);
+    end = data.base_T_tip.translation();
+  }
+  const std::vector<vpc::Obstacle> obstacles = {vpc::Obstacle::sphere(end, 0.0, "branch")};
+  vpc::ArmData<double> data(m);
+  vpc::forward_kinematics(m, sim.q(0), data);
+  vpc::DistanceSet set({&m}, obstacles);
+  vpc::VecX d(set.size());
+  vpc::MatX J(set.size(), 7);
+  set.compute({&data}, 0.0, d, J);
+  // Every distance row at the start is beyond the margin: behind the guard.
+  const double margin = 0.5 * (d.minCoeff() - o.d_min) / o.d_min;
+  ASSERT_GT(margin, 0.05) << "the obstacle is too close to the arm at the start";
+  vpc::ControllerOptions co = capped(60);
+  co.screening = true;
+  co.screening_margin = margin;
+  vpc::VpcController c(tasks, obstacles, o, co);
+  const vpc::StepResult r = c.step(start, 0.0);
+  ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+  EXPECT_LE(r.max_violation, 1e-6);
+  EXPECT_GT(c.screening_resolves(), 0) << "margin " << margin;
+  // The applied plan keeps d_min at every step of the horizon, and comes near it.
+  c.problem().evaluate(r.plan, false);
+  double closest = 1e9;
+  for (vpc::Index row = 0; row < c.problem().rows(); ++row) {
+    if (c.problem().row(row).kind == vpc::RowKind::Distance) {
+      closest = std::min(closest, -c.problem().constraint_values()(row));
+    }
+  }
+  EXPECT_GE(closest, -1e-6);
+  EXPECT_LT(closest, 0.05);
 }
 
 TEST(ControllerFaults, BadMeasurementsNameTheFieldTheValueAndTheRange) {

@@ -77,6 +77,7 @@ TEST(VpcProblem, GradientsMatchFiniteDifferences) {
       o.depth = depth;
       o.terminal_tolerance = 0.05;
       o.input_weight = depth == vpc::DepthPolicy::Real ? 1e-3 : 0.0;
+      o.input_rate_weight = depth == vpc::DepthPolicy::Real ? 0.3 : 0.0;
       vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
       for (int trial = 0; trial < 3; ++trial) {
         set_state(p, rng);
@@ -110,6 +111,40 @@ TEST(VpcProblem, GradientsMatchFiniteDifferences) {
 }
 
 // A line search revisits points: the cache must follow x, never return a stale prediction.
+// The input-rate term rho sum_j |u_j - u_{j-1}|^2 is quadratic: its share of the Gauss-Newton
+// Hessian must be its exact Hessian, here the differences of its gradients.
+TEST(VpcProblem, GaussNewtonHessianHasTheExactHessianOfTheInputRateTerm) {
+  vpc::VpcOptions with, without;
+  with.input_rate_weight = 0.7;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), with);
+  vpc::VpcProblem q(two_arm_tasks(), paper_obstacle(), without);
+  vpc::test::Random rng, same;  // one seed: p and q get the same state
+  set_state(p, rng);
+  set_state(q, same);
+  const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
+  Eigen::MatrixXd Hp, Hq;
+  p.gauss_newton_hessian(x, Hp);
+  q.gauss_newton_hessian(x, Hq);
+  const vpc::Index n = p.variables();
+  // Gradient of the rate term alone: the difference of the two problems' gradients.
+  auto rate_gradient = [&](const vpc::VecX& v) {
+    std::vector<double> gp(static_cast<std::size_t>(n)), gq(static_cast<std::size_t>(n));
+    p.objective(v.data(), gp.data());
+    q.objective(v.data(), gq.data());
+    return vpc::VecX(Eigen::Map<vpc::VecX>(gp.data(), n) - Eigen::Map<vpc::VecX>(gq.data(), n));
+  };
+  const vpc::VecX g0 = rate_gradient(x);
+  double worst = 0.0;
+  for (vpc::Index i = 0; i < n; ++i) {
+    vpc::VecX xi = x;
+    xi(i) += 1.0;  // exact for a quadratic
+    const vpc::VecX column = rate_gradient(xi) - g0;
+    worst = std::max(worst, (column - (Hp - Hq).col(i)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(worst, 1e-8);
+  EXPECT_GT((Hp - Hq).cwiseAbs().maxCoeff(), 1.0);  // the term is there: 4 rho on its diagonal
+}
+
 TEST(VpcProblem, CacheIsKeyedOnThePoint) {
   vpc::test::Random rng;
   vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), vpc::VpcOptions{});
@@ -171,6 +206,9 @@ TEST(VpcProblem, BadOptionsThrowNamingTheField) {
   o = {};
   o.terminal_tolerance = -1;
   expect_field(o, "terminal_tolerance");
+  o = {};
+  o.input_rate_weight = std::nan("");
+  expect_field(o, "input_rate_weight");
   o = {};
   o.image_min = vpc::Vec2(4, -4);
   o.image_max = vpc::Vec2(-4, 4);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -91,8 +92,11 @@ struct ControllerOptions {
                              ///< the cost at the initial guess (box bounds become rows).
   double precondition_regularization = 1e-5;        ///< mu / mean diagonal of that Hessian (> 0).
   GradientMode gradients = GradientMode::Analytic;  ///< CentralDifference: the naive baseline.
-  bool screening = false;  ///< give the solver only the rows near active (every row re-checked);
-                           ///< 2-3x faster steps, off by default (docs/benchmarks.md, "Levers").
+  bool screening = false;  ///< give the solver only the rows near active, and one guard row (a
+                           ///< KS aggregate, an upper bound) for all the others; every row is
+                           ///< re-checked. On in the §5.2-5.5 files, with the input-rate term;
+                           ///< with the paper's cost alone it can slow convergence
+                           ///< (docs/benchmarks.md, "Levers").
   double screening_margin = 0.5;  ///< keep rows whose scaled value is >= -margin (> 0).
 };
 
@@ -128,9 +132,12 @@ namespace detail {
 ///
 /// Screening: SLSQP's cost per iteration grows with the number of rows it is given, active or
 /// not, and most rows of eq. (14)-(16) are far from active (a feature 3 units inside the image, a
-/// joint 1 rad from its limit). select() keeps the rows whose scaled value is within `margin` of
-/// active at a point; the controller checks every row at the solver's point and re-solves with
-/// the rows it finds violated (VpcController::run_solver), so no row is ever ignored.
+/// joint 1 rad from its limit). select_near_active() keeps the rows whose scaled value is within
+/// `margin` of active at a point and stands for all the others with one guard row, their
+/// Kreisselmeier-Steinhauser aggregate KS(g) >= max g: the solver's points meet every row left
+/// out, and where the guard is inactive the solver's point is a point of the whole problem (the
+/// rows left out are strictly inactive there). Where the guard binds, the controller adds the
+/// rows near active and solves again (VpcController::run_solver); every row is re-checked.
 class SolverView {
  public:
   explicit SolverView(VpcProblem& p)
@@ -145,7 +152,9 @@ class SolverView {
         G_(p.rows() + 2 * p.variables(), p.variables()),
         keep_row_(static_cast<std::size_t>(p.rows()), 1),
         keep_bound_(static_cast<std::size_t>(2 * p.variables()), 1),
-        half_range_(p.variables()) {
+        half_range_(p.variables()),
+        weight_(VecX::Zero(p.rows() + 2 * p.variables())),
+        gx_(VecX::Zero(p.variables())) {
     selected_.reserve(static_cast<std::size_t>(m_));
     selected_bounds_.reserve(static_cast<std::size_t>(2 * n_));
     for (Index i = 0; i < n_; ++i) {
@@ -157,7 +166,8 @@ class SolverView {
 
   /// Rows the solver gets now (selected problem rows, then selected bound rows).
   Index rows() const {
-    return static_cast<Index>(selected_.size()) + static_cast<Index>(selected_bounds_.size());
+    return static_cast<Index>(selected_.size()) + static_cast<Index>(selected_bounds_.size()) +
+           (guarded_ ? 1 : 0);
   }
   /// The most rows it can get: every problem row and, preconditioned, the 2n bound rows.
   Index max_rows() const { return m_ + 2 * n_; }
@@ -192,20 +202,61 @@ class SolverView {
     rebuild_selection();
   }
 
-  /// @brief Keeps the rows whose scaled value at x is >= -margin (terminal rows always), drops
-  /// the others. Evaluates the problem at x.
+  /// @brief Keeps the terminal rows, the joint-limit rows that some point of the box can make
+  /// active, and the other rows whose scaled value at x is >= -margin; the guard row stands for
+  /// the other image and distance rows. Evaluates the problem at x.
+  ///
+  /// Joint-limit rows are linear in x, so SLSQP's iterates meet them exactly and their bound over
+  /// the box is exact: q_s <= q_s(x) + T_s sum_{l<s} (upper_l - x_l). A row that cannot become
+  /// active anywhere in the box is left out with no guard; any other stays (behind a guard, its
+  /// linearisation would no longer be exact, and a truncated solve could end outside).
   void select_near_active(const Eigen::Ref<const VecX>& x, double margin) {
     p_.evaluate(x, false);
     const VecX& c = p_.constraint_values();
     for (Index r = 0; r < m_; ++r) {
       const RowInfo& info = p_.row(r);
-      keep_row_[static_cast<std::size_t>(r)] =
-          info.kind == RowKind::Terminal || !(info.scale * c(r) < -margin);
+      char keep = kGuarded;
+      if (info.kind == RowKind::JointUpper || info.kind == RowKind::JointLower) {
+        keep = joint_row_reachable(x, r, c(r)) ? kKept : kUnreachable;
+      } else if (info.kind == RowKind::Terminal || !(info.scale * c(r) < -margin)) {
+        keep = kKept;
+      }
+      keep_row_[static_cast<std::size_t>(r)] = keep;
     }
     // The bound rows stay: they are the trust region of the step in u, where a unit step moves
-    // x far along the weakly determined directions.
+    // x far along the weakly determined directions (left out, even behind the guard row, they
+    // let SLSQP wander: measured, docs/benchmarks.md).
     std::fill(keep_bound_.begin(), keep_bound_.end(), 1);
+    margin_ = margin;
     rebuild_selection();
+  }
+
+  /// Whether the guard row is in the selection (some row or bound is left out).
+  bool has_guard() const { return guarded_; }
+  /// Whether problem row r is in the working set.
+  bool selected(Index r) const { return keep_row_[static_cast<std::size_t>(r)] == kKept; }
+  /// Whether problem row r is left out behind the guard row.
+  bool guarded(Index r) const { return keep_row_[static_cast<std::size_t>(r)] == kGuarded; }
+  /// Whether bound row b (2i: x_i <= upper, 2i+1: x_i >= lower) is in the working set; without
+  /// preconditioning the box goes to the solver as bounds and every bound row counts as selected.
+  bool bound_selected(Index b) const {
+    return !preconditioned_ || keep_bound_[static_cast<std::size_t>(b)] != 0;
+  }
+  /// Scaled value of bound row b at x (<= 0 inside the box, -2 at the opposite bound).
+  double bound_row_value(const Eigen::Ref<const VecX>& x, Index b) const {
+    const Index i = b / 2;
+    const std::size_t j = static_cast<std::size_t>(i);
+    return (b % 2 == 0 ? x(i) - p_.upper_bounds()[j] : p_.lower_bounds()[j] - x(i)) /
+           half_range_(i);
+  }
+
+  /// @brief Value of the guard row at x: the KS aggregate of every row and bound left out, an
+  /// upper bound of the largest of them (scaled units). -inf without a guard. Evaluates the
+  /// problem at x.
+  double guard_value(const Eigen::Ref<const VecX>& x) {
+    if (!guarded_) return -std::numeric_limits<double>::infinity();
+    p_.evaluate(x, false);
+    return aggregate(x, nullptr);
   }
 
   /// @brief Adds to the selection every dropped row whose scaled value at x is > -margin;
@@ -216,8 +267,8 @@ class SolverView {
     Index added = 0;
     for (Index r = 0; r < m_; ++r) {
       char& keep = keep_row_[static_cast<std::size_t>(r)];
-      if (!keep && p_.row(r).scale * c(r) > -margin) {
-        keep = 1;
+      if (keep == kGuarded && p_.row(r).scale * c(r) > -margin) {
+        keep = kKept;
         ++added;
       }
     }
@@ -244,7 +295,7 @@ class SolverView {
     p_.evaluate(x, false);
     const VecX& c = p_.constraint_values();
     for (Index r = 0; r < m_; ++r) {
-      if (!keep_row_[static_cast<std::size_t>(r)] && !(c(r) <= tol)) return true;
+      if (keep_row_[static_cast<std::size_t>(r)] != kKept && !(c(r) <= tol)) return true;
     }
     if (!preconditioned_) return false;  // the box was given to the solver as bounds
     for (Index i = 0; i < n_; ++i) {
@@ -297,6 +348,7 @@ class SolverView {
       const std::size_t j = static_cast<std::size_t>(i);
       c[k++] = (b % 2 == 0 ? x_(i) - ub[j] : lb[j] - x_(i)) / half_range_(i);
     }
+    if (guarded_) c[k] = aggregate(x_, grad != nullptr ? &gx_ : nullptr);
     if (grad == nullptr) return;
     const MatX& J = p_.constraint_jacobian();
     auto G = G_.topRows(ms);
@@ -317,19 +369,92 @@ class SolverView {
       const double sign = b % 2 == 0 ? 1.0 : -1.0;
       Gu.row(k++) = (sign / half_range_(i)) * P_.row(i);
     }
+    if (guarded_) {
+      if (preconditioned_) {
+        Gu.row(k).noalias() = gx_.transpose() * P_;
+      } else {
+        Gu.row(k) = gx_.transpose();
+      }
+    }
   }
 
  private:
   void rebuild_selection() {
     selected_.clear();
     selected_bounds_.clear();
+    Index dropped = 0;
     for (Index r = 0; r < m_; ++r) {
-      if (keep_row_[static_cast<std::size_t>(r)]) selected_.push_back(r);
+      const char keep = keep_row_[static_cast<std::size_t>(r)];
+      if (keep == kKept) selected_.push_back(r);
+      if (keep == kGuarded) ++dropped;
     }
-    if (!preconditioned_) return;  // the box goes to the solver as bounds
+    if (preconditioned_) {  // otherwise the box goes to the solver as bounds
+      for (Index b = 0; b < 2 * n_; ++b) {
+        if (keep_bound_[static_cast<std::size_t>(b)]) selected_bounds_.push_back(b);
+      }
+      dropped += 2 * n_ - static_cast<Index>(selected_bounds_.size());
+    }
+    // KS(g) <= max g + ln(k) / rho: with rho = 2 ln(k) / margin the guard is at most margin / 2
+    // above the largest row it aggregates, so it is inactive where the selection was made (every
+    // row left out is below -margin there) and it binds only once one of them is within margin / 2
+    // of active.
+    guarded_ = dropped > 0;
+    guard_rho_ = 2.0 * std::log(std::max<double>(static_cast<double>(dropped), 2.0)) / margin_;
+  }
+
+  // Whether a joint-limit row r (value c at x) can become active at some point of the box.
+  bool joint_row_reachable(const Eigen::Ref<const VecX>& x, Index r, double c) const {
+    const RowInfo& info = p_.row(r);
+    const Index off = p_.x_offset(info.arm), n = p_.task(info.arm).model.dof();
+    const bool upper = info.kind == RowKind::JointUpper;
+    double slack = 0.0;
+    for (Index l = 0; l < info.step; ++l) {
+      const Index k = off + l * n + info.index;
+      const std::size_t j = static_cast<std::size_t>(k);
+      slack += upper ? p_.upper_bounds()[j] - x(k) : x(k) - p_.lower_bounds()[j];
+    }
+    return !(c + p_.options().dt * slack < 0.0);
+  }
+
+  // The guard row: KS(g) = g_max + ln(sum_i exp(rho (g_i - g_max))) / rho over every scaled row
+  // and bound row left out, at the problem's last evaluated point x; its gradient in x, if `grad`
+  // (the problem must then have been evaluated with gradients). KS(g) >= max g: the guard <= 0
+  // keeps every row it aggregates feasible, and the solver still sees a single row.
+  double aggregate(const Eigen::Ref<const VecX>& x, VecX* grad) {
+    const VecX& c = p_.constraint_values();
+    const auto bound_value = [&](Index b) { return bound_row_value(x, b); };
+    double top = -std::numeric_limits<double>::infinity();
+    for (Index r = 0; r < m_; ++r) {
+      if (keep_row_[static_cast<std::size_t>(r)] == kGuarded) {
+        top = std::max(top, p_.row(r).scale * c(r));
+      }
+    }
+    if (preconditioned_) {
+      for (Index b = 0; b < 2 * n_; ++b) {
+        if (!keep_bound_[static_cast<std::size_t>(b)]) top = std::max(top, bound_value(b));
+      }
+    }
+    double sum = 0.0;
+    for (Index r = 0; r < m_; ++r) {
+      const std::size_t k = static_cast<std::size_t>(r);
+      weight_(r) =
+          keep_row_[k] != kGuarded ? 0.0 : std::exp(guard_rho_ * (p_.row(r).scale * c(r) - top));
+      sum += weight_(r);
+    }
     for (Index b = 0; b < 2 * n_; ++b) {
-      if (keep_bound_[static_cast<std::size_t>(b)]) selected_bounds_.push_back(b);
+      const bool in = preconditioned_ && !keep_bound_[static_cast<std::size_t>(b)];
+      weight_(m_ + b) = in ? std::exp(guard_rho_ * (bound_value(b) - top)) : 0.0;
+      sum += weight_(m_ + b);
     }
+    if (grad != nullptr) {
+      for (Index r = 0; r < m_; ++r) weight_(r) *= p_.row(r).scale / sum;
+      grad->noalias() = p_.constraint_jacobian().transpose() * weight_.head(m_);
+      for (Index b = 0; b < 2 * n_; ++b) {
+        const double w = weight_(m_ + b) / sum;
+        (*grad)(b / 2) += (b % 2 == 0 ? w : -w) / half_range_(b / 2);
+      }
+    }
+    return top + std::log(sum) / guard_rho_;
   }
 
   VpcProblem& p_;
@@ -339,9 +464,13 @@ class SolverView {
   MatX P_, H_;
   MatX G_;  // the selected rows of the Jacobian (natural units times scale), before P
   Eigen::LLT<MatX> llt_;
+  static constexpr char kGuarded = 0, kKept = 1, kUnreachable = 2;  // states of keep_row_
   std::vector<char> keep_row_, keep_bound_;
   std::vector<Index> selected_, selected_bounds_;
   VecX half_range_;
+  bool guarded_ = false;
+  double margin_ = 0.5, guard_rho_ = 1.0;
+  VecX weight_, gx_;  // KS weights (rows, then bound rows); the guard's gradient in x
 };
 
 }  // namespace detail
@@ -711,7 +840,11 @@ class VpcController {
       if (left <= 1e-4) break;
       Index added = 0;
       try {
-        if (!view_.dropped_violated(xv_, options_.feasibility_tolerance)) break;
+        // The point is a solution of the whole problem unless a left-out row is violated or
+        // the guard row aggregating them bound it (then rows near active join and it re-solves).
+        const bool guard_bound =
+            view_.guard_value(xv_) > -std::max(kGuardSlack * options_.screening_margin, 1e-6);
+        if (!guard_bound && !view_.dropped_violated(xv_, options_.feasibility_tolerance)) break;
         added = view_.add_near_active(xv_, options_.screening_margin);
       } catch (const std::exception&) {
         break;  // the re-check of step() reports it
@@ -829,6 +962,7 @@ class VpcController {
 
   VpcProblem problem_;
   static constexpr int kScreeningRounds = 3;
+  static constexpr double kGuardSlack = 0.1;  // guard within 10 % of the margin (or 1e-6): binds
   detail::SolverView view_;
   NloptSolver solver_;
   ControllerOptions options_;

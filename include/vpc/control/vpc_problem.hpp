@@ -58,6 +58,9 @@ struct VpcOptions {
   double input_weight = 0.0;          ///< lambda of an optional term lambda |x|^2 added to eq. (11)
                                       ///< (0: the paper's cost); it removes the redundancy's flat
                                       ///< directions.
+  double input_rate_weight = 0.0;     ///< rho of an optional term rho sum_{j>=1} |u_j - u_{j-1}|^2
+                                   ///< per arm added to eq. (11) (0: the paper's cost); it ties the
+                                   ///< later inputs to the first and vanishes on a constant plan.
 };
 
 /// How VpcProblem computes the gradients the solver asks for.
@@ -348,6 +351,21 @@ class VpcProblem {
       cost_ += options_.input_weight * x.squaredNorm();
       if (with_gradients) g_ += 2.0 * options_.input_weight * x;
     }
+    if (options_.input_rate_weight > 0.0) {
+      const double rho = options_.input_rate_weight;
+      for (const auto& sp : slots_) {
+        const Index n = sp->task.model.dof();
+        for (Index j = 1; j < np; ++j) {
+          const auto d =
+              x.segment(sp->x_offset + j * n, n) - x.segment(sp->x_offset + (j - 1) * n, n);
+          cost_ += rho * d.squaredNorm();
+          if (with_gradients) {
+            g_.segment(sp->x_offset + j * n, n) += 2.0 * rho * d;
+            g_.segment(sp->x_offset + (j - 1) * n, n) -= 2.0 * rho * d;
+          }
+        }
+      }
+    }
 
     // Constraint rows, in the order of build_rows().
     Index r = 0;
@@ -477,6 +495,22 @@ class VpcProblem {
           2.0 * sp->predictor.jacobian().transpose() * sp->predictor.jacobian();
     }
     H.diagonal().array() += 2.0 * options_.input_weight;
+    if (options_.input_rate_weight > 0.0) {
+      // 2 rho D^T D, D the first difference of the inputs of one arm along the horizon.
+      const double w2 = 2.0 * options_.input_rate_weight;
+      for (const auto& sp : slots_) {
+        const Index n = sp->task.model.dof();
+        for (Index j = 1; j < options_.horizon; ++j) {
+          const Index b = sp->x_offset + j * n, c = b - n;
+          for (Index i = 0; i < n; ++i) {
+            H(b + i, b + i) += w2;
+            H(c + i, c + i) += w2;
+            H(b + i, c + i) -= w2;
+            H(c + i, b + i) -= w2;
+          }
+        }
+      }
+    }
   }
 
   /// Cost J (eq. 11) at the last evaluated x.
@@ -612,6 +646,9 @@ class VpcProblem {
     VPC_CHECK(
         std::isfinite(o.input_weight) && o.input_weight >= 0, w,
         "input_weight = " + detail::to_text(o.input_weight) + "; expected a finite value >= 0");
+    VPC_CHECK(std::isfinite(o.input_rate_weight) && o.input_rate_weight >= 0, w,
+              "input_rate_weight = " + detail::to_text(o.input_rate_weight) +
+                  "; expected a finite value >= 0");
     VPC_CHECK(std::isfinite(o.link_radius) && o.link_radius >= 0, w,
               "link_radius = " + detail::to_text(o.link_radius) + "; expected a finite value >= 0");
     for (std::size_t a = 0; a < tasks.size(); ++a) {

@@ -1,0 +1,149 @@
+// The problem as the solver sees it (detail::SolverView): preconditioned variables, a working
+// set of rows and one guard row that aggregates every row left out. Its values and gradients
+// against central finite differences, and the guard's bound on the rows it aggregates.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <vpc/vpc.hpp>
+
+#include "support/pr2_setup.hpp"
+
+namespace {
+
+using vpc::test::pr2_arm;
+using vpc::test::pr2_urdf;
+using vpc::test::target_at;
+
+// The two PR2 arms of section 5.2 at q = 0, the paper's point obstacle near the right arm.
+struct TwoArmsAtRest {
+  vpc::VpcProblem problem;
+  static vpc::VpcProblem make() {
+    const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
+    std::vector<vpc::ArmTask> tasks;
+    for (int a = 0; a < 2; ++a) {
+      vpc::ArmModel<double> m = pr2_arm(a == 0 ? "r" : "l");
+      const vpc::SquareTarget t = target_at(m, pr2_urdf(q_star, a));
+      tasks.push_back({m, t.s_star, t.z_star});
+    }
+    return vpc::VpcProblem(
+        tasks, {vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")}, {});
+  }
+  TwoArmsAtRest() : problem(make()) {
+    std::vector<vpc::VecX> q, s, z;
+    for (vpc::Index a = 0; a < 2; ++a) {
+      const vpc::ArmTask& t = problem.task(a);
+      q.push_back(vpc::VecX::Zero(7));
+      // Features of a camera a little off the goal: s* shifted, inside the image.
+      s.push_back(t.s_star +
+                  vpc::VecX::Constant(t.s_star.size(), 0.05 * static_cast<double>(a + 1)));
+      z.push_back(t.z_star);
+    }
+    problem.set_state(q, s, z, 0.0);
+  }
+};
+
+// A plan of moderate velocities inside the box: later inputs 0.5 rad/s, first 0.1 rad/s.
+vpc::VecX some_plan(const vpc::VpcProblem& p) {
+  vpc::VecX x(p.variables());
+  for (vpc::Index i = 0; i < x.size(); ++i) {
+    const double b = p.upper_bounds()[static_cast<std::size_t>(i)];
+    x(i) = 0.5 * b * std::sin(0.7 * static_cast<double>(i) + 0.3);
+  }
+  return x;
+}
+
+TEST(SolverView, GuardRowAndWorkingSetMatchFiniteDifferencesInPreconditionedVariables) {
+  TwoArmsAtRest s;
+  vpc::detail::SolverView view(s.problem);
+  const vpc::VecX x0 = some_plan(s.problem);
+  view.reset(x0, true, 1e-5);
+  view.select_near_active(x0, 0.5);
+  ASSERT_TRUE(view.has_guard());
+  const vpc::Index n = view.variables(), m = view.rows();
+  ASSERT_LT(m, view.max_rows());  // rows were left out, and one guard row stands for them
+  // A point u away from 0 (x away from x0), so that P and the KS weights both matter.
+  std::vector<double> u(static_cast<std::size_t>(n));
+  for (vpc::Index i = 0; i < n; ++i)
+    u[static_cast<std::size_t>(i)] = 0.02 * std::cos(1.3 * static_cast<double>(i));
+  std::vector<double> c(static_cast<std::size_t>(m)), G(static_cast<std::size_t>(m * n));
+  std::vector<double> g(static_cast<std::size_t>(n));
+  view.constraints(u.data(), c.data(), G.data());
+  view.objective(u.data(), g.data());
+  const double h = 1e-6;
+  double worst_c = 0, worst_f = 0, scale_c = 0, scale_f = 0;
+  for (vpc::Index i = 0; i < n; ++i) {
+    std::vector<double> up = u, um = u, cp(c.size()), cm(c.size());
+    up[static_cast<std::size_t>(i)] += h;
+    um[static_cast<std::size_t>(i)] -= h;
+    view.constraints(up.data(), cp.data(), nullptr);
+    view.constraints(um.data(), cm.data(), nullptr);
+    for (vpc::Index r = 0; r < m; ++r) {
+      const std::size_t k = static_cast<std::size_t>(r);
+      const double fd = (cp[k] - cm[k]) / (2 * h);
+      worst_c = std::max(worst_c, std::abs(fd - G[static_cast<std::size_t>(r * n + i)]));
+      scale_c = std::max(scale_c, std::abs(fd));
+    }
+    const double fd =
+        (view.objective(up.data(), nullptr) - view.objective(um.data(), nullptr)) / (2 * h);
+    worst_f = std::max(worst_f, std::abs(fd - g[static_cast<std::size_t>(i)]));
+    scale_f = std::max(scale_f, std::abs(fd));
+  }
+  EXPECT_LE(worst_c, 1e-6 * std::max(1.0, scale_c));
+  EXPECT_LE(worst_f, 1e-6 * std::max(1.0, scale_f));
+  // The guard row alone (the last row), against its own differences.
+  double worst_guard = 0;
+  for (vpc::Index i = 0; i < n; ++i) {
+    std::vector<double> up = u, um = u, cp(c.size()), cm(c.size());
+    up[static_cast<std::size_t>(i)] += h;
+    um[static_cast<std::size_t>(i)] -= h;
+    view.constraints(up.data(), cp.data(), nullptr);
+    view.constraints(um.data(), cm.data(), nullptr);
+    const double fd = (cp.back() - cm.back()) / (2 * h);
+    worst_guard =
+        std::max(worst_guard, std::abs(fd - G[static_cast<std::size_t>((m - 1) * n + i)]));
+  }
+  double guard_scale = 0;
+  for (vpc::Index i = 0; i < n; ++i) {
+    guard_scale = std::max(guard_scale, std::abs(G[static_cast<std::size_t>((m - 1) * n + i)]));
+  }
+  EXPECT_LE(worst_guard, 1e-6 * std::max(1.0, guard_scale));
+}
+
+TEST(SolverView, GuardIsAnUpperBoundOfEveryRowLeftOutAndInactiveWhereTheyWereLeftOut) {
+  TwoArmsAtRest s;
+  vpc::detail::SolverView view(s.problem);
+  const vpc::VecX x0 = some_plan(s.problem);
+  view.reset(x0, true, 1e-5);
+  const double margin = 0.5;
+  view.select_near_active(x0, margin);
+  ASSERT_TRUE(view.has_guard());
+  // At the point of selection the guard is at most margin / 2 above rows all below -margin.
+  EXPECT_LT(view.guard_value(x0), -margin / 2);
+  // Along a ray of growing plans the guard stays above the largest row or bound it aggregates.
+  vpc::VpcProblem& p = s.problem;
+  for (double t : {0.0, 0.5, 1.0, 2.0, 4.0}) {
+    vpc::VecX x = x0 * (1.0 + t);
+    for (vpc::Index i = 0; i < x.size(); ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      x(i) = std::min(std::max(x(i), 1.5 * p.lower_bounds()[k]), 1.5 * p.upper_bounds()[k]);
+    }
+    const double guard = view.guard_value(x);
+    p.evaluate(x, false);
+    double largest = -std::numeric_limits<double>::infinity();
+    for (vpc::Index r = 0; r < p.rows(); ++r) {
+      if (view.guarded(r)) largest = std::max(largest, p.row(r).scale * p.constraint_values()(r));
+    }
+    for (vpc::Index b = 0; b < 2 * p.variables(); ++b) {
+      if (!view.bound_selected(b)) largest = std::max(largest, view.bound_row_value(x, b));
+    }
+    EXPECT_GE(guard, largest) << "t = " << t;
+    EXPECT_LE(guard, largest + margin / 2 + 1e-12) << "t = " << t;
+  }
+}
+
+}  // namespace
