@@ -124,7 +124,7 @@ TEST(SolverView, GuardIsAnUpperBoundOfEveryRowLeftOutAndInactiveWhereTheyWereLef
   ASSERT_TRUE(view.has_guard());
   // At the point of selection the guard is at most margin / 2 above rows all below -margin.
   EXPECT_LT(view.guard_value(x0), -margin / 2);
-  // Along a ray of growing plans the guard stays above the largest row or bound it aggregates.
+  // Along a ray of growing plans the guard stays above the largest row it aggregates.
   vpc::VpcProblem& p = s.problem;
   for (double t : {0.0, 0.5, 1.0, 2.0, 4.0}) {
     vpc::VecX x = x0 * (1.0 + t);
@@ -137,9 +137,6 @@ TEST(SolverView, GuardIsAnUpperBoundOfEveryRowLeftOutAndInactiveWhereTheyWereLef
     double largest = -std::numeric_limits<double>::infinity();
     for (vpc::Index r = 0; r < p.rows(); ++r) {
       if (view.guarded(r)) largest = std::max(largest, p.row(r).scale * p.constraint_values()(r));
-    }
-    for (vpc::Index b = 0; b < 2 * p.variables(); ++b) {
-      if (!view.bound_selected(b)) largest = std::max(largest, view.bound_row_value(x, b));
     }
     EXPECT_GE(guard, largest) << "t = " << t;
     EXPECT_LE(guard, largest + margin / 2 + 1e-12) << "t = " << t;

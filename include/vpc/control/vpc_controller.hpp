@@ -153,7 +153,7 @@ class SolverView {
         keep_row_(static_cast<std::size_t>(p.rows()), 1),
         keep_bound_(static_cast<std::size_t>(2 * p.variables()), 1),
         half_range_(p.variables()),
-        weight_(VecX::Zero(p.rows() + 2 * p.variables())),
+        weight_(VecX::Zero(p.rows())),
         gx_(VecX::Zero(p.variables())) {
     selected_.reserve(static_cast<std::size_t>(m_));
     selected_bounds_.reserve(static_cast<std::size_t>(2 * n_));
@@ -231,32 +231,20 @@ class SolverView {
     rebuild_selection();
   }
 
-  /// Whether the guard row is in the selection (some row or bound is left out).
+  /// Whether the guard row is in the selection (some image or distance row is left out).
   bool has_guard() const { return guarded_; }
   /// Whether problem row r is in the working set.
   bool selected(Index r) const { return keep_row_[static_cast<std::size_t>(r)] == kKept; }
   /// Whether problem row r is left out behind the guard row.
   bool guarded(Index r) const { return keep_row_[static_cast<std::size_t>(r)] == kGuarded; }
-  /// Whether bound row b (2i: x_i <= upper, 2i+1: x_i >= lower) is in the working set; without
-  /// preconditioning the box goes to the solver as bounds and every bound row counts as selected.
-  bool bound_selected(Index b) const {
-    return !preconditioned_ || keep_bound_[static_cast<std::size_t>(b)] != 0;
-  }
-  /// Scaled value of bound row b at x (<= 0 inside the box, -2 at the opposite bound).
-  double bound_row_value(const Eigen::Ref<const VecX>& x, Index b) const {
-    const Index i = b / 2;
-    const std::size_t j = static_cast<std::size_t>(i);
-    return (b % 2 == 0 ? x(i) - p_.upper_bounds()[j] : p_.lower_bounds()[j] - x(i)) /
-           half_range_(i);
-  }
 
-  /// @brief Value of the guard row at x: the KS aggregate of every row and bound left out, an
+  /// @brief Value of the guard row at x: the KS aggregate of every row left out behind it, an
   /// upper bound of the largest of them (scaled units). -inf without a guard. Evaluates the
   /// problem at x.
   double guard_value(const Eigen::Ref<const VecX>& x) {
     if (!guarded_) return -std::numeric_limits<double>::infinity();
     p_.evaluate(x, false);
-    return aggregate(x, nullptr);
+    return aggregate(nullptr);
   }
 
   /// @brief Adds to the selection every dropped row whose scaled value at x is > -margin;
@@ -348,7 +336,7 @@ class SolverView {
       const std::size_t j = static_cast<std::size_t>(i);
       c[k++] = (b % 2 == 0 ? x_(i) - ub[j] : lb[j] - x_(i)) / half_range_(i);
     }
-    if (guarded_) c[k] = aggregate(x_, grad != nullptr ? &gx_ : nullptr);
+    if (guarded_) c[k] = aggregate(grad != nullptr ? &gx_ : nullptr);
     if (grad == nullptr) return;
     const MatX& J = p_.constraint_jacobian();
     auto G = G_.topRows(ms);
@@ -392,7 +380,6 @@ class SolverView {
       for (Index b = 0; b < 2 * n_; ++b) {
         if (keep_bound_[static_cast<std::size_t>(b)]) selected_bounds_.push_back(b);
       }
-      dropped += 2 * n_ - static_cast<Index>(selected_bounds_.size());
     }
     // KS(g) <= max g + ln(k) / rho: with rho = 2 ln(k) / margin the guard is at most margin / 2
     // above the largest row it aggregates, so it is inactive where the selection was made (every
@@ -417,21 +404,15 @@ class SolverView {
   }
 
   // The guard row: KS(g) = g_max + ln(sum_i exp(rho (g_i - g_max))) / rho over every scaled row
-  // and bound row left out, at the problem's last evaluated point x; its gradient in x, if `grad`
-  // (the problem must then have been evaluated with gradients). KS(g) >= max g: the guard <= 0
-  // keeps every row it aggregates feasible, and the solver still sees a single row.
-  double aggregate(const Eigen::Ref<const VecX>& x, VecX* grad) {
+  // left out behind it, at the problem's last evaluated point; its gradient in x, if `grad` (the
+  // problem must then have been evaluated with gradients). KS(g) >= max g: the guard <= 0 keeps
+  // every row it aggregates feasible, and the solver still sees a single row.
+  double aggregate(VecX* grad) {
     const VecX& c = p_.constraint_values();
-    const auto bound_value = [&](Index b) { return bound_row_value(x, b); };
     double top = -std::numeric_limits<double>::infinity();
     for (Index r = 0; r < m_; ++r) {
       if (keep_row_[static_cast<std::size_t>(r)] == kGuarded) {
         top = std::max(top, p_.row(r).scale * c(r));
-      }
-    }
-    if (preconditioned_) {
-      for (Index b = 0; b < 2 * n_; ++b) {
-        if (!keep_bound_[static_cast<std::size_t>(b)]) top = std::max(top, bound_value(b));
       }
     }
     double sum = 0.0;
@@ -441,18 +422,9 @@ class SolverView {
           keep_row_[k] != kGuarded ? 0.0 : std::exp(guard_rho_ * (p_.row(r).scale * c(r) - top));
       sum += weight_(r);
     }
-    for (Index b = 0; b < 2 * n_; ++b) {
-      const bool in = preconditioned_ && !keep_bound_[static_cast<std::size_t>(b)];
-      weight_(m_ + b) = in ? std::exp(guard_rho_ * (bound_value(b) - top)) : 0.0;
-      sum += weight_(m_ + b);
-    }
     if (grad != nullptr) {
       for (Index r = 0; r < m_; ++r) weight_(r) *= p_.row(r).scale / sum;
-      grad->noalias() = p_.constraint_jacobian().transpose() * weight_.head(m_);
-      for (Index b = 0; b < 2 * n_; ++b) {
-        const double w = weight_(m_ + b) / sum;
-        (*grad)(b / 2) += (b % 2 == 0 ? w : -w) / half_range_(b / 2);
-      }
+      grad->noalias() = p_.constraint_jacobian().transpose() * weight_;
     }
     return top + std::log(sum) / guard_rho_;
   }
@@ -470,7 +442,7 @@ class SolverView {
   VecX half_range_;
   bool guarded_ = false;
   double margin_ = 0.5, guard_rho_ = 1.0;
-  VecX weight_, gx_;  // KS weights (rows, then bound rows); the guard's gradient in x
+  VecX weight_, gx_;  // KS weights of the rows; the guard's gradient in x
 };
 
 }  // namespace detail
