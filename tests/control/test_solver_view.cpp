@@ -75,7 +75,7 @@ TEST(SolverView, GuardRowAndWorkingSetMatchFiniteDifferencesInPreconditionedVari
   view.constraints(u.data(), c.data(), G.data());
   view.objective(u.data(), g.data());
   const double h = 1e-6;
-  double worst_c = 0, worst_f = 0, scale_c = 0, scale_f = 0;
+  double worst_c = 0, worst_f = 0, scale_c = 0, scale_f = 0, worst_guard = 0, scale_guard = 0;
   for (vpc::Index i = 0; i < n; ++i) {
     std::vector<double> up = u, um = u, cp(c.size()), cm(c.size());
     up[static_cast<std::size_t>(i)] += h;
@@ -85,8 +85,13 @@ TEST(SolverView, GuardRowAndWorkingSetMatchFiniteDifferencesInPreconditionedVari
     for (vpc::Index r = 0; r < m; ++r) {
       const std::size_t k = static_cast<std::size_t>(r);
       const double fd = (cp[k] - cm[k]) / (2 * h);
-      worst_c = std::max(worst_c, std::abs(fd - G[static_cast<std::size_t>(r * n + i)]));
+      const double err = std::abs(fd - G[static_cast<std::size_t>(r * n + i)]);
+      worst_c = std::max(worst_c, err);
       scale_c = std::max(scale_c, std::abs(fd));
+      if (r == m - 1) {  // the guard row, last, against its own scale
+        worst_guard = std::max(worst_guard, err);
+        scale_guard = std::max(scale_guard, std::abs(fd));
+      }
     }
     const double fd =
         (view.objective(up.data(), nullptr) - view.objective(um.data(), nullptr)) / (2 * h);
@@ -95,23 +100,7 @@ TEST(SolverView, GuardRowAndWorkingSetMatchFiniteDifferencesInPreconditionedVari
   }
   EXPECT_LE(worst_c, 1e-6 * std::max(1.0, scale_c));
   EXPECT_LE(worst_f, 1e-6 * std::max(1.0, scale_f));
-  // The guard row alone (the last row), against its own differences.
-  double worst_guard = 0;
-  for (vpc::Index i = 0; i < n; ++i) {
-    std::vector<double> up = u, um = u, cp(c.size()), cm(c.size());
-    up[static_cast<std::size_t>(i)] += h;
-    um[static_cast<std::size_t>(i)] -= h;
-    view.constraints(up.data(), cp.data(), nullptr);
-    view.constraints(um.data(), cm.data(), nullptr);
-    const double fd = (cp.back() - cm.back()) / (2 * h);
-    worst_guard =
-        std::max(worst_guard, std::abs(fd - G[static_cast<std::size_t>((m - 1) * n + i)]));
-  }
-  double guard_scale = 0;
-  for (vpc::Index i = 0; i < n; ++i) {
-    guard_scale = std::max(guard_scale, std::abs(G[static_cast<std::size_t>((m - 1) * n + i)]));
-  }
-  EXPECT_LE(worst_guard, 1e-6 * std::max(1.0, guard_scale));
+  EXPECT_LE(worst_guard, 1e-6 * std::max(1.0, scale_guard));
 }
 
 TEST(SolverView, GuardIsAnUpperBoundOfEveryRowLeftOutAndInactiveWhereTheyWereLeftOut) {
