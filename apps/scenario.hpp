@@ -520,8 +520,9 @@ inline const std::vector<std::pair<std::string, std::vector<std::string>>>& sect
        {"joint_limits", "image_bounds", "arm_distances", "obstacle_distances", "terminal"}},
       {"solver",
        {"algorithm", "max_time_s", "max_evaluations", "ftol_rel", "ftol_abs", "xtol_rel",
-        "xtol_abs", "constraint_tolerance", "feasibility_tolerance", "warm_start", "precondition",
-        "precondition_regularization", "screening", "screening_margin"}},
+        "xtol_abs", "constraint_tolerance", "feasibility_tolerance", "warm_start",
+        "warm_start_unshifted", "precondition", "precondition_regularization", "screening",
+        "screening_margin"}},
       {"simulation",
        {"duration", "convergence_tolerance", "stop_when_converged", "feature_noise_std", "seed"}},
       {"arms[]", {"name", "base_link", "camera_link", "q_init", "q_star", "target"}},
@@ -1137,6 +1138,7 @@ inline void read_solver(const Reader& r, const YAML::Node& n, ControllerOptions*
   r.optional_number(n, p, "feasibility_tolerance", is_non_negative, ">= 0",
                     &s->feasibility_tolerance);
   r.optional_bool(n, p, "warm_start", &s->warm_start);
+  r.optional_bool(n, p, "warm_start_unshifted", &s->warm_start_unshifted);
   r.optional_bool(n, p, "precondition", &s->precondition);
   r.optional_number(n, p, "precondition_regularization", is_positive, "> 0",
                     &s->precondition_regularization);
@@ -2027,6 +2029,7 @@ inline std::string to_json(const Scenario& sc) {
   w.member("constraint_tolerance", o.constraint_tolerance);
   w.member("feasibility_tolerance", sc.solver.feasibility_tolerance);
   w.member("warm_start", sc.solver.warm_start);
+  w.member("warm_start_unshifted", sc.solver.warm_start_unshifted);
   w.member("precondition", sc.solver.precondition);
   w.member("precondition_regularization", sc.solver.precondition_regularization);
   w.member("screening", sc.solver.screening);

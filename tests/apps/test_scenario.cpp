@@ -304,6 +304,7 @@ TEST_F(ScenarioFiles, BaseFileLoads) {
   EXPECT_DOUBLE_EQ(sc.solver.solver.max_time_s, lib_solver.solver.max_time_s);
   EXPECT_EQ(sc.solver.solver.max_evaluations, lib_solver.solver.max_evaluations);
   EXPECT_EQ(sc.solver.precondition, lib_solver.precondition);
+  EXPECT_EQ(sc.solver.warm_start_unshifted, lib_solver.warm_start_unshifted);
   EXPECT_DOUBLE_EQ(sc.solver.precondition_regularization, lib_solver.precondition_regularization);
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, vpc::VpcOptions().input_weight);
   EXPECT_DOUBLE_EQ(sc.controller.input_rate_weight, vpc::VpcOptions().input_rate_weight);
@@ -333,6 +334,7 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
                                                  "  constraint_tolerance: 1e-7\n"
                                                  "  feasibility_tolerance: 1e-5\n"
                                                  "  warm_start: false\n"
+                                                 "  warm_start_unshifted: false\n"
                                                  "  precondition: false\n"
                                                  "  precondition_regularization: 1e-3\n"
                                                  "  screening: true\n"
@@ -353,6 +355,7 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
   EXPECT_DOUBLE_EQ(s.solver.constraint_tolerance, 1e-7);
   EXPECT_DOUBLE_EQ(s.feasibility_tolerance, 1e-5);
   EXPECT_FALSE(s.warm_start);
+  EXPECT_FALSE(s.warm_start_unshifted);
   EXPECT_FALSE(s.precondition);
   EXPECT_DOUBLE_EQ(s.precondition_regularization, 1e-3);
   EXPECT_TRUE(s.screening);
@@ -363,10 +366,10 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
   EXPECT_DOUBLE_EQ(sc.simulation.feature_noise_std, 0.001);
   EXPECT_EQ(sc.simulation.seed, 42u);
   const std::string json = vpc::app::to_json(sc);
-  for (const char* key :
-       {"\"input_weight\": 0.01", "\"algorithm\": \"mma\"", "\"xtol_abs\": 1e-08",
-        "\"precondition\": false", "\"precondition_regularization\": 0.001",
-        "\"warm_start\": false", "\"stop_when_converged\": false", "\"seed\": 42"}) {
+  for (const char* key : {"\"input_weight\": 0.01", "\"algorithm\": \"mma\"", "\"xtol_abs\": 1e-08",
+                          "\"precondition\": false", "\"precondition_regularization\": 0.001",
+                          "\"warm_start\": false", "\"warm_start_unshifted\": false",
+                          "\"stop_when_converged\": false", "\"seed\": 42"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   }
 }

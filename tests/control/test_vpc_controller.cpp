@@ -91,6 +91,44 @@ TEST(VpcController, TwoPr2ArmsConvergeSafelyInSection52) {
   expect_safe(r, o, s);
 }
 
+// While the arms catch up with their plans (first input 0.2 rad/s, later ones 5 rad/s), the
+// shifted plan's new first input is cut to 0.2 rad/s and its prediction is far off, so the
+// previous plan unshifted is the better start: the loop takes it, solves the approach in fewer
+// evaluations (an evaluation cap, so the counts do not depend on the machine) and stays safe.
+TEST(VpcController, UnshiftedWarmStartShortensTheApproachSolves) {
+  Scene s;
+  const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
+  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(q_star, 0));
+  add_arm(s, pr2_arm("l"), vpc::VecX::Zero(7), pr2_urdf(q_star, 1));
+  vpc::VpcOptions o;
+  o.input_rate_weight = 1e-4;
+  const auto approach = [&](bool unshifted, long* starts) {
+    vpc::ControllerOptions co = deterministic();
+    co.warm_start_unshifted = unshifted;
+    vpc::VpcController controller(s.tasks, {}, o, co);
+    vpc::Simulator sim(s.models, s.targets);
+    sim.reset(s.q0);
+    vpc::ClosedLoopOptions lo;
+    lo.duration = 1.0;
+    const vpc::ClosedLoopResult r = vpc::run_closed_loop(controller, sim, lo);
+    expect_safe(r, o, s);
+    *starts = controller.unshifted_starts();
+    long evaluations = 0;
+    for (const vpc::LoopRecord& rec : r.records) evaluations += rec.evaluations;
+    return evaluations;
+  };
+  long starts_on = 0, starts_off = 0;
+  const long on = approach(true, &starts_on);
+  const long off = approach(false, &starts_off);
+  RecordProperty("evaluations_unshifted", static_cast<int>(on));
+  RecordProperty("evaluations_shifted", static_cast<int>(off));
+  RecordProperty("unshifted_starts", static_cast<int>(starts_on));
+  EXPECT_GT(starts_on, 10);  // 20 steps, the first cold
+  EXPECT_EQ(starts_off, 0);
+  EXPECT_LT(on, off * 3 / 4) << "evaluations with the unshifted start " << on << ", without "
+                             << off;
+}
+
 // The paper's point obstacle lies under the straight path of the section 5.1 goal (the right
 // arm swings over it 8 cm above): it is gone around with d >= d_min.
 TEST(VpcController, GoesAroundAnObstacleOnThePath) {

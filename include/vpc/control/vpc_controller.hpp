@@ -86,8 +86,14 @@ struct ArmMeasurement {
 struct ControllerOptions {
   SolverOptions solver;  ///< NLopt algorithm, time budget, evaluation cap, tolerances.
   double feasibility_tolerance =
-      1e-6;                  ///< largest violation accepted at the re-check, natural units.
-  bool warm_start = true;    ///< start from the previous plan shifted by one step.
+      1e-6;                          ///< largest violation accepted at the re-check, natural units.
+  bool warm_start = true;            ///< start from the previous plan shifted by one step.
+  bool warm_start_unshifted = true;  ///< with warm_start: also try the previous plan as it was
+                                     ///< (not shifted) and start from it when it meets every row
+                                     ///< and costs less. The first input's bound (0.2 rad/s)
+                                     ///< is tighter than the later ones' (5 rad/s), so a shifted
+                                     ///< plan's new first input is cut to the bound and its
+                                     ///< prediction is far off while the arms catch up.
   bool precondition = true;  ///< solve in variables preconditioned by the Gauss-Newton Hessian of
                              ///< the cost at the initial guess (box bounds become rows).
   double precondition_regularization = 1e-5;        ///< mu / mean diagonal of that Hessian (> 0).
@@ -488,6 +494,7 @@ class VpcController {
     x2_.assign(n, 0.0);
     plan_.assign(n, 0.0);
     shifted_.assign(n, 0.0);
+    unshifted_.assign(n, 0.0);
     for (Index a = 0; a < problem_.arms(); ++a) {
       q_.push_back(VecX::Zero(problem_.task(a).model.dof()));
       s_.push_back(problem_.task(a).s_star);
@@ -517,6 +524,8 @@ class VpcController {
 
   /// Times a solve was run again because a screened-out row was violated at its point.
   long screening_resolves() const { return screening_resolves_; }
+  /// Steps that started from the previous plan unshifted (ControllerOptions::warm_start_unshifted).
+  long unshifted_starts() const { return unshifted_starts_; }
 
   /// Whether a last feasible plan is held (warm start and fallback available).
   bool has_plan() const { return have_plan_; }
@@ -880,7 +889,8 @@ class VpcController {
   }
 
   // x0_ = the last plan shifted by one step (the last input repeated), inside the bounds, with its
-  // first input inside the joint limits; zero without a plan.
+  // first input inside the joint limits, or that plan unshifted when it is the better start
+  // (warm_start_unshifted); zero without a plan.
   void initial_guess() {
     const Index np = problem_.options().horizon;
     std::fill(x0_.begin(), x0_.end(), 0.0);
@@ -902,6 +912,36 @@ class VpcController {
       }
     }
     limit_first_input(x0_);
+    if (options_.warm_start_unshifted) prefer_unshifted();
+  }
+
+  // Replaces x0_ (the shifted plan) by the last plan unshifted (inside the bounds, its first input
+  // inside the joint limits) when that one meets every row (terminal rows aside, as at the
+  // re-check) and the shifted one does not, or both do and it costs less. Two evaluations
+  // without gradients.
+  void prefer_unshifted() {
+    const std::size_t nx = plan_.size();
+    for (std::size_t k = 0; k < nx; ++k) {
+      unshifted_[k] =
+          std::min(std::max(plan_[k], problem_.lower_bounds()[k]), problem_.upper_bounds()[k]);
+    }
+    limit_first_input(unshifted_);
+    const double tol = options_.feasibility_tolerance;
+    const auto judge = [&](const std::vector<double>& x, double* cost) {
+      Index worst = -2;
+      const double v = recheck(Eigen::Map<const VecX>(x.data(), problem_.variables()), &worst);
+      *cost = std::isfinite(v) && std::isfinite(problem_.cost())
+                  ? problem_.cost()
+                  : std::numeric_limits<double>::infinity();
+      return v <= tol;
+    };
+    double shifted_cost = 0.0, unshifted_cost = 0.0;
+    const bool shifted_ok = judge(x0_, &shifted_cost);
+    const bool unshifted_ok = judge(unshifted_, &unshifted_cost);
+    if (unshifted_ok && (!shifted_ok || unshifted_cost < shifted_cost)) {
+      x0_ = unshifted_;
+      ++unshifted_starts_;
+    }
   }
 
   // The remainder of the last feasible plan if it is still feasible from this state, else zero.
@@ -938,10 +978,11 @@ class VpcController {
   detail::SolverView view_;
   NloptSolver solver_;
   ControllerOptions options_;
-  std::vector<double> x_, x0_, x2_, plan_, shifted_, u_, free_lower_, free_upper_;
+  std::vector<double> x_, x0_, x2_, plan_, shifted_, unshifted_, u_, free_lower_, free_upper_;
   VecX xv_;
   bool have_plan_ = false;
   long screening_resolves_ = 0;
+  long unshifted_starts_ = 0;
   CommandSource fallback_source_ = CommandSource::Zero;
   std::vector<VecX> q_, s_, z_;
 };
