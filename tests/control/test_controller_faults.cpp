@@ -374,6 +374,70 @@ TEST(ControllerScreening, GuardBindingAddsTheRowsNearActiveAndSolvesAgain) {
   EXPECT_LT(closest, 0.05);
 }
 
+// From a warm start of zero velocities every input is far from the box, so the box rows are left
+// out; far from the goal the solution runs to the first input's bound (0.2 rad/s) and beyond.
+// The crossing is caught, the bound rows near it join, the solve runs again, and the command and
+// the plan are inside the box. Without screening_box the same step leaves nothing out.
+TEST(ControllerScreening, BoxRowsLeftOutAndCrossedJoinAndTheStepSolvesAgain) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  o.input_rate_weight = 1e-4;
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  const auto m = s.measure(sim);
+  for (const bool box : {true, false}) {
+    vpc::ControllerOptions co = capped(60);
+    co.screening = true;
+    co.screening_box = box;
+    vpc::VpcController c(s.tasks, {}, o, co);
+    c.set_warm_start(vpc::VecX::Zero(c.problem().variables()));
+    const vpc::StepResult r = c.step(m, 0.0);
+    ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+    expect_safe_command(r, o);
+    for (vpc::Index i = 0; i < r.plan.size(); ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      EXPECT_LE(r.plan(i), c.problem().upper_bounds()[k]) << i;
+      EXPECT_GE(r.plan(i), c.problem().lower_bounds()[k]) << i;
+    }
+    EXPECT_NEAR(r.command[0].cwiseAbs().maxCoeff(), o.velocity_bound_first, 1e-9);
+    EXPECT_EQ(c.box_screened_solves(), box ? 1 : 0);
+    if (box) {
+      EXPECT_GT(c.screening_resolves(), 0);
+    }
+  }
+}
+
+// Near the goal the box is far from every input: with the box rows left out the solves take the
+// same path (no QP of SLSQP makes a box row active), so the loop's evaluations are the same.
+TEST(ControllerScreening, BoxRowsLeftOutFarFromTheBoxChangeNothingButTheRows) {
+  TwoArms s;
+  vpc::VpcOptions o;
+  o.input_rate_weight = 1e-4;
+  long evaluations[2] = {0, 0}, screened[2] = {0, 0};
+  vpc::VecX last[2];
+  for (const int box : {0, 1}) {
+    vpc::ControllerOptions co = capped(60);
+    co.screening = true;
+    co.screening_box = box == 1;
+    vpc::VpcController c(s.tasks, {}, o, co);
+    vpc::Simulator sim(s.models, s.targets);
+    sim.reset(s.q0);
+    for (int k = 0; k < 200; ++k) {  // 10 s: the approach (about 4 s) and the final approach
+      const vpc::StepResult r = c.step(s.measure(sim), sim.time());
+      ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+      expect_safe_command(r, o);
+      evaluations[box] += r.evaluations;
+      last[box] = r.plan;
+      sim.step(r.command, o.dt);
+    }
+    screened[box] = c.box_screened_solves();
+  }
+  EXPECT_EQ(screened[0], 0);
+  EXPECT_GT(screened[1], 20) << "of 200 steps";
+  EXPECT_EQ(evaluations[1], evaluations[0]);
+  EXPECT_LE((last[1] - last[0]).cwiseAbs().maxCoeff(), 1e-6);
+}
+
 TEST(ControllerFaults, BadMeasurementsNameTheFieldTheValueAndTheRange) {
   TwoArms s;
   vpc::VpcOptions o;

@@ -133,3 +133,50 @@ TEST(SolverView, GuardIsAnUpperBoundOfEveryRowLeftOutAndInactiveWhereTheyWereLef
 }
 
 }  // namespace
+
+namespace {
+
+// A plan at `fraction` of every input's bound (alternating signs).
+vpc::VecX plan_at(const vpc::VpcProblem& p, double fraction) {
+  vpc::VecX x(p.variables());
+  for (vpc::Index i = 0; i < x.size(); ++i) {
+    x(i) = (i % 2 == 0 ? fraction : -fraction) * p.upper_bounds()[static_cast<std::size_t>(i)];
+  }
+  return x;
+}
+
+}  // namespace
+
+// The 2n box rows are left out only when asked and only while every input is farther than the
+// margin from both its bounds; a point that then crosses the box is caught, and the bound rows
+// near it join the selection.
+TEST(SolverView, BoxRowsAreLeftOutOnlyFarFromTheBoxAndACrossingIsCaught) {
+  TwoArmsAtRest s;
+  vpc::detail::SolverView view(s.problem);
+  const vpc::Index n = view.variables();
+  const double margin = 0.5;
+  const vpc::VecX far = plan_at(s.problem, 0.2);  // scaled values -0.8 and -1.2 per input
+  view.reset(far, true, 1e-5);
+  view.select_near_active(far, margin, false);
+  EXPECT_FALSE(view.box_left_out());
+  const vpc::Index with_box = view.rows();
+  view.select_near_active(far, margin, true);
+  EXPECT_TRUE(view.box_left_out());
+  EXPECT_EQ(view.rows(), with_box - 2 * n);
+  // One input within the margin of its bound: every box row stays.
+  vpc::VecX near = far;
+  near(3) = 0.6 * s.problem.upper_bounds()[3];
+  view.select_near_active(near, margin, true);
+  EXPECT_FALSE(view.box_left_out());
+  // Left out, a point beyond one bound is a violated dropped row, and that bound's row joins.
+  view.select_near_active(far, margin, true);
+  ASSERT_TRUE(view.box_left_out());
+  EXPECT_FALSE(view.dropped_violated(far, 1e-6));
+  vpc::VecX crossed = far;
+  crossed(5) = s.problem.upper_bounds()[5] + 1e-3;
+  EXPECT_TRUE(view.dropped_violated(crossed, 1e-6));
+  EXPECT_EQ(view.add_near_active(crossed, margin), 1);
+  EXPECT_FALSE(view.box_left_out());
+  EXPECT_EQ(view.rows(), with_box - 2 * n + 1);
+  EXPECT_FALSE(view.dropped_violated(crossed, 1e-6));  // that row is no longer dropped
+}

@@ -104,6 +104,9 @@ struct ControllerOptions {
                            ///< with the paper's cost alone it can slow convergence
                            ///< (docs/benchmarks.md, "Levers").
   double screening_margin = 0.5;  ///< keep rows whose scaled value is >= -margin (> 0).
+  bool screening_box = true;      ///< with screening, from a warm start: leave out the 2n box
+                                  ///< rows while every input is farther than the margin from
+                                  ///< its bounds (a crossing is re-checked and re-solved).
 };
 
 /// Result of one controller step.
@@ -216,7 +219,14 @@ class SolverView {
   /// the box is exact: q_s <= q_s(x) + T_s sum_{l<s} (upper_l - x_l). A row that cannot become
   /// active anywhere in the box is left out with no guard; any other stays (behind a guard, its
   /// linearisation would no longer be exact, and a truncated solve could end outside).
-  void select_near_active(const Eigen::Ref<const VecX>& x, double margin) {
+  ///
+  /// The 2n box rows (eq. 13) are general rows in u and cost SLSQP as much as all the others
+  /// together. With `leave_box`, and only when every input of x is farther than margin from both
+  /// its bounds (scaled by the half range), they are all left out, with no guard: a point that
+  /// then crosses the box is caught by dropped_violated() and solved again with the box rows
+  /// near it. Otherwise they all stay: while inputs sit on the box (the arms catching up with
+  /// their plans), a partial box lets the steps run out and every solve runs again.
+  void select_near_active(const Eigen::Ref<const VecX>& x, double margin, bool leave_box = false) {
     p_.evaluate(x, false);
     const VecX& c = p_.constraint_values();
     for (Index r = 0; r < m_; ++r) {
@@ -229,13 +239,16 @@ class SolverView {
       }
       keep_row_[static_cast<std::size_t>(r)] = keep;
     }
-    // The bound rows stay: they are the trust region of the step in u, where a unit step moves
-    // x far along the weakly determined directions (left out, even behind the guard row, they
-    // let SLSQP wander: measured, docs/benchmarks.md).
-    std::fill(keep_bound_.begin(), keep_bound_.end(), 1);
+    // Behind the guard row, box rows would let SLSQP wander: the two sides of a box cancel in
+    // its gradient (measured, docs/benchmarks.md).
+    const bool box_far = leave_box && box_farther_than(x, margin);
+    std::fill(keep_bound_.begin(), keep_bound_.end(), box_far ? 0 : 1);
     margin_ = margin;
     rebuild_selection();
   }
+
+  /// Whether the box rows are left out of the selection (all of them: see select_near_active).
+  bool box_left_out() const { return preconditioned_ && selected_bounds_.empty(); }
 
   /// Whether the guard row is in the selection (some image or distance row is left out).
   bool has_guard() const { return guarded_; }
@@ -395,6 +408,17 @@ class SolverView {
     guard_rho_ = 2.0 * std::log(std::max<double>(static_cast<double>(dropped), 2.0)) / margin_;
   }
 
+  // Whether every input of x is farther than margin (scaled by its half range) from both bounds.
+  bool box_farther_than(const Eigen::Ref<const VecX>& x, double margin) const {
+    for (Index i = 0; i < n_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      const double vu = (x(i) - p_.upper_bounds()[k]) / half_range_(i);
+      const double vl = (p_.lower_bounds()[k] - x(i)) / half_range_(i);
+      if (!(vu < -margin && vl < -margin)) return false;
+    }
+    return true;
+  }
+
   // Whether a joint-limit row r (value c at x) can become active at some point of the box.
   bool joint_row_reachable(const Eigen::Ref<const VecX>& x, Index r, double c) const {
     const RowInfo& info = p_.row(r);
@@ -524,6 +548,8 @@ class VpcController {
 
   /// Times a solve was run again because a screened-out row was violated at its point.
   long screening_resolves() const { return screening_resolves_; }
+  /// Solves that started with every box row left out (ControllerOptions::screening_box).
+  long box_screened_solves() const { return box_screened_solves_; }
   /// Steps that started from the previous plan unshifted (ControllerOptions::warm_start_unshifted).
   long unshifted_starts() const { return unshifted_starts_; }
 
@@ -779,7 +805,9 @@ class VpcController {
     try {
       view_.reset(x_start, options_.precondition, options_.precondition_regularization);
       if (options_.screening) {
-        view_.select_near_active(x_start, options_.screening_margin);
+        view_.select_near_active(x_start, options_.screening_margin,
+                                 options_.screening_box && warm_guess_);
+        if (view_.box_left_out()) ++box_screened_solves_;
       } else {
         view_.select_all();
       }
@@ -894,7 +922,8 @@ class VpcController {
   void initial_guess() {
     const Index np = problem_.options().horizon;
     std::fill(x0_.begin(), x0_.end(), 0.0);
-    if (!options_.warm_start || !have_plan_) {
+    warm_guess_ = options_.warm_start && have_plan_;
+    if (!warm_guess_) {
       limit_first_input(x0_);
       return;
     }
@@ -981,7 +1010,9 @@ class VpcController {
   std::vector<double> x_, x0_, x2_, plan_, shifted_, unshifted_, u_, free_lower_, free_upper_;
   VecX xv_;
   bool have_plan_ = false;
+  bool warm_guess_ = false;  // x0_ comes from a plan: the box rows may be left out (screening)
   long screening_resolves_ = 0;
+  long box_screened_solves_ = 0;
   long unshifted_starts_ = 0;
   CommandSource fallback_source_ = CommandSource::Zero;
   std::vector<VecX> q_, s_, z_;
