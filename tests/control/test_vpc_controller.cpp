@@ -32,6 +32,15 @@ void add_arm(Scene& s, vpc::ArmModel<double> model, const vpc::VecX& q0, const v
   s.q0.push_back(q0);
 }
 
+// Both PR2 arms at q = 0, with the targets of section 5.2.
+Scene section_5_2() {
+  Scene s;
+  const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
+  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(q_star, 0));
+  add_arm(s, pr2_arm("l"), vpc::VecX::Zero(7), pr2_urdf(q_star, 1));
+  return s;
+}
+
 // Checks every constraint of the options on the ground-truth records of a run.
 void expect_safe(const vpc::ClosedLoopResult& r, const vpc::VpcOptions& o, const Scene& s) {
   ASSERT_FALSE(r.records.empty());
@@ -81,10 +90,7 @@ TEST(VpcController, OneArmConvergesFromADistantPose) {
 }
 
 TEST(VpcController, TwoPr2ArmsConvergeSafelyInSection52) {
-  Scene s;
-  const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
-  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(q_star, 0));
-  add_arm(s, pr2_arm("l"), vpc::VecX::Zero(7), pr2_urdf(q_star, 1));
+  Scene s = section_5_2();
   vpc::VpcOptions o;
   const auto r = run(s, {}, o, 12.0);
   EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
@@ -96,10 +102,7 @@ TEST(VpcController, TwoPr2ArmsConvergeSafelyInSection52) {
 // previous plan unshifted is the better start: the loop takes it, solves the approach in fewer
 // evaluations (an evaluation cap, so the counts do not depend on the machine) and stays safe.
 TEST(VpcController, UnshiftedWarmStartShortensTheApproachSolves) {
-  Scene s;
-  const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
-  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(q_star, 0));
-  add_arm(s, pr2_arm("l"), vpc::VecX::Zero(7), pr2_urdf(q_star, 1));
+  Scene s = section_5_2();
   vpc::VpcOptions o;
   o.input_rate_weight = 1e-4;
   const auto approach = [&](bool unshifted, long* starts) {

@@ -90,10 +90,10 @@ struct ControllerOptions {
   bool warm_start = true;            ///< start from the previous plan shifted by one step.
   bool warm_start_unshifted = true;  ///< with warm_start: also try the previous plan as it was
                                      ///< (not shifted) and start from it when it meets every row
-                                     ///< and costs less. The first input's bound (0.2 rad/s)
-                                     ///< is tighter than the later ones' (5 rad/s), so a shifted
-                                     ///< plan's new first input is cut to the bound and its
-                                     ///< prediction is far off while the arms catch up.
+                                     ///< and costs less. Where the first input's bound is the
+                                     ///< tighter (the paper's 0.2 against 5 rad/s), a shifted
+                                     ///< plan's new first input is cut to it and its prediction
+                                     ///< is far off while the arms catch up with the plan.
   bool precondition = true;  ///< solve in variables preconditioned by the Gauss-Newton Hessian of
                              ///< the cost at the initial guess (box bounds become rows).
   double precondition_regularization = 1e-5;        ///< mu / mean diagonal of that Hessian (> 0).
