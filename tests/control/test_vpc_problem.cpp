@@ -1,6 +1,7 @@
 // The optimal control problem (eq. 10-18): row layout, caching, validation, and the gradient of
 // the cost and of every constraint row against finite differences.
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -107,6 +108,77 @@ TEST(VpcProblem, GradientsMatchFiniteDifferences) {
             << vpc::to_string(model) << "/" << vpc::to_string(depth);
       }
     }
+  }
+}
+
+// The cost is the sum of the arms' shares; arm a's share depends on arm a's inputs only, and its
+// gradient (arm_objective) is that of the cost over those inputs, against finite differences.
+TEST(VpcProblem, ArmSharesSumToTheCostAndDependOnTheirArmOnly) {
+  vpc::test::Random rng;
+  vpc::VpcOptions o;
+  o.input_weight = 1e-3;
+  o.input_rate_weight = 0.3;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
+  set_state(p, rng);
+  const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
+  p.evaluate(x, false);
+  EXPECT_NEAR(p.arm_cost(0) + p.arm_cost(1), p.cost(), 1e-12 * p.cost());
+  EXPECT_GT(p.arm_cost(0), 0.0);
+  EXPECT_GT(p.arm_cost(1), 0.0);
+  const vpc::Index nb = p.task(1).model.dof() * o.horizon, off = p.x_offset(1);
+  for (vpc::Index a = 0; a < 2; ++a) {
+    const vpc::Index other = 1 - a;
+    p.evaluate(x, false);
+    const double share = p.arm_cost(a);
+    vpc::VecX y = x;
+    y.segment(p.x_offset(other), nb) = rng.vector(nb, -0.15, 0.15);
+    p.evaluate(y, false);
+    EXPECT_EQ(p.arm_cost(a), share) << "arm " << a;
+    EXPECT_NE(p.arm_cost(other), 0.0);
+  }
+  std::vector<double> grad(static_cast<std::size_t>(nb));
+  p.arm_objective(1, x.data(), grad.data());
+  const Eigen::MatrixXd g_num = vpc::test::numerical_jacobian(
+      [&](const Eigen::VectorXd& v) {
+        vpc::VecX y = x;
+        y.segment(off, nb) = v;
+        return Eigen::VectorXd::Constant(1, p.arm_objective(1, y.data(), nullptr));
+      },
+      vpc::VecX(x.segment(off, nb)), 1e-7);
+  EXPECT_MATRIX_NEAR_REL(Eigen::Map<vpc::VecX>(grad.data(), nb).transpose(), g_num, 1e-6);
+  EXPECT_THROW(p.arm_cost(2), vpc::InvalidArgument);
+}
+
+// Central differences over a range of columns match the analytic gradients there and leave the
+// other columns zero; a range outside the variables is refused, naming it.
+TEST(VpcProblem, CentralDifferencesOverSomeColumnsMatchTheAnalyticOnesThere) {
+  vpc::test::Random rng;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), {});
+  set_state(p, rng);
+  const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
+  p.evaluate(x, true);
+  const vpc::VecX g = p.cost_gradient();
+  const vpc::MatX J = p.constraint_jacobian();
+  p.set_gradient_mode(vpc::GradientMode::CentralDifference);
+  const vpc::Index off = p.x_offset(1), nb = p.variables() - off;
+  p.set_difference_columns(off, nb);
+  p.evaluate(x, true);
+  EXPECT_LE((p.cost_gradient().tail(nb) - g.tail(nb)).cwiseAbs().maxCoeff(),
+            1e-6 * (1 + g.cwiseAbs().maxCoeff()));
+  EXPECT_LE((p.constraint_jacobian().rightCols(nb) - J.rightCols(nb)).cwiseAbs().maxCoeff(),
+            1e-6 * (1 + J.cwiseAbs().maxCoeff()));
+  EXPECT_EQ(p.cost_gradient().head(off).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(p.constraint_jacobian().leftCols(off).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(g.head(off).cwiseAbs().maxCoeff(), 0.0);
+  p.set_difference_columns(0, p.variables());
+  p.evaluate(x, true);
+  EXPECT_LE((p.cost_gradient() - g).cwiseAbs().maxCoeff(), 1e-6 * (1 + g.cwiseAbs().maxCoeff()));
+  try {
+    p.set_difference_columns(off, nb + 1);
+    ADD_FAILURE() << "a range beyond the variables was accepted";
+  } catch (const vpc::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("set_difference_columns"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0 .. 70"), std::string::npos) << e.what();
   }
 }
 

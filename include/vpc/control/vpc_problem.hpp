@@ -142,6 +142,8 @@ class VpcProblem {
     fd_g_.resize(nx_);
     fd_c_.resize(c_.size());
     fd_J_.resize(c_.size(), nx_);
+    fd_count_ = nx_;
+    arm_cost_ = VecX::Zero(static_cast<Index>(slots_.size()));
     lower_.resize(static_cast<std::size_t>(nx_));
     upper_.resize(static_cast<std::size_t>(nx_));
     for (const auto& s : slots_) {
@@ -281,6 +283,21 @@ class VpcProblem {
   }
   GradientMode gradient_mode() const { return gradient_mode_; }
 
+  /// @brief With GradientMode::CentralDifference, differentiates only in x[first, first + count)
+  /// and leaves the other columns of the gradients zero (a solve over one arm's inputs reads only
+  /// those); (0, variables()) restores every column. Invalidates the cache.
+  /// @throws vpc::InvalidArgument if the range is not inside 0 .. variables().
+  void set_difference_columns(Index first, Index count) {
+    VPC_CHECK(first >= 0 && count >= 0 && first + count <= nx_,
+              "VpcProblem::set_difference_columns",
+              "columns [" + std::to_string(first) + ", " + std::to_string(first + count) +
+                  "); expected a range inside 0 .. " + std::to_string(nx_));
+    fd_first_ = first;
+    fd_count_ = count;
+    cache_valid_ = false;
+    grad_valid_ = false;
+  }
+
   /// @brief Evaluates prediction, cost, constraints (and gradients) at x; cached on x.
   /// @return false if a predicted point went behind a camera (values then finite but invalid).
   bool evaluate(const Eigen::Ref<const VecX>& x, bool with_gradients) {
@@ -299,7 +316,9 @@ class VpcProblem {
   // Central differences of evaluate_at() for the cost and every row, then the values at x.
   bool evaluate_central_difference(const Eigen::Ref<const VecX>& x) {
     fd_x_ = x;
-    for (Index i = 0; i < nx_; ++i) {
+    fd_g_.setZero();
+    fd_J_.setZero();
+    for (Index i = fd_first_; i < fd_first_ + fd_count_; ++i) {
       const double h = 6e-6 * std::max(1.0, std::abs(x(i)));
       fd_x_(i) = x(i) + h;
       evaluate_at(fd_x_, false);
@@ -324,14 +343,16 @@ class VpcProblem {
     const Index np = options_.horizon;
     const double dt = options_.dt;
     cost_ = 0.0;
+    arm_cost_.setZero();
     if (with_gradients) {
       g_.setZero();
       J_c_.setZero();
     }
     // Predictions of every arm, and the cost (eq. 11) with its gradient.
-    for (const auto& sp : slots_) {
-      Slot& s = *sp;
+    for (std::size_t a = 0; a < slots_.size(); ++a) {
+      Slot& s = *slots_[a];
       const Index n = s.task.model.dof();
+      double& share = arm_cost_(static_cast<Index>(a));
       const PredictionStatus st =
           s.predictor.predict(options_.model, options_.depth, s.s0, s.z0, s.task.z_star, s.q0,
                               x.segment(s.x_offset, n * np), dt, with_gradients);
@@ -340,7 +361,9 @@ class VpcProblem {
       const Index m = s.task.s_star.size();
       for (Index j = 0; j < np; ++j) {
         s.e = S.segment(j * m, m) - s.task.s_star;  // a plain vector: the product allocates nothing
-        cost_ += s.e.squaredNorm();
+        const double e2 = s.e.squaredNorm();
+        cost_ += e2;
+        share += e2;
         if (with_gradients) {
           g_.segment(s.x_offset, n * np).noalias() +=
               2.0 * s.predictor.jacobian().middleRows(j * m, m).transpose() * s.e;
@@ -349,16 +372,24 @@ class VpcProblem {
     }
     if (options_.input_weight > 0.0) {
       cost_ += options_.input_weight * x.squaredNorm();
+      for (std::size_t a = 0; a < slots_.size(); ++a) {
+        const Slot& s = *slots_[a];
+        arm_cost_(static_cast<Index>(a)) +=
+            options_.input_weight * x.segment(s.x_offset, s.task.model.dof() * np).squaredNorm();
+      }
       if (with_gradients) g_ += 2.0 * options_.input_weight * x;
     }
     if (options_.input_rate_weight > 0.0) {
       const double rho = options_.input_rate_weight;
-      for (const auto& sp : slots_) {
+      for (std::size_t a = 0; a < slots_.size(); ++a) {
+        const auto& sp = slots_[a];
         const Index n = sp->task.model.dof();
         for (Index j = 1; j < np; ++j) {
           const auto d =
               x.segment(sp->x_offset + j * n, n) - x.segment(sp->x_offset + (j - 1) * n, n);
-          cost_ += rho * d.squaredNorm();
+          const double d2 = rho * d.squaredNorm();
+          cost_ += d2;
+          arm_cost_(static_cast<Index>(a)) += d2;
           if (with_gradients) {
             g_.segment(sp->x_offset + j * n, n) += 2.0 * rho * d;
             g_.segment(sp->x_offset + (j - 1) * n, n) -= 2.0 * rho * d;
@@ -515,6 +546,12 @@ class VpcProblem {
 
   /// Cost J (eq. 11) at the last evaluated x.
   double cost() const { return cost_; }
+  /// Arm a's share of cost() (its feature errors and its terms of the input weights): the cost
+  /// is their sum, and arm a's share depends on arm a's inputs only.
+  double arm_cost(Index a) const {
+    slot("VpcProblem::arm_cost", a);
+    return arm_cost_(a);
+  }
   /// Gradient of the cost at the last x evaluated with gradients.
   const VecX& cost_gradient() const { return g_; }
   /// Constraint values c(x) in natural units (rad, normalised image units, metres).
@@ -579,8 +616,17 @@ class VpcProblem {
   double objective(const double* x, double* grad) {
     const bool ok = evaluate(Eigen::Map<const VecX>(x, nx_), grad != nullptr);
     if (grad != nullptr) Eigen::Map<VecX>(grad, nx_) = g_;
-    if (ok) return cost_;
-    return std::isfinite(cost_) ? cost_ + kInvalidPredictionPenalty : kInvalidPredictionPenalty;
+    return penalised(cost_, ok);
+  }
+  /// @brief Arm a's share of the objective: arm_cost(a), with the same penalty as objective()
+  /// where a prediction is invalid; its gradient (when grad != nullptr) over arm a's inputs only
+  /// (dof(a) * Np values; arm a's share depends on no other input).
+  double arm_objective(Index a, const double* x, double* grad) {
+    const Slot& s = slot("VpcProblem::arm_objective", a);
+    const bool ok = evaluate(Eigen::Map<const VecX>(x, nx_), grad != nullptr);
+    const Index nb = s.task.model.dof() * options_.horizon;
+    if (grad != nullptr) Eigen::Map<VecX>(grad, nb) = g_.segment(s.x_offset, nb);
+    return penalised(arm_cost_(a), ok);
   }
   /// Scaled constraint rows for the solver; grad is rows() x variables(), row-major.
   void constraints(const double* x, double* c, double* grad) {
@@ -596,6 +642,10 @@ class VpcProblem {
  private:
   static constexpr double kTerminalEps = 1e-4;
   static constexpr double kInvalidPredictionPenalty = 1e8;
+  static double penalised(double cost, bool ok) {
+    if (ok) return cost;
+    return std::isfinite(cost) ? cost + kInvalidPredictionPenalty : kInvalidPredictionPenalty;
+  }
   static constexpr double kInvalidRowValue = 1e6;  // a non-finite row, made finite and violated
 
   struct Slot {
@@ -737,6 +787,8 @@ class VpcProblem {
   GradientMode gradient_mode_ = GradientMode::Analytic;
   VecX fd_x_, fd_g_, fd_c_;  // central-difference work space
   MatX fd_J_;
+  Index fd_first_ = 0, fd_count_ = 0;  // the columns differentiated (every one by default)
+  VecX arm_cost_;                      // each arm's share of cost_
 };
 
 }  // namespace vpc
