@@ -522,7 +522,7 @@ inline const std::vector<std::pair<std::string, std::vector<std::string>>>& sect
        {"algorithm", "max_time_s", "max_evaluations", "ftol_rel", "ftol_abs", "xtol_rel",
         "xtol_abs", "constraint_tolerance", "feasibility_tolerance", "warm_start",
         "warm_start_unshifted", "precondition", "precondition_regularization", "screening",
-        "screening_margin", "screening_box"}},
+        "screening_margin", "screening_box", "separate_arms"}},
       {"simulation",
        {"duration", "convergence_tolerance", "stop_when_converged", "feature_noise_std", "seed"}},
       {"arms[]", {"name", "base_link", "camera_link", "q_init", "q_star", "target"}},
@@ -1145,6 +1145,7 @@ inline void read_solver(const Reader& r, const YAML::Node& n, ControllerOptions*
   r.optional_bool(n, p, "screening", &s->screening);
   r.optional_number(n, p, "screening_margin", is_positive, "> 0", &s->screening_margin);
   r.optional_bool(n, p, "screening_box", &s->screening_box);
+  r.optional_bool(n, p, "separate_arms", &s->separate_arms);
 }
 
 /// Reads the `simulation` section into `s`.
@@ -2036,6 +2037,7 @@ inline std::string to_json(const Scenario& sc) {
   w.member("screening", sc.solver.screening);
   w.member("screening_margin", sc.solver.screening_margin);
   w.member("screening_box", sc.solver.screening_box);
+  w.member("separate_arms", sc.solver.separate_arms);
   w.end_object();
 
   const SimulationConfig& sim = sc.simulation;

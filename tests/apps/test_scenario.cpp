@@ -306,6 +306,7 @@ TEST_F(ScenarioFiles, BaseFileLoads) {
   EXPECT_EQ(sc.solver.precondition, lib_solver.precondition);
   EXPECT_EQ(sc.solver.warm_start_unshifted, lib_solver.warm_start_unshifted);
   EXPECT_EQ(sc.solver.screening_box, lib_solver.screening_box);
+  EXPECT_EQ(sc.solver.separate_arms, lib_solver.separate_arms);
   EXPECT_DOUBLE_EQ(sc.solver.precondition_regularization, lib_solver.precondition_regularization);
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, vpc::VpcOptions().input_weight);
   EXPECT_DOUBLE_EQ(sc.controller.input_rate_weight, vpc::VpcOptions().input_rate_weight);
@@ -340,7 +341,8 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
                                                  "  precondition_regularization: 1e-3\n"
                                                  "  screening: true\n"
                                                  "  screening_margin: 0.25\n"
-                                                 "  screening_box: false\n")),
+                                                 "  screening_box: false\n"
+                                                 "  separate_arms: false\n")),
                                     {"controller.input_weight=0.01", "controller.link_radius=0.02",
                                      "controller.input_rate_weight=0.003"});
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, 0.01);
@@ -363,6 +365,7 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
   EXPECT_TRUE(s.screening);
   EXPECT_DOUBLE_EQ(s.screening_margin, 0.25);
   EXPECT_FALSE(s.screening_box);
+  EXPECT_FALSE(s.separate_arms);
   EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, 2.0);
   EXPECT_DOUBLE_EQ(sc.simulation.loop.convergence_tolerance, 1e-3);
   EXPECT_FALSE(sc.simulation.loop.stop_when_converged);
@@ -373,7 +376,7 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
        {"\"input_weight\": 0.01", "\"algorithm\": \"mma\"", "\"xtol_abs\": 1e-08",
         "\"precondition\": false", "\"precondition_regularization\": 0.001",
         "\"warm_start\": false", "\"warm_start_unshifted\": false", "\"screening_box\": false",
-        "\"stop_when_converged\": false", "\"seed\": 42"}) {
+        "\"separate_arms\": false", "\"stop_when_converged\": false", "\"seed\": 42"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   }
 }

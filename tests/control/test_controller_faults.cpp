@@ -32,8 +32,7 @@ struct TwoArms {
   std::vector<vpc::ArmModel<double>> models;
   std::vector<vpc::SimulatedTarget> targets;
   std::vector<vpc::VecX> q0;
-  TwoArms() {
-    const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
+  explicit TwoArms(const vpc::VecX& q_star = vpc::pr2_paper_q_star_5_2()) {
     for (int a = 0; a < 2; ++a) {
       vpc::ArmModel<double> m = pr2_arm(a == 0 ? "r" : "l");
       const vpc::SquareTarget t = target_at(m, pr2_urdf(q_star, a));
@@ -483,38 +482,117 @@ TEST(ControllerFaults, BadMeasurementsNameTheFieldTheValueAndTheRange) {
 // vpc: no operator new, no Eigen heap allocation (EIGEN_RUNTIME_NO_MALLOC makes one throw inside
 // the callbacks, which would show as a callback error). NLopt's C core allocates its own work
 // arrays with malloc, which this counter does not see (docs/benchmarks.md).
-TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
+// Far from each other, the arms are solved one by one on their own rows (separate_arms): the
+// cost is a sum of the arms' shares and no row couples them, so the joined point solves the
+// whole problem. Steps of section 5.2 from the same states and warm starts: every one separated,
+// feasible, and its cost that of the coupled solve.
+TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
   TwoArms s;
   vpc::VpcOptions o;
-  const std::vector<vpc::Obstacle> obstacles = {
-      vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
-  vpc::VpcController controller(s.tasks, obstacles, o, capped(40));
+  o.input_rate_weight = 1e-4;
+  vpc::ControllerOptions together = capped(60), apart = capped(60);
+  together.screening = apart.screening = true;
+  together.separate_arms = false;
+  vpc::VpcController c_together(s.tasks, {}, o, together), c_apart(s.tasks, {}, o, apart);
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
-  std::vector<vpc::ArmMeasurement> m = s.measure(sim);
-  vpc::StepResult r;
-  for (int k = 0; k < 6; ++k) {
-    for (vpc::Index a = 0; a < sim.arms(); ++a) {
-      const vpc::CameraMeasurement cm = sim.measure(a);
-      m[static_cast<std::size_t>(a)].q = sim.q(a);  // same sizes: no allocation
-      m[static_cast<std::size_t>(a)].s = cm.s;
-      m[static_cast<std::size_t>(a)].z = cm.z;
+  int steps = 0, both_solved = 0;
+  for (int k = 0; k < 60; ++k) {  // 3 s: the approach
+    const auto m = s.measure(sim);
+    const vpc::StepResult a = c_together.step(m, sim.time());
+    const vpc::StepResult b = c_apart.step(m, sim.time());
+    ASSERT_EQ(a.source, vpc::CommandSource::Solution) << a.message;
+    ASSERT_EQ(b.source, vpc::CommandSource::Solution) << b.message;
+    expect_safe_command(b, o);
+    if (a.status == vpc::StepStatus::Solved && b.status == vpc::StepStatus::Solved) {
+      ++both_solved;
+      EXPECT_NEAR(b.cost, a.cost, 1e-3 * a.cost + 1e-9) << "t = " << sim.time();
     }
-    const bool counted = k >= 2;
-    if (counted) {
-      g_news = 0;
-      Eigen::internal::set_is_malloc_allowed(false);
-      g_count_news = true;
-    }
-    controller.step(m, sim.time(), r);
-    g_count_news = false;
-    Eigen::internal::set_is_malloc_allowed(true);
-    if (counted) {
-      EXPECT_EQ(g_news.load(), 0) << "step " << k << ": " << r.message;
-      EXPECT_NE(r.solver_status, vpc::SolverStatus::CallbackError) << r.message;
-      EXPECT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+    ++steps;
+    sim.step(a.command, o.dt);
+    c_apart.set_warm_start(a.plan);
+  }
+  EXPECT_EQ(c_together.separated_solves(), 0);
+  EXPECT_GE(c_apart.separated_solves(), steps);
+  EXPECT_EQ(c_apart.separated_fallbacks(), 0);
+  EXPECT_GT(both_solved, steps / 2);
+}
+
+// Section 5.3 drives the arms towards each other. While they are apart each step is separated;
+// when the arms' plans, each solved alone, come closer than d_min at the joined point, the
+// controller solves the whole problem instead, and every applied plan keeps every row.
+TEST(ControllerSeparated, ACouplingRowViolatedAtTheJoinedPointSendsTheStepToTheCoupledSolve) {
+  TwoArms s(vpc::pr2_paper_q_star_5_3());
+  vpc::VpcOptions o;
+  o.input_rate_weight = 1e-4;
+  vpc::ControllerOptions co = capped(60);
+  co.screening = true;
+  vpc::VpcController c(s.tasks, {}, o, co);
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  double closest = 1e9;
+  for (int k = 0; k < 30 && c.separated_fallbacks() == 0; ++k) {
+    const vpc::StepResult r = c.step(s.measure(sim), sim.time());
+    ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+    expect_safe_command(r, o);
+    c.problem().evaluate(r.plan, false);
+    for (vpc::Index row = 0; row < c.problem().rows(); ++row) {
+      if (c.problem().row(row).kind == vpc::RowKind::Distance) {
+        closest = std::min(closest, -c.problem().constraint_values()(row));
+      }
     }
     sim.step(r.command, o.dt);
+  }
+  EXPECT_GT(c.separated_solves(), 0);
+  EXPECT_GT(c.separated_fallbacks(), 0) << "the arms' plans never came within d_min";
+  EXPECT_GE(closest, -1e-6);
+}
+
+// Every row given to the solver, and the §5.2-5.5 setting: screening, the box rows left out, the
+// arms solved one by one.
+TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
+  TwoArms s;
+  const std::vector<vpc::Obstacle> obstacles = {
+      vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
+  for (const bool screened : {false, true}) {
+    SCOPED_TRACE(screened ? "screened, arms separated" : "every row");
+    vpc::VpcOptions o;
+    vpc::ControllerOptions co = capped(40);
+    if (screened) {
+      o.input_rate_weight = 1e-4;
+      co.screening = true;
+    }
+    vpc::VpcController controller(s.tasks, obstacles, o, co);
+    vpc::Simulator sim(s.models, s.targets);
+    sim.reset(s.q0);
+    std::vector<vpc::ArmMeasurement> m = s.measure(sim);
+    vpc::StepResult r;
+    for (int k = 0; k < 6; ++k) {
+      for (vpc::Index a = 0; a < sim.arms(); ++a) {
+        const vpc::CameraMeasurement cm = sim.measure(a);
+        m[static_cast<std::size_t>(a)].q = sim.q(a);  // same sizes: no allocation
+        m[static_cast<std::size_t>(a)].s = cm.s;
+        m[static_cast<std::size_t>(a)].z = cm.z;
+      }
+      const bool counted = k >= 2;
+      if (counted) {
+        g_news = 0;
+        Eigen::internal::set_is_malloc_allowed(false);
+        g_count_news = true;
+      }
+      controller.step(m, sim.time(), r);
+      g_count_news = false;
+      Eigen::internal::set_is_malloc_allowed(true);
+      if (counted) {
+        EXPECT_EQ(g_news.load(), 0) << "step " << k << ": " << r.message;
+        EXPECT_NE(r.solver_status, vpc::SolverStatus::CallbackError) << r.message;
+        EXPECT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+      }
+      sim.step(r.command, o.dt);
+    }
+    if (screened) {
+      EXPECT_GE(controller.separated_solves(), 6);
+    }
   }
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -179,4 +180,100 @@ TEST(SolverView, BoxRowsAreLeftOutOnlyFarFromTheBoxAndACrossingIsCaught) {
   EXPECT_FALSE(view.box_left_out());
   EXPECT_EQ(view.rows(), with_box - 2 * n + 1);
   EXPECT_FALSE(view.dropped_violated(crossed, 1e-6));  // that row is no longer dropped
+}
+
+namespace {
+
+// The arm each row constrains alone, -1 for an arm-arm distance row.
+vpc::Index owner(const vpc::VpcProblem& p, vpc::Index r) {
+  const vpc::RowInfo& info = p.row(r);
+  if (info.kind != vpc::RowKind::Distance) return info.arm;
+  const vpc::DistancePair& pair = p.distance_set().pair(info.index);
+  return pair.kind == vpc::DistancePairKind::ArmArm ? -1 : pair.arm_a;
+}
+
+}  // namespace
+
+// Restricted to one arm, the view's variables are that arm's preconditioned inputs, its objective
+// is that arm's share of the cost, its rows are that arm's rows of the selection, its box rows
+// and a guard for its own rows left out; the other arm's inputs stay at x0. Values and gradients
+// against central differences.
+TEST(SolverView, OneArmsBlockHasItsInputsItsShareAndItsRowsAndMatchesFiniteDifferences) {
+  TwoArmsAtRest s;
+  vpc::VpcProblem& p = s.problem;
+  vpc::detail::SolverView view(p);
+  const vpc::VecX x0 = some_plan(p);
+  view.reset(x0, true, 1e-5);
+  view.select_near_active(x0, 0.5);
+  for (vpc::Index a = 0; a < 2; ++a) {
+    SCOPED_TRACE("arm " + std::to_string(a));
+    view.set_block(a);
+    const vpc::Index nb = view.block_variables(), off = p.x_offset(a);
+    ASSERT_EQ(nb, 35);
+    vpc::Index kept = 0;
+    bool guarded = false;
+    for (vpc::Index r = 0; r < p.rows(); ++r) {
+      if (owner(p, r) != a) continue;
+      if (view.selected(r)) ++kept;
+      if (view.guarded(r)) guarded = true;
+    }
+    ASSERT_TRUE(guarded);
+    EXPECT_EQ(view.rows(), kept + 2 * nb + 1);
+    std::vector<double> u(static_cast<std::size_t>(nb));
+    for (vpc::Index i = 0; i < nb; ++i)
+      u[static_cast<std::size_t>(i)] = 0.02 * std::cos(1.3 * static_cast<double>(i + a));
+    vpc::VecX x(p.variables());
+    view.to_x(u.data(), x);
+    EXPECT_EQ((x - x0).head(off).norm() + (x - x0).tail(70 - off - nb).norm(), 0.0);
+    EXPECT_GT((x - x0).segment(off, nb).norm(), 0.0);
+    const vpc::Index m = view.rows();
+    std::vector<double> c(static_cast<std::size_t>(m)), G(static_cast<std::size_t>(m * nb));
+    std::vector<double> g(static_cast<std::size_t>(nb));
+    const double f = view.objective(u.data(), g.data());
+    p.evaluate(x, false);
+    EXPECT_DOUBLE_EQ(f, p.arm_cost(a));
+    view.constraints(u.data(), c.data(), G.data());
+    const double h = 1e-6;
+    double worst_c = 0, worst_f = 0, scale_c = 0, scale_f = 0;
+    for (vpc::Index i = 0; i < nb; ++i) {
+      std::vector<double> up = u, um = u, cp(c.size()), cm(c.size());
+      up[static_cast<std::size_t>(i)] += h;
+      um[static_cast<std::size_t>(i)] -= h;
+      view.constraints(up.data(), cp.data(), nullptr);
+      view.constraints(um.data(), cm.data(), nullptr);
+      for (vpc::Index r = 0; r < m; ++r) {
+        const std::size_t k = static_cast<std::size_t>(r);
+        const double fd = (cp[k] - cm[k]) / (2 * h);
+        worst_c = std::max(worst_c, std::abs(fd - G[static_cast<std::size_t>(r * nb + i)]));
+        scale_c = std::max(scale_c, std::abs(fd));
+      }
+      const double fd =
+          (view.objective(up.data(), nullptr) - view.objective(um.data(), nullptr)) / (2 * h);
+      worst_f = std::max(worst_f, std::abs(fd - g[static_cast<std::size_t>(i)]));
+      scale_f = std::max(scale_f, std::abs(fd));
+    }
+    // P_aa is large along the weakly determined directions (values in the thousands here), so
+    // the truncation error of the differences is a few 1e-6 of the largest value.
+    EXPECT_GT(scale_f, 0.0);
+    EXPECT_LE(worst_c, 1e-5 * std::max(1.0, scale_c));
+    EXPECT_LE(worst_f, 1e-5 * std::max(1.0, scale_f));
+  }
+  // Lifted, the view is the whole problem again; the arms are apart: no coupling row near active.
+  view.set_block(-1);
+  EXPECT_EQ(view.block_variables(), 70);
+  EXPECT_FALSE(view.coupling_selected());
+  EXPECT_FALSE(view.coupling_violated(x0, 1e-6));
+}
+
+TEST(SolverView, ARestrictionToAnArmOutOfRangeOrWithoutPreconditioningIsRefused) {
+  TwoArmsAtRest s;
+  vpc::detail::SolverView view(s.problem);
+  const vpc::VecX x0 = some_plan(s.problem);
+  view.reset(x0, false, 1e-5);
+  EXPECT_THROW(view.set_block(0), vpc::InvalidArgument);
+  view.reset(x0, true, 1e-5);
+  EXPECT_THROW(view.set_block(2), vpc::InvalidArgument);
+  EXPECT_THROW(view.set_block(-2), vpc::InvalidArgument);
+  view.set_block(1);
+  EXPECT_EQ(view.block(), 1);
 }

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -107,6 +108,11 @@ struct ControllerOptions {
   bool screening_box = true;      ///< with screening, from a warm start: leave out the 2n box
                                   ///< rows while every input is farther than the margin from
                                   ///< its bounds (a crossing is re-checked and re-solved).
+  bool separate_arms = true;      ///< with screening and preconditioning, and two arms or more:
+                                  ///< where no row coupling two arms (an arm-arm distance) is
+                                  ///< near active at the start, solve each arm alone on its own
+                                  ///< rows, join the points and check the coupling rows there;
+                                  ///< if one is violated, solve the whole problem instead.
 };
 
 /// Result of one controller step.
@@ -163,8 +169,19 @@ class SolverView {
         keep_bound_(static_cast<std::size_t>(2 * p.variables()), 1),
         half_range_(p.variables()),
         weight_(VecX::Zero(p.rows())),
-        gx_(VecX::Zero(p.variables())) {
+        gx_(VecX::Zero(p.variables())),
+        block_n_(p.variables()) {
     selected_.reserve(static_cast<std::size_t>(m_));
+    owner_.resize(static_cast<std::size_t>(m_));
+    for (Index r = 0; r < m_; ++r) {
+      const RowInfo& info = p.row(r);
+      Index owner = info.arm;
+      if (info.kind == RowKind::Distance) {
+        const DistancePair& pair = p.distance_set().pair(info.index);
+        owner = pair.kind == DistancePairKind::ArmArm ? -1 : pair.arm_a;
+      }
+      owner_[static_cast<std::size_t>(r)] = owner;
+    }
     selected_bounds_.reserve(static_cast<std::size_t>(2 * n_));
     for (Index i = 0; i < n_; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
@@ -183,6 +200,51 @@ class SolverView {
   Index variables() const { return n_; }
   bool preconditioned() const { return preconditioned_; }
   Index selected_problem_rows() const { return static_cast<Index>(selected_.size()); }
+
+  /// @brief Restricts the view to arm a's inputs (a >= 0) or lifts the restriction (a = -1);
+  /// a restriction holds until lifted (reset() and the selections keep it).
+  ///
+  /// Restricted, the solver's variables are u_a, the preconditioned inputs of arm a alone
+  /// (x = x0 with arm a's inputs x0_a + P_aa u_a), the objective is arm a's share of the cost,
+  /// and the rows are those of arm a: its own rows in the selection, its box rows, and a guard for
+  /// its own rows left out. The rows that couple two arms (arm-arm distances) are not given to
+  /// the solver at all: the controller checks them at the joined point (VpcController::
+  /// run_separated). The cost is a sum of the arms' shares and the Gauss-Newton Hessian is block
+  /// diagonal, so P_aa is arm a's block of P and the arms' solves are independent.
+  /// @throws vpc::InvalidArgument for an arm out of range, or a >= 0 without preconditioning.
+  void set_block(Index a) {
+    VPC_CHECK(a >= -1 && a < p_.arms(), "SolverView::set_block",
+              "arm " + std::to_string(a) + "; expected -1 (none) or 0 .. " +
+                  std::to_string(p_.arms() - 1));
+    VPC_CHECK(a < 0 || preconditioned_, "SolverView::set_block",
+              "a restriction to one arm needs preconditioned variables (reset with precondition)");
+    block_arm_ = a;
+    block_offset_ = a < 0 ? 0 : p_.x_offset(a);
+    block_n_ = a < 0 ? n_ : p_.task(a).model.dof() * p_.options().horizon;
+    rebuild_selection();
+  }
+  /// The arm of the restriction, -1 for none.
+  Index block() const { return block_arm_; }
+  /// The solver's variables: every input, or those of the arm of the restriction.
+  Index block_variables() const { return block_n_; }
+  /// Whether a row that couples two arms is in the working set (a separated solve needs none).
+  bool coupling_selected() const {
+    for (Index r = 0; r < m_; ++r) {
+      const std::size_t k = static_cast<std::size_t>(r);
+      if (owner_[k] < 0 && keep_row_[k] == kKept) return true;
+    }
+    return false;
+  }
+  /// Whether a row that couples two arms is violated at x by more than `tol` (natural units).
+  /// Evaluates the problem at x.
+  bool coupling_violated(const Eigen::Ref<const VecX>& x, double tol) {
+    p_.evaluate(x, false);
+    const VecX& c = p_.constraint_values();
+    for (Index r = 0; r < m_; ++r) {
+      if (owner_[static_cast<std::size_t>(r)] < 0 && !(c(r) <= tol)) return true;
+    }
+    return false;
+  }
 
   /// @brief Sets x0 and, if `precondition`, P from the Gauss-Newton Hessian at x0 (`mu_rel`
   /// scales the regularisation); otherwise x = u. Keeps the current selection.
@@ -274,12 +336,12 @@ class SolverView {
     Index added = 0;
     for (Index r = 0; r < m_; ++r) {
       char& keep = keep_row_[static_cast<std::size_t>(r)];
-      if (keep == kGuarded && p_.row(r).scale * c(r) > -margin) {
+      if (keep == kGuarded && in_block(r) && p_.row(r).scale * c(r) > -margin) {
         keep = kKept;
         ++added;
       }
     }
-    for (Index i = 0; i < n_; ++i) {
+    for (Index i = block_offset_; i < block_offset_ + block_n_; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
       const double vu = (x(i) - p_.upper_bounds()[k]) / half_range_(i);
       const double vl = (p_.lower_bounds()[k] - x(i)) / half_range_(i);
@@ -302,10 +364,12 @@ class SolverView {
     p_.evaluate(x, false);
     const VecX& c = p_.constraint_values();
     for (Index r = 0; r < m_; ++r) {
-      if (keep_row_[static_cast<std::size_t>(r)] != kKept && !(c(r) <= tol)) return true;
+      if (keep_row_[static_cast<std::size_t>(r)] != kKept && in_block(r) && !(c(r) <= tol)) {
+        return true;
+      }
     }
     if (!preconditioned_) return false;  // the box was given to the solver as bounds
-    for (Index i = 0; i < n_; ++i) {
+    for (Index i = block_offset_; i < block_offset_ + block_n_; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
       if ((!keep_bound_[2 * k] && !(x(i) - p_.upper_bounds()[k] <= tol)) ||
           (!keep_bound_[2 * k + 1] && !(p_.lower_bounds()[k] - x(i) <= tol))) {
@@ -321,12 +385,29 @@ class SolverView {
       x = Eigen::Map<const VecX>(u, n_);
       return;
     }
-    x.noalias() = P_ * Eigen::Map<const VecX>(u, n_);
-    x += x0_;
+    if (block_arm_ < 0) {
+      x.noalias() = P_ * Eigen::Map<const VecX>(u, n_);
+      x += x0_;
+      return;
+    }
+    x = x0_;
+    x.segment(block_offset_, block_n_).noalias() +=
+        P_.block(block_offset_, block_offset_, block_n_, block_n_) *
+        Eigen::Map<const VecX>(u, block_n_);
   }
 
   double objective(const double* u, double* grad) {
     to_x(u, x_);
+    if (block_arm_ >= 0) {
+      const Index nb = block_n_;
+      const double f =
+          p_.arm_objective(block_arm_, x_.data(), grad != nullptr ? g_.data() : nullptr);
+      if (grad != nullptr) {
+        Eigen::Map<VecX>(grad, nb).noalias() =
+            P_.block(block_offset_, block_offset_, nb, nb).transpose() * g_.head(nb);
+      }
+      return f;
+    }
     const double f = p_.objective(x_.data(), grad != nullptr ? g_.data() : nullptr);
     if (grad != nullptr) {
       if (preconditioned_) {
@@ -363,10 +444,12 @@ class SolverView {
       const Index r = selected_[static_cast<std::size_t>(q)];
       G.row(q) = p_.row(r).scale * J.row(r);
     }
+    const Index o = block_offset_, nb = block_n_;
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Gu(
-        grad, rows(), n_);
+        grad, rows(), nb);
+    const auto Pb = P_.block(o, o, nb, nb);
     if (preconditioned_) {
-      Gu.topRows(ms).noalias() = G * P_;
+      Gu.topRows(ms).noalias() = G.middleCols(o, nb) * Pb;
     } else {
       Gu.topRows(ms) = G;
     }
@@ -374,11 +457,11 @@ class SolverView {
     for (const Index b : selected_bounds_) {
       const Index i = b / 2;
       const double sign = b % 2 == 0 ? 1.0 : -1.0;
-      Gu.row(k++) = (sign / half_range_(i)) * P_.row(i);
+      Gu.row(k++) = (sign / half_range_(i)) * Pb.row(i - o);
     }
     if (guarded_) {
       if (preconditioned_) {
-        Gu.row(k).noalias() = gx_.transpose() * P_;
+        Gu.row(k).noalias() = gx_.segment(o, nb).transpose() * Pb;
       } else {
         Gu.row(k) = gx_.transpose();
       }
@@ -391,12 +474,13 @@ class SolverView {
     selected_bounds_.clear();
     Index dropped = 0;
     for (Index r = 0; r < m_; ++r) {
+      if (!in_block(r)) continue;
       const char keep = keep_row_[static_cast<std::size_t>(r)];
       if (keep == kKept) selected_.push_back(r);
       if (keep == kGuarded) ++dropped;
     }
     if (preconditioned_) {  // otherwise the box goes to the solver as bounds
-      for (Index b = 0; b < 2 * n_; ++b) {
+      for (Index b = 2 * block_offset_; b < 2 * (block_offset_ + block_n_); ++b) {
         if (keep_bound_[static_cast<std::size_t>(b)]) selected_bounds_.push_back(b);
       }
     }
@@ -406,6 +490,11 @@ class SolverView {
     // of active.
     guarded_ = dropped > 0;
     guard_rho_ = 2.0 * std::log(std::max<double>(static_cast<double>(dropped), 2.0)) / margin_;
+  }
+
+  // Whether row r is one of the view's: every row, or the rows of the arm of the restriction.
+  bool in_block(Index r) const {
+    return block_arm_ < 0 || owner_[static_cast<std::size_t>(r)] == block_arm_;
   }
 
   // Whether every input of x is farther than margin (scaled by its half range) from both bounds.
@@ -441,15 +530,16 @@ class SolverView {
     const VecX& c = p_.constraint_values();
     double top = -std::numeric_limits<double>::infinity();
     for (Index r = 0; r < m_; ++r) {
-      if (keep_row_[static_cast<std::size_t>(r)] == kGuarded) {
+      if (keep_row_[static_cast<std::size_t>(r)] == kGuarded && in_block(r)) {
         top = std::max(top, p_.row(r).scale * c(r));
       }
     }
     double sum = 0.0;
     for (Index r = 0; r < m_; ++r) {
       const std::size_t k = static_cast<std::size_t>(r);
-      weight_(r) =
-          keep_row_[k] != kGuarded ? 0.0 : std::exp(guard_rho_ * (p_.row(r).scale * c(r) - top));
+      weight_(r) = keep_row_[k] != kGuarded || !in_block(r)
+                       ? 0.0
+                       : std::exp(guard_rho_ * (p_.row(r).scale * c(r) - top));
       sum += weight_(r);
     }
     if (grad != nullptr) {
@@ -472,7 +562,9 @@ class SolverView {
   VecX half_range_;
   bool guarded_ = false;
   double margin_ = 0.5, guard_rho_ = 1.0;
-  VecX weight_, gx_;  // KS weights of the rows; the guard's gradient in x
+  VecX weight_, gx_;          // KS weights of the rows; the guard's gradient in x
+  std::vector<Index> owner_;  // the arm each row constrains alone, -1 for a row of two arms
+  Index block_arm_ = -1, block_offset_ = 0, block_n_;  // the restriction to one arm (set_block)
 };
 
 }  // namespace detail
@@ -519,6 +611,19 @@ class VpcController {
     plan_.assign(n, 0.0);
     shifted_.assign(n, 0.0);
     unshifted_.assign(n, 0.0);
+    joined_.assign(n, 0.0);
+    arm_x_.assign(n, 0.0);
+    if (problem_.arms() > 1) {
+      for (Index a = 0; a < problem_.arms(); ++a) {
+        const Index nb = problem_.task(a).model.dof() * problem_.options().horizon;
+        const std::size_t k = static_cast<std::size_t>(nb);
+        arm_solvers_.push_back(std::make_unique<NloptSolver>(
+            static_cast<unsigned>(nb), static_cast<unsigned>(view_.max_rows()), controller.solver));
+        arm_u_.emplace_back(k, 0.0);
+        arm_free_lower_.emplace_back(k, -HUGE_VAL);
+        arm_free_upper_.emplace_back(k, HUGE_VAL);
+      }
+    }
     for (Index a = 0; a < problem_.arms(); ++a) {
       q_.push_back(VecX::Zero(problem_.task(a).model.dof()));
       s_.push_back(problem_.task(a).s_star);
@@ -552,6 +657,10 @@ class VpcController {
   long box_screened_solves() const { return box_screened_solves_; }
   /// Steps that started from the previous plan unshifted (ControllerOptions::warm_start_unshifted).
   long unshifted_starts() const { return unshifted_starts_; }
+  /// Solves done arm by arm and accepted (ControllerOptions::separate_arms).
+  long separated_solves() const { return separated_solves_; }
+  /// Solves done arm by arm whose joined point violated a coupling row, then solved whole.
+  long separated_fallbacks() const { return separated_fallbacks_; }
 
   /// Whether a last feasible plan is held (warm start and fallback available).
   bool has_plan() const { return have_plan_; }
@@ -798,15 +907,16 @@ class VpcController {
   // One solve from x (overwritten with the solver's point, in x coordinates): NLopt on the
   // screened rows, then every row checked at its point; rows found violated (with the dropped
   // rows near them) join the working set and NLopt runs again from that point, at most
-  // kScreeningRounds times. Without screening, one NLopt run on every row.
+  // kScreeningRounds times. Without screening, one NLopt run on every row. Where no row coupling
+  // two arms is near active, each arm is solved alone first (run_separated).
   SolverOutcome run_solver(std::vector<double>& x, std::chrono::steady_clock::time_point start) {
     const Index n = problem_.variables();
     const Eigen::Map<const VecX> x_start(x.data(), n);
+    const bool box = options_.screening_box && warm_guess_;
     try {
       view_.reset(x_start, options_.precondition, options_.precondition_regularization);
       if (options_.screening) {
-        view_.select_near_active(x_start, options_.screening_margin,
-                                 options_.screening_box && warm_guess_);
+        view_.select_near_active(x_start, options_.screening_margin, box);
         if (view_.box_left_out()) ++box_screened_solves_;
       } else {
         view_.select_all();
@@ -817,6 +927,20 @@ class VpcController {
       out.message = e.what();
       return out;
     }
+    int evaluations = 0;
+    if (options_.separate_arms && options_.screening && view_.preconditioned() &&
+        problem_.arms() > 1 && !view_.coupling_selected()) {
+      SolverOutcome out;
+      if (run_separated(x, start, out)) return out;
+      evaluations = out.evaluations;
+      try {  // the coupled solve, from the same start and its own selection
+        view_.select_near_active(x_start, options_.screening_margin, box);
+      } catch (const std::exception& e) {
+        out.status = SolverStatus::CallbackError;
+        out.message = e.what();
+        return out;
+      }
+    }
     if (view_.preconditioned()) {
       std::fill(u_.begin(), u_.end(), 0.0);
     } else {
@@ -826,12 +950,107 @@ class VpcController {
         view_.preconditioned() ? free_lower_ : problem_.lower_bounds();
     const std::vector<double>& upper =
         view_.preconditioned() ? free_upper_ : problem_.upper_bounds();
+    SolverOutcome out = solve_rounds(solver_, u_, x, lower, upper, start);
+    out.evaluations += evaluations;
+    return out;
+  }
+
+  // Each arm solved alone (SolverView::set_block) from x, with its own rows, then the arms'
+  // points joined and the rows coupling two arms checked there. Where none of them is violated,
+  // the joined point meets every row, and it is a solution of the whole problem wherever the
+  // arms' solves converged (the rows left out are strictly inactive, their multipliers zero):
+  // x becomes it and true is returned. Otherwise x is untouched, `out` holds the evaluations
+  // spent, and false sends the caller to the coupled solve. Each arm's SLSQP runs in a space of
+  // dof * Np variables instead of the whole problem's, and its dense linear algebra costs about the
+  // cube of that (docs/benchmarks.md).
+  bool run_separated(std::vector<double>& x,
+                     std::chrono::steady_clock::time_point start,
+                     SolverOutcome& out) {
+    const Index n = problem_.variables();
+    out = SolverOutcome{};
+    out.status = SolverStatus::Converged;
+    int evaluations = 0;
+    joined_ = x;
+    bool broken = false;
+    for (Index a = 0; a < problem_.arms() && !broken; ++a) {
+      const std::size_t k = static_cast<std::size_t>(a);
+      view_.set_block(a);
+      const Index off = problem_.x_offset(a), nb = view_.block_variables();
+      problem_.set_difference_columns(off, nb);
+      std::fill(arm_u_[k].begin(), arm_u_[k].end(), 0.0);
+      arm_x_ = x;
+      NloptSolver& solver = *arm_solvers_[k];
+      solver.set_max_time(std::max(options_.solver.max_time_s - seconds_since(start), 1e-6));
+      const SolverOutcome o =
+          solve_rounds(solver, arm_u_[k], arm_x_, arm_free_lower_[k], arm_free_upper_[k], start);
+      evaluations += o.evaluations;
+      std::copy(arm_x_.begin() + off, arm_x_.begin() + off + nb, joined_.begin() + off);
+      if (severity(o.status) > severity(out.status)) {
+        out.status = o.status;
+        out.nlopt_code = o.nlopt_code;
+        out.message = o.message;
+      }
+      out.f += o.f;
+      broken = is_broken(o.status);
+    }
+    view_.set_block(-1);
+    problem_.set_difference_columns(0, n);
+    out.evaluations = evaluations;
+    if (broken) return false;
+    bool violated = true;
+    try {
+      violated = view_.coupling_violated(Eigen::Map<const VecX>(joined_.data(), n),
+                                         options_.feasibility_tolerance);
+    } catch (const std::exception&) {
+      violated = true;  // the coupled solve meets the error again and reports it
+    }
+    if (violated) {
+      ++separated_fallbacks_;
+      return false;
+    }
+    x = joined_;
+    ++separated_solves_;
+    return true;
+  }
+
+  static bool is_broken(SolverStatus s) {
+    return s == SolverStatus::CallbackError || s == SolverStatus::InvalidArguments ||
+           s == SolverStatus::OutOfMemory;
+  }
+  // Which of two arms' outcomes the joined solve reports: the worse one.
+  static int severity(SolverStatus s) {
+    if (is_broken(s)) return 5;
+    switch (s) {
+      case SolverStatus::MaxTime:
+        return 4;
+      case SolverStatus::MaxEvaluations:
+        return 3;
+      case SolverStatus::Failure:
+        return 2;
+      case SolverStatus::RoundoffLimited:
+        return 1;
+      default:
+        return 0;
+    }
+  }
+
+  // NLopt from u with the view's current selection, then the rounds of screening: the point
+  // (x coordinates, into the box and its first input inside the joint limits) is written to x
+  // after each run; a row left out and found violated, or the guard found binding, brings the
+  // rows near active into the selection and NLopt runs again from u.
+  SolverOutcome solve_rounds(NloptSolver& solver,
+                             std::vector<double>& u,
+                             std::vector<double>& x,
+                             const std::vector<double>& lower,
+                             const std::vector<double>& upper,
+                             std::chrono::steady_clock::time_point start) {
+    const Index n = problem_.variables();
     SolverOutcome out;
     int evaluations = 0;
     for (int round = 0;; ++round) {
-      out = solver_.solve(view_, u_, lower, upper);
+      out = solver.solve(view_, u, lower, upper);
       evaluations += out.evaluations;
-      view_.to_x(u_.data(), xv_);
+      view_.to_x(u.data(), xv_);
       if (!xv_.allFinite()) break;
       // The bounds of eq. (13) are rows when preconditioned, met by SLSQP only to its tolerance:
       // project the point onto the box (a move of that tolerance), so that the applied command is
@@ -841,10 +1060,7 @@ class VpcController {
         x[k] = std::min(std::max(xv_(i), problem_.lower_bounds()[k]), problem_.upper_bounds()[k]);
       }
       limit_first_input(x);
-      const bool broken = out.status == SolverStatus::CallbackError ||
-                          out.status == SolverStatus::InvalidArguments ||
-                          out.status == SolverStatus::OutOfMemory;
-      if (!options_.screening || broken || round + 1 >= kScreeningRounds) break;
+      if (!options_.screening || is_broken(out.status) || round + 1 >= kScreeningRounds) break;
       const double left = options_.solver.max_time_s - seconds_since(start);
       if (left <= 1e-4) break;
       Index added = 0;
@@ -860,9 +1076,9 @@ class VpcController {
       }
       if (added == 0) break;
       ++screening_resolves_;
-      solver_.set_max_time(left);
+      solver.set_max_time(left);
     }
-    solver_.set_max_time(options_.solver.max_time_s);
+    solver.set_max_time(options_.solver.max_time_s);
     out.evaluations = evaluations;
     return out;
   }
@@ -1014,6 +1230,12 @@ class VpcController {
   long screening_resolves_ = 0;
   long box_screened_solves_ = 0;
   long unshifted_starts_ = 0;
+  long separated_solves_ = 0;
+  long separated_fallbacks_ = 0;
+  // Separated solves: one solver and one u per arm, the joined point, one arm's point.
+  std::vector<std::unique_ptr<NloptSolver>> arm_solvers_;
+  std::vector<std::vector<double>> arm_u_, arm_free_lower_, arm_free_upper_;
+  std::vector<double> joined_, arm_x_;
   CommandSource fallback_source_ = CommandSource::Zero;
   std::vector<VecX> q_, s_, z_;
 };
