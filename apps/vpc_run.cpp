@@ -200,6 +200,7 @@ int run(const Args& args) {
                 vpc::to_string(o.model), vpc::to_string(o.depth), o.horizon, o.dt);
   }
   std::vector<double> solve_ms;
+  long evaluations = 0;
   std::map<std::string, int> status_counts;
   double max_abs_dq = 0, min_d_arms = INFINITY, min_d_obstacle = INFINITY, min_margin = INFINITY;
   int violations = 0;
@@ -249,6 +250,7 @@ int run(const Args& args) {
       if (m > o.velocity_bound_first + 1e-9) violate("|dq| > velocity_bound_first");
     }
     solve_ms.push_back(1e3 * r.solve_time_s);
+    evaluations += r.evaluations;
     ++status_counts[vpc::to_string(r.status)];
     if (comparison) comparison->record(r);
     const int k = static_cast<int>(std::lround(r.t / o.dt));
@@ -316,6 +318,12 @@ int run(const Args& args) {
     f << "  \"solve_ms\": {\"median\": " << json_num(percentile(solve_ms, 0.5))
       << ", \"p95\": " << json_num(percentile(solve_ms, 0.95))
       << ", \"max\": " << json_num(percentile(solve_ms, 1.0)) << "},\n";
+    f << "  \"solver_counters\": {\"evaluations\": " << evaluations
+      << ", \"unshifted_starts\": " << controller.unshifted_starts()
+      << ", \"box_screened_solves\": " << controller.box_screened_solves()
+      << ", \"screening_resolves\": " << controller.screening_resolves()
+      << ", \"separated_solves\": " << controller.separated_solves()
+      << ", \"separated_fallbacks\": " << controller.separated_fallbacks() << "},\n";
     f << "  \"status_counts\": {";
     bool first = true;
     for (const auto& [k, v] : status_counts) {

@@ -120,6 +120,21 @@ if(TARGET vpc_run)
                "did not converge" ${_out}/log.csv ${_out}/scenario.json ${_out}/summary.json
                ${_out}/model_errors.csv ${_out}/features_arm0.png ${_out}/joints.png
                ${_out}/distances.png ${_out}/arms_3d.png ${_out}/model_errors.png)
+  # summary.json counts what the solver did: in the first 0.5 s of section 5.2 the arms are
+  # apart, and every solve is done arm by arm (ControllerOptions::separate_arms).
+  set(_out52 ${CMAKE_CURRENT_BINARY_DIR}/run-5.2)
+  vpc_run_test(counts_separated_solves 1
+               "${PROJECT_SOURCE_DIR}/examples/scenarios/5.2-collision-free.yaml;--out;${_out52};--set;simulation.duration=0.5;--quiet"
+               "did not converge" ${_out52}/summary.json)
+  set_tests_properties(vpc_run_counts_separated_solves PROPERTIES FIXTURES_SETUP run_5_2)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME vpc_run_summary_counters
+             COMMAND ${Python3_EXECUTABLE} -c
+                     "import json,sys; s=json.load(open(sys.argv[1])); c=s['solver_counters']; assert c['separated_solves'] >= s['steps'] > 0 and c['separated_fallbacks'] == 0 and c['evaluations'] > 0, c"
+                     ${_out52}/summary.json)
+    set_tests_properties(vpc_run_summary_counters PROPERTIES FIXTURES_REQUIRED run_5_2)
+  endif()
 endif()
 
 # vpc_campaign (apps/campaign.hpp): the generator, the ground-truth counters, the command line, and
