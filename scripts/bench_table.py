@@ -211,12 +211,13 @@ def controller_table(results):
     cold = by_scenario(results, "BM_ControllerStepCold")
     fd = by_scenario(results, "BM_ControllerStepFiniteDifference")
     scr = by_scenario(results, "BM_ControllerStepUnscreened")
+    cpl = by_scenario(results, "BM_ControllerStepCoupled")
     scenarios = sorted(set(warm) | set(cold) | set(fd))
     if not scenarios:
         return ""
     rows = []
     for s in scenarios:
-        w, c, f, sc = warm.get(s), cold.get(s), fd.get(s), scr.get(s)
+        w, c, f, sc, cp = warm.get(s), cold.get(s), fd.get(s), scr.get(s), cpl.get(s)
 
         def cell(r):
             return "-" if r is None else f"{fmt_time(r.time(), r.unit)} ({spread(r)})"
@@ -229,12 +230,14 @@ def controller_table(results):
             fmt_ratio(f and f.seconds(), w and w.seconds()),
             fmt_ratio(c and c.seconds(), w and w.seconds()),
             cell(sc), fmt_ratio(sc and sc.seconds(), w and w.seconds()),
+            cell(cp), fmt_ratio(cp and cp.seconds(), w and w.seconds()),
             " / ".join(evals(r) for r in (w, c, f)),
             fmt_fraction(w and w.counter("from_solution")),
             fmt_fraction(w and w.counter("replay_match")),
         ])
     return table(["scenario", "warm (analytic)", "cold (analytic)", "warm, finite differences",
                   "FD / analytic", "cold / warm", "warm, unscreened", "unscreened / warm",
+                  "warm, arms coupled", "coupled / warm",
                   "evaluations warm / cold / FD",
                   "command from solution (warm)", "replay = loop"], rows)
 

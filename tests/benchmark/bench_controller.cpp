@@ -262,6 +262,7 @@ struct Variant {
   std::optional<nlopt_algorithm> algorithm;  // none: the scenario's
   std::optional<bool> precondition;          // none: the scenario's
   std::optional<bool> screening;             // none: the scenario's
+  std::optional<bool> separate_arms;         // none: the scenario's
   bool replay = false;                       // the loop's own step: check it
 };
 
@@ -275,6 +276,7 @@ void bm_controller_step(benchmark::State& state, const Variant& v) {
     if (v.algorithm) copt.solver.algorithm = *v.algorithm;
     if (v.precondition) copt.precondition = *v.precondition;
     if (v.screening) copt.screening = *v.screening;
+    if (v.separate_arms) copt.separate_arms = *v.separate_arms;
     if (v.gradients == vpc::GradientMode::CentralDifference) {
       copt.solver.max_time_s = std::max(copt.solver.max_time_s, kUnboundedTimeS);
     }
@@ -346,6 +348,14 @@ const bool kRegistered = [] {
     v.scenario = s;
     v.screening = false;
     add(std::string("BM_ControllerStepUnscreened/") + kScenarios[s].tag, v);
+  }
+  // Without the arms solved one by one (ControllerOptions::separate_arms): every solve on the
+  // whole problem.
+  for (std::size_t s = 0; s < kScenarioCount; ++s) {
+    Variant v;
+    v.scenario = s;
+    v.separate_arms = false;
+    add(std::string("BM_ControllerStepCoupled/") + kScenarios[s].tag, v);
   }
   for (std::size_t s = 0; s < kScenarioCount; ++s) {
     Variant v;
