@@ -58,6 +58,45 @@ vpc::VecX some_plan(const vpc::VpcProblem& p) {
   return x;
 }
 
+// Largest errors of the view's gradients at u against central differences, and the largest
+// differences (their scale): over every row, over the last row alone (the guard, when there is
+// one) and for the objective.
+struct GradientErrors {
+  double rows = 0, rows_scale = 0, last = 0, last_scale = 0, objective = 0, objective_scale = 0;
+};
+GradientErrors gradient_errors(vpc::detail::SolverView& view, const std::vector<double>& u) {
+  const vpc::Index n = static_cast<vpc::Index>(u.size()), m = view.rows();
+  std::vector<double> c(static_cast<std::size_t>(m)), G(static_cast<std::size_t>(m * n));
+  std::vector<double> g(static_cast<std::size_t>(n));
+  view.constraints(u.data(), c.data(), G.data());
+  view.objective(u.data(), g.data());
+  const double h = 1e-6;
+  GradientErrors e;
+  for (vpc::Index i = 0; i < n; ++i) {
+    std::vector<double> up = u, um = u, cp(c.size()), cm(c.size());
+    up[static_cast<std::size_t>(i)] += h;
+    um[static_cast<std::size_t>(i)] -= h;
+    view.constraints(up.data(), cp.data(), nullptr);
+    view.constraints(um.data(), cm.data(), nullptr);
+    for (vpc::Index r = 0; r < m; ++r) {
+      const std::size_t k = static_cast<std::size_t>(r);
+      const double fd = (cp[k] - cm[k]) / (2 * h);
+      const double err = std::abs(fd - G[static_cast<std::size_t>(r * n + i)]);
+      e.rows = std::max(e.rows, err);
+      e.rows_scale = std::max(e.rows_scale, std::abs(fd));
+      if (r == m - 1) {
+        e.last = std::max(e.last, err);
+        e.last_scale = std::max(e.last_scale, std::abs(fd));
+      }
+    }
+    const double fd =
+        (view.objective(up.data(), nullptr) - view.objective(um.data(), nullptr)) / (2 * h);
+    e.objective = std::max(e.objective, std::abs(fd - g[static_cast<std::size_t>(i)]));
+    e.objective_scale = std::max(e.objective_scale, std::abs(fd));
+  }
+  return e;
+}
+
 TEST(SolverView, GuardRowAndWorkingSetMatchFiniteDifferencesInPreconditionedVariables) {
   TwoArmsAtRest s;
   vpc::detail::SolverView view(s.problem);
@@ -71,37 +110,10 @@ TEST(SolverView, GuardRowAndWorkingSetMatchFiniteDifferencesInPreconditionedVari
   std::vector<double> u(static_cast<std::size_t>(n));
   for (vpc::Index i = 0; i < n; ++i)
     u[static_cast<std::size_t>(i)] = 0.02 * std::cos(1.3 * static_cast<double>(i));
-  std::vector<double> c(static_cast<std::size_t>(m)), G(static_cast<std::size_t>(m * n));
-  std::vector<double> g(static_cast<std::size_t>(n));
-  view.constraints(u.data(), c.data(), G.data());
-  view.objective(u.data(), g.data());
-  const double h = 1e-6;
-  double worst_c = 0, worst_f = 0, scale_c = 0, scale_f = 0, worst_guard = 0, scale_guard = 0;
-  for (vpc::Index i = 0; i < n; ++i) {
-    std::vector<double> up = u, um = u, cp(c.size()), cm(c.size());
-    up[static_cast<std::size_t>(i)] += h;
-    um[static_cast<std::size_t>(i)] -= h;
-    view.constraints(up.data(), cp.data(), nullptr);
-    view.constraints(um.data(), cm.data(), nullptr);
-    for (vpc::Index r = 0; r < m; ++r) {
-      const std::size_t k = static_cast<std::size_t>(r);
-      const double fd = (cp[k] - cm[k]) / (2 * h);
-      const double err = std::abs(fd - G[static_cast<std::size_t>(r * n + i)]);
-      worst_c = std::max(worst_c, err);
-      scale_c = std::max(scale_c, std::abs(fd));
-      if (r == m - 1) {  // the guard row, last, against its own scale
-        worst_guard = std::max(worst_guard, err);
-        scale_guard = std::max(scale_guard, std::abs(fd));
-      }
-    }
-    const double fd =
-        (view.objective(up.data(), nullptr) - view.objective(um.data(), nullptr)) / (2 * h);
-    worst_f = std::max(worst_f, std::abs(fd - g[static_cast<std::size_t>(i)]));
-    scale_f = std::max(scale_f, std::abs(fd));
-  }
-  EXPECT_LE(worst_c, 1e-6 * std::max(1.0, scale_c));
-  EXPECT_LE(worst_f, 1e-6 * std::max(1.0, scale_f));
-  EXPECT_LE(worst_guard, 1e-6 * std::max(1.0, scale_guard));
+  const GradientErrors e = gradient_errors(view, u);  // the guard row is the last
+  EXPECT_LE(e.rows, 1e-6 * std::max(1.0, e.rows_scale));
+  EXPECT_LE(e.objective, 1e-6 * std::max(1.0, e.objective_scale));
+  EXPECT_LE(e.last, 1e-6 * std::max(1.0, e.last_scale));
 }
 
 TEST(SolverView, GuardIsAnUpperBoundOfEveryRowLeftOutAndInactiveWhereTheyWereLeftOut) {
@@ -226,37 +238,14 @@ TEST(SolverView, OneArmsBlockHasItsInputsItsShareAndItsRowsAndMatchesFiniteDiffe
     view.to_x(u.data(), x);
     EXPECT_EQ((x - x0).head(off).norm() + (x - x0).tail(70 - off - nb).norm(), 0.0);
     EXPECT_GT((x - x0).segment(off, nb).norm(), 0.0);
-    const vpc::Index m = view.rows();
-    std::vector<double> c(static_cast<std::size_t>(m)), G(static_cast<std::size_t>(m * nb));
-    std::vector<double> g(static_cast<std::size_t>(nb));
-    const double f = view.objective(u.data(), g.data());
     p.evaluate(x, false);
-    EXPECT_DOUBLE_EQ(f, p.arm_cost(a));
-    view.constraints(u.data(), c.data(), G.data());
-    const double h = 1e-6;
-    double worst_c = 0, worst_f = 0, scale_c = 0, scale_f = 0;
-    for (vpc::Index i = 0; i < nb; ++i) {
-      std::vector<double> up = u, um = u, cp(c.size()), cm(c.size());
-      up[static_cast<std::size_t>(i)] += h;
-      um[static_cast<std::size_t>(i)] -= h;
-      view.constraints(up.data(), cp.data(), nullptr);
-      view.constraints(um.data(), cm.data(), nullptr);
-      for (vpc::Index r = 0; r < m; ++r) {
-        const std::size_t k = static_cast<std::size_t>(r);
-        const double fd = (cp[k] - cm[k]) / (2 * h);
-        worst_c = std::max(worst_c, std::abs(fd - G[static_cast<std::size_t>(r * nb + i)]));
-        scale_c = std::max(scale_c, std::abs(fd));
-      }
-      const double fd =
-          (view.objective(up.data(), nullptr) - view.objective(um.data(), nullptr)) / (2 * h);
-      worst_f = std::max(worst_f, std::abs(fd - g[static_cast<std::size_t>(i)]));
-      scale_f = std::max(scale_f, std::abs(fd));
-    }
+    EXPECT_DOUBLE_EQ(view.objective(u.data(), nullptr), p.arm_cost(a));
+    const GradientErrors e = gradient_errors(view, u);
     // P_aa is large along the weakly determined directions (values in the thousands here), so
     // the truncation error of the differences is a few 1e-6 of the largest value.
-    EXPECT_GT(scale_f, 0.0);
-    EXPECT_LE(worst_c, 1e-5 * std::max(1.0, scale_c));
-    EXPECT_LE(worst_f, 1e-5 * std::max(1.0, scale_f));
+    EXPECT_GT(e.objective_scale, 0.0);
+    EXPECT_LE(e.rows, 1e-5 * std::max(1.0, e.rows_scale));
+    EXPECT_LE(e.objective, 1e-5 * std::max(1.0, e.objective_scale));
   }
   // Lifted, the view is the whole problem again; the arms are apart: no coupling row near active.
   view.set_block(-1);
