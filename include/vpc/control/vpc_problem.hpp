@@ -492,8 +492,12 @@ class VpcProblem {
     // Very large trial inputs (long horizons at 5 rad/s) can overflow the prediction: such a
     // point is invalid like one behind a camera; its rows are made violated and finite, and the
     // non-finite derivatives zero, so that the solver's line search backs off instead of failing.
+    // The Jacobian is checked through its sum, which is not finite if an entry is not (a NaN or an
+    // infinity propagates; opposite infinities give a NaN): a ninth of the cost of allFinite()
+    // on rows x variables entries, which was 8 % of a separated step (callgrind). Only entries
+    // near 1e308 could overflow the sum of finite ones, and such a point is then invalid too.
     if (!std::isfinite(cost_) || !c_.allFinite() ||
-        (with_gradients && (!g_.allFinite() || !J_c_.allFinite()))) {
+        (with_gradients && (!g_.allFinite() || !std::isfinite(J_c_.sum())))) {
       predictions_ok_ = false;
       for (Index i = 0; i < c_.size(); ++i) {
         if (!std::isfinite(c_(i))) c_(i) = kInvalidRowValue;
