@@ -59,6 +59,8 @@ controller:
 
 # an evaluation cap, not wall time, bounds each solve, so that a run gives the same result on any machine; the step times are measured and reported
 # screening: SLSQP gets the rows near active and one guard row (an upper bound) for the others.
+# With screening, the arms are solved one by one while no arm-arm row is near active
+# (solver.separate_arms, on by default; docs/scenarios.md).
 solver: {algorithm: slsqp, max_time_s: 1.0, max_evaluations: 60, screening: true}
 
 # About 4 s at |dq| <= 0.2 rad/s (largest joint move pi/4 = 0.785 rad): 15 s leaves room.
