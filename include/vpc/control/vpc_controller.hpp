@@ -956,13 +956,13 @@ class VpcController {
   }
 
   // Each arm solved alone (SolverView::set_block) from x, with its own rows, then the arms'
-  // points joined and the rows coupling two arms checked there. Where none of them is violated,
-  // the joined point meets every row, and it is a solution of the whole problem wherever the
-  // arms' solves converged (the rows left out are strictly inactive, their multipliers zero):
-  // x becomes it and true is returned. Otherwise x is untouched, `out` holds the evaluations
-  // spent, and false sends the caller to the coupled solve. Each arm's SLSQP runs in a space of
-  // dof * Np variables instead of the whole problem's, and its dense linear algebra costs about the
-  // cube of that (docs/benchmarks.md).
+  // points joined and the rows coupling two arms checked there. Where none of them is violated
+  // (beyond the feasibility tolerance), the joined point meets every row, and where the arms'
+  // solves converged and no coupling row is active there it is a solution of the whole problem
+  // (the coupling rows' multipliers are zero): x becomes it and true is returned. Otherwise x is
+  // untouched, `out` holds the evaluations spent, and false sends the caller to the coupled solve.
+  // Each arm's SLSQP runs in a space of dof * Np variables instead of the whole problem's, and its
+  // dense linear algebra costs about the cube of that (docs/benchmarks.md).
   bool run_separated(std::vector<double>& x,
                      std::chrono::steady_clock::time_point start,
                      SolverOutcome& out) {
