@@ -160,9 +160,9 @@ vpc::VecX plan_at(const vpc::VpcProblem& p, double fraction) {
 
 }  // namespace
 
-// The 2n box rows are left out only when asked and only while every input is farther than the
-// margin from both its bounds; a point that then crosses the box is caught, and the bound rows
-// near it join the selection.
+// The box rows are left out only when asked, in two groups (the first inputs', the later
+// inputs'), each only while every input of it is farther than the margin from both its bounds; a
+// point that then crosses the box is caught, and the bound rows near it join the selection.
 TEST(SolverView, BoxRowsAreLeftOutOnlyFarFromTheBoxAndACrossingIsCaught) {
   TwoArmsAtRest s;
   vpc::detail::SolverView view(s.problem);
@@ -176,11 +176,28 @@ TEST(SolverView, BoxRowsAreLeftOutOnlyFarFromTheBoxAndACrossingIsCaught) {
   view.select_near_active(far, margin, true);
   EXPECT_TRUE(view.box_left_out());
   EXPECT_EQ(view.rows(), with_box - 2 * n);
-  // One input within the margin of its bound: every box row stays.
+  EXPECT_EQ(view.box_rows_left_out(), 2 * n);
+  // A first input within the margin of its bound: the first inputs' rows stay, every one of them,
+  // and the later inputs' rows are still left out.
+  vpc::Index first = 0;  // first inputs of all arms
+  for (vpc::Index a = 0; a < s.problem.arms(); ++a) first += s.problem.task(a).model.dof();
   vpc::VecX near = far;
   near(3) = 0.6 * s.problem.upper_bounds()[3];
   view.select_near_active(near, margin, true);
   EXPECT_FALSE(view.box_left_out());
+  EXPECT_EQ(view.box_rows_left_out(), 2 * (n - first));
+  EXPECT_EQ(view.rows(), with_box - 2 * (n - first));
+  // A later input (arm 2's third step) within the margin: the later inputs' rows stay.
+  const vpc::Index later = s.problem.x_offset(1) + 2 * s.problem.task(1).model.dof() + 1;
+  near = far;
+  near(later) = -0.7 * s.problem.upper_bounds()[static_cast<std::size_t>(later)];
+  view.select_near_active(near, margin, true);
+  EXPECT_EQ(view.box_rows_left_out(), 2 * first);
+  // Both groups near: every box row stays.
+  near(3) = 0.6 * s.problem.upper_bounds()[3];
+  view.select_near_active(near, margin, true);
+  EXPECT_EQ(view.box_rows_left_out(), 0);
+  EXPECT_EQ(view.rows(), with_box);
   // Left out, a point beyond one bound is a violated dropped row, and that bound's row joins.
   view.select_near_active(far, margin, true);
   ASSERT_TRUE(view.box_left_out());

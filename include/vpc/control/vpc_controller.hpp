@@ -105,9 +105,11 @@ struct ControllerOptions {
                            ///< with the paper's cost alone it can slow convergence
                            ///< (docs/benchmarks.md, "Levers").
   double screening_margin = 0.5;  ///< keep rows whose scaled value is >= -margin (> 0).
-  bool screening_box = true;      ///< with screening, from a warm start: leave out the 2n box
-                                  ///< rows while every input is farther than the margin from
-                                  ///< its bounds (a crossing is re-checked and re-solved).
+  bool screening_box = true;      ///< with screening, from a warm start: leave out the box
+                                  ///< rows of the first inputs while all of them are farther
+                                  ///< than the margin from their bounds, and those of the
+                                  ///< later inputs likewise (a crossing is re-checked and
+                                  ///< re-solved).
   bool separate_arms = true;      ///< with screening and preconditioning, and two arms or more:
                                   ///< where no row coupling two arms (an arm-arm distance) is
                                   ///< near active at the start, solve each arm alone on its own
@@ -183,6 +185,12 @@ class SolverView {
       owner_[static_cast<std::size_t>(r)] = owner;
     }
     selected_bounds_.reserve(static_cast<std::size_t>(2 * n_));
+    first_input_.assign(static_cast<std::size_t>(n_), 0);
+    for (Index a = 0; a < p.arms(); ++a) {
+      for (Index i = 0; i < p.task(a).model.dof(); ++i) {
+        first_input_[static_cast<std::size_t>(p.x_offset(a) + i)] = 1;
+      }
+    }
     for (Index i = 0; i < n_; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
       half_range_(i) = std::max(p.upper_bounds()[k] - p.lower_bounds()[k], 1e-12) / 2;
@@ -283,11 +291,14 @@ class SolverView {
   /// linearisation would no longer be exact, and a truncated solve could end outside).
   ///
   /// The 2n box rows (eq. 13) are general rows in u and cost SLSQP as much as all the others
-  /// together. With `leave_box`, and only when every input of x is farther than margin from both
-  /// its bounds (scaled by the half range), they are all left out, with no guard: a point that
-  /// then crosses the box is caught by dropped_violated() and solved again with the box rows
-  /// near it. Otherwise they all stay: while inputs sit on the box (the arms catching up with
-  /// their plans), a partial box lets the steps run out and every solve runs again.
+  /// together. With `leave_box` they are judged in two groups, the first inputs' (the first
+  /// prediction step of every arm, the paper's tight bound) and the later inputs': a group whose
+  /// every input of x is farther than margin from both its bounds (scaled by the half range) is
+  /// left out, with no guard. A point that then crosses the box is caught by dropped_violated()
+  /// and solved again with the box rows near it. A group with an input within the margin stays
+  /// whole: a box left out row by row lets SLSQP's steps run past it and the solves run again
+  /// (measured, docs/benchmarks.md). So while the first inputs sit on their bound (the arms
+  /// catching up with their plans), the later inputs' rows, 2 dof (Np - 1) of the 2n, still go.
   void select_near_active(const Eigen::Ref<const VecX>& x, double margin, bool leave_box = false) {
     p_.evaluate(x, false);
     const VecX& c = p_.constraint_values();
@@ -303,14 +314,24 @@ class SolverView {
     }
     // Behind the guard row, box rows would let SLSQP wander: the two sides of a box cancel in
     // its gradient (measured, docs/benchmarks.md).
-    const bool box_far = leave_box && box_farther_than(x, margin);
-    std::fill(keep_bound_.begin(), keep_bound_.end(), box_far ? 0 : 1);
+    const bool first_far = leave_box && box_farther_than(x, margin, true);
+    const bool later_far = leave_box && box_farther_than(x, margin, false);
+    for (Index i = 0; i < n_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      const char keep = (first_input_[k] ? first_far : later_far) ? 0 : 1;
+      keep_bound_[2 * k] = keep;
+      keep_bound_[2 * k + 1] = keep;
+    }
     margin_ = margin;
     rebuild_selection();
   }
 
-  /// Whether the box rows are left out of the selection (all of them: see select_near_active).
+  /// Whether every box row of the view is left out of the selection (see select_near_active).
   bool box_left_out() const { return preconditioned_ && selected_bounds_.empty(); }
+  /// How many of the view's 2 block_variables() box rows are left out of the selection.
+  Index box_rows_left_out() const {
+    return preconditioned_ ? 2 * block_n_ - static_cast<Index>(selected_bounds_.size()) : 0;
+  }
 
   /// Whether the guard row is in the selection (some image or distance row is left out).
   bool has_guard() const { return guarded_; }
@@ -497,10 +518,12 @@ class SolverView {
     return block_arm_ < 0 || owner_[static_cast<std::size_t>(r)] == block_arm_;
   }
 
-  // Whether every input of x is farther than margin (scaled by its half range) from both bounds.
-  bool box_farther_than(const Eigen::Ref<const VecX>& x, double margin) const {
+  // Whether every first input of x (`first`), or every later one, is farther than margin (scaled
+  // by its half range) from both its bounds.
+  bool box_farther_than(const Eigen::Ref<const VecX>& x, double margin, bool first) const {
     for (Index i = 0; i < n_; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
+      if ((first_input_[k] != 0) != first) continue;
       const double vu = (x(i) - p_.upper_bounds()[k]) / half_range_(i);
       const double vl = (p_.lower_bounds()[k] - x(i)) / half_range_(i);
       if (!(vu < -margin && vl < -margin)) return false;
@@ -558,6 +581,7 @@ class SolverView {
   Eigen::LLT<MatX> llt_;
   static constexpr char kGuarded = 0, kKept = 1, kUnreachable = 2;  // states of keep_row_
   std::vector<char> keep_row_, keep_bound_;
+  std::vector<char> first_input_;  // 1 for an input of the first prediction step of its arm
   std::vector<Index> selected_, selected_bounds_;
   VecX half_range_;
   bool guarded_ = false;
@@ -653,7 +677,8 @@ class VpcController {
 
   /// Times a solve was run again because a screened-out row was violated at its point.
   long screening_resolves() const { return screening_resolves_; }
-  /// Solves that started with every box row left out (ControllerOptions::screening_box).
+  /// Solves that started with box rows left out, all or the later inputs' (ControllerOptions::
+  /// screening_box).
   long box_screened_solves() const { return box_screened_solves_; }
   /// Steps that started from the previous plan unshifted (ControllerOptions::warm_start_unshifted).
   long unshifted_starts() const { return unshifted_starts_; }
@@ -917,7 +942,7 @@ class VpcController {
       view_.reset(x_start, options_.precondition, options_.precondition_regularization);
       if (options_.screening) {
         view_.select_near_active(x_start, options_.screening_margin, box);
-        if (view_.box_left_out()) ++box_screened_solves_;
+        if (view_.box_rows_left_out() > 0) ++box_screened_solves_;
       } else {
         view_.select_all();
       }
