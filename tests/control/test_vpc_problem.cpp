@@ -1,6 +1,8 @@
 // The optimal control problem (eq. 10-18): row layout, caching, validation, and the gradient of
 // the cost and of every constraint row against finite differences.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -231,6 +233,73 @@ TEST(VpcProblem, CacheIsKeyedOnThePoint) {
   std::vector<double> g(static_cast<std::size_t>(p.variables()));
   EXPECT_EQ(p.objective(x1.data(), g.data()), f1);  // gradient requested after a value-only call
   EXPECT_NE(Eigen::Map<vpc::VecX>(g.data(), p.variables()).norm(), 0.0);
+}
+
+namespace {
+
+// Largest difference between p's and a fresh problem's values (and gradients) at x, both at
+// p's state.
+double difference_from_fresh(vpc::VpcProblem& p,
+                             const std::vector<vpc::VecX>& q,
+                             const std::vector<vpc::VecX>& s,
+                             const std::vector<vpc::VecX>& z,
+                             const vpc::VecX& x,
+                             bool gradients) {
+  vpc::VpcProblem fresh(two_arm_tasks(), paper_obstacle(), p.options());
+  fresh.set_state(q, s, z, 0.0);
+  p.evaluate(x, gradients);
+  fresh.evaluate(x, gradients);
+  double d = std::abs(p.cost() - fresh.cost());
+  d = std::max(d, (p.constraint_values() - fresh.constraint_values()).cwiseAbs().maxCoeff());
+  if (gradients) {
+    d = std::max(d, (p.cost_gradient() - fresh.cost_gradient()).cwiseAbs().maxCoeff());
+    d = std::max(d, (p.constraint_jacobian() - fresh.constraint_jacobian()).cwiseAbs().maxCoeff());
+  }
+  return d;
+}
+
+}  // namespace
+
+// An arm's prediction is reused where its own inputs are those of its last prediction (an arm
+// held fixed while the other is solved): every value and gradient is then exactly a fresh
+// problem's, whichever arm moved, after a value-only prediction, after a new state, and after a
+// point that throws.
+TEST(VpcProblem, AnArmsPredictionIsReusedOnlyAtItsOwnInputsAndState) {
+  vpc::test::Random rng;
+  vpc::VpcOptions o;
+  o.input_rate_weight = 1e-4;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
+  std::vector<vpc::VecX> q, s, z;
+  for (vpc::Index a = 0; a < p.arms(); ++a) {
+    q.push_back(vpc::VecX::Constant(7, -0.2));
+    s.push_back(p.task(a).s_star + vpc::VecX::Constant(p.task(a).s_star.size(), 0.03));
+    z.push_back(p.task(a).z_star);
+  }
+  p.set_state(q, s, z, 0.0);
+  const vpc::Index nb = p.task(0).model.dof() * o.horizon;
+  const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
+  EXPECT_EQ(difference_from_fresh(p, q, s, z, x, true), 0.0);
+  vpc::VecX y = x;  // arm 2 moves, arm 1 is reused
+  y.segment(p.x_offset(1), nb) = rng.vector(nb, -0.15, 0.15);
+  EXPECT_EQ(difference_from_fresh(p, q, s, z, y, true), 0.0);
+  vpc::VecX w = y;  // arm 1 moves without gradients, then gradients are asked at the same point
+  w.segment(p.x_offset(0), nb) = rng.vector(nb, -0.15, 0.15);
+  EXPECT_EQ(difference_from_fresh(p, q, s, z, w, false), 0.0);
+  EXPECT_EQ(difference_from_fresh(p, q, s, z, w, true), 0.0);
+  EXPECT_EQ(difference_from_fresh(p, q, s, z, x, true), 0.0);  // back to the first point
+  // A new state with the same inputs: nothing is reused.
+  const double before = p.cost();
+  q[1](1) += 0.05;
+  s[0] *= 1.01;
+  p.set_state(q, s, z, 0.0);
+  EXPECT_EQ(difference_from_fresh(p, q, s, z, x, true), 0.0);
+  EXPECT_NE(p.cost(), before);
+  // A non-finite input throws, again at the same point, and leaves no stale prediction.
+  vpc::VecX bad = x;
+  bad(2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(p.evaluate(bad, true), vpc::InvalidArgument);
+  EXPECT_THROW(p.evaluate(bad, true), vpc::InvalidArgument);
+  EXPECT_EQ(difference_from_fresh(p, q, s, z, x, true), 0.0);
 }
 
 // A trial point whose prediction puts a target point behind its camera is penalised, not

@@ -460,17 +460,18 @@ class SolverView {
     if (guarded_) c[k] = aggregate(grad != nullptr ? &gx_ : nullptr);
     if (grad == nullptr) return;
     const MatX& J = p_.constraint_jacobian();
-    auto G = G_.topRows(ms);
+    // Only the view's columns (the arm of the restriction's): the others never reach the solver.
+    const Index o = block_offset_, nb = block_n_;
+    auto G = G_.topLeftCorner(ms, nb);
     for (Index q = 0; q < ms; ++q) {
       const Index r = selected_[static_cast<std::size_t>(q)];
-      G.row(q) = p_.row(r).scale * J.row(r);
+      G.row(q) = p_.row(r).scale * J.row(r).segment(o, nb);
     }
-    const Index o = block_offset_, nb = block_n_;
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Gu(
         grad, rows(), nb);
     const auto Pb = P_.block(o, o, nb, nb);
     if (preconditioned_) {
-      Gu.topRows(ms).noalias() = G.middleCols(o, nb) * Pb;
+      Gu.topRows(ms).noalias() = G * Pb;
     } else {
       Gu.topRows(ms) = G;
     }
@@ -577,7 +578,7 @@ class SolverView {
   bool preconditioned_ = true;
   VecX x0_, x_, g_;
   MatX P_, H_;
-  MatX G_;  // the selected rows of the Jacobian (natural units times scale), before P
+  MatX G_;  // the selected rows of the Jacobian in the view's columns (times scale), before P
   Eigen::LLT<MatX> llt_;
   static constexpr char kGuarded = 0, kKept = 1, kUnreachable = 2;  // states of keep_row_
   std::vector<char> keep_row_, keep_bound_;

@@ -204,6 +204,7 @@ class VpcProblem {
       slots_[a]->q0 = q[a];
       slots_[a]->s0 = s[a];
       slots_[a]->z0 = z[a];
+      slots_[a]->predicted = false;
     }
     t_ = t;
     cache_valid_ = false;
@@ -338,6 +339,8 @@ class VpcProblem {
   }
 
   bool evaluate_at(const Eigen::Ref<const VecX>& x, bool with_gradients) {
+    cache_valid_ = false;  // until the evaluation completes (a prediction can throw)
+    grad_valid_ = false;
     cached_x_ = x;
     predictions_ok_ = true;
     const Index np = options_.horizon;
@@ -353,10 +356,21 @@ class VpcProblem {
       Slot& s = *slots_[a];
       const Index n = s.task.model.dof();
       double& share = arm_cost_(static_cast<Index>(a));
-      const PredictionStatus st =
-          s.predictor.predict(options_.model, options_.depth, s.s0, s.z0, s.task.z_star, s.q0,
-                              x.segment(s.x_offset, n * np), dt, with_gradients);
-      if (st != PredictionStatus::Ok) predictions_ok_ = false;
+      const auto xa = x.segment(s.x_offset, n * np);
+      // An arm's prediction depends on its own inputs and state only: where they are those of
+      // its last prediction (the arm held fixed while another arm is solved, or differenced in
+      // another arm's columns), that prediction is reused.
+      if (!(s.predicted && (s.predicted_gradients || !with_gradients) &&
+            std::memcmp(xa.data(), s.predicted_x.data(),
+                        sizeof(double) * static_cast<std::size_t>(n * np)) == 0)) {
+        s.predicted = false;  // until predict() returns (it throws on a non-finite input)
+        s.status = s.predictor.predict(options_.model, options_.depth, s.s0, s.z0, s.task.z_star,
+                                       s.q0, xa, dt, with_gradients);
+        s.predicted_x = xa;
+        s.predicted = true;
+        s.predicted_gradients = with_gradients;
+      }
+      if (s.status != PredictionStatus::Ok) predictions_ok_ = false;
       const VecX& S = s.predictor.features();
       const Index m = s.task.s_star.size();
       for (Index j = 0; j < np; ++j) {
@@ -660,13 +674,19 @@ class VpcProblem {
           q0(VecX::Zero(task.model.dof())),
           s0(task.s_star),
           z0(task.z_star),
-          e(task.s_star.size()) {}
+          e(task.s_star.size()),
+          predicted_x(VecX::Zero(task.model.dof() * np)) {}
     ArmTask task;
     FeaturePredictor<double> predictor;
     ArmData<double> step_data;
     Index x_offset = 0, q_offset = 0;
     VecX q0, s0, z0;
     VecX e;  // feature error of one predicted step (work space)
+    // The predictor's last prediction: its inputs, whether it has sensitivities, its status;
+    // invalid after set_state().
+    VecX predicted_x;
+    bool predicted = false, predicted_gradients = false;
+    PredictionStatus status = PredictionStatus::Ok;
   };
 
   const Slot& slot(const char* where, Index a) const {
