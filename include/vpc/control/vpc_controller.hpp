@@ -547,9 +547,9 @@ class SolverView {
   }
 
   // The guard row: KS(g) = g_max + ln(sum_i exp(rho (g_i - g_max))) / rho over every scaled row
-  // left out behind it, at the problem's last evaluated point; its gradient in x, if `grad` (the
-  // problem must then have been evaluated with gradients). KS(g) >= max g: the guard <= 0 keeps
-  // every row it aggregates feasible, and the solver still sees a single row.
+  // left out behind it, at the problem's last evaluated point; its gradient in x (in the view's
+  // columns), if `grad` (the problem must then have been evaluated with gradients). KS(g) >= max g:
+  // the guard <= 0 keeps every row it aggregates feasible, and the solver still sees a single row.
   double aggregate(VecX* grad) {
     const VecX& c = p_.constraint_values();
     double top = -std::numeric_limits<double>::infinity();
@@ -568,7 +568,9 @@ class SolverView {
     }
     if (grad != nullptr) {
       for (Index r = 0; r < m_; ++r) weight_(r) *= p_.row(r).scale / sum;
-      grad->noalias() = p_.constraint_jacobian().transpose() * weight_;
+      // Only the view's columns: the others never reach the solver.
+      grad->segment(block_offset_, block_n_).noalias() =
+          p_.constraint_jacobian().middleCols(block_offset_, block_n_).transpose() * weight_;
     }
     return top + std::log(sum) / guard_rho_;
   }
