@@ -298,7 +298,8 @@ class SolverView {
   /// and solved again with the box rows near it. A group with an input within the margin stays
   /// whole: a box left out row by row lets SLSQP's steps run past it and the solves run again
   /// (measured, docs/benchmarks.md). So while the first inputs sit on their bound (the arms
-  /// catching up with their plans), the later inputs' rows, 2 dof (Np - 1) of the 2n, still go.
+  /// catching up with their plans), the later inputs' rows, 2 dof (Np - 1) of the 2n, can still
+  /// be left out.
   void select_near_active(const Eigen::Ref<const VecX>& x, double margin, bool leave_box = false) {
     p_.evaluate(x, false);
     const VecX& c = p_.constraint_values();
