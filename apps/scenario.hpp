@@ -521,8 +521,8 @@ inline const std::vector<std::pair<std::string, std::vector<std::string>>>& sect
       {"solver",
        {"algorithm", "max_time_s", "max_evaluations", "ftol_rel", "ftol_abs", "xtol_rel",
         "xtol_abs", "constraint_tolerance", "feasibility_tolerance", "warm_start",
-        "warm_start_unshifted", "precondition", "precondition_regularization", "screening",
-        "screening_margin", "screening_box", "separate_arms"}},
+        "warm_start_unshifted", "precondition", "precondition_regularization",
+        "precondition_damping", "screening", "screening_margin", "screening_box", "separate_arms"}},
       {"simulation",
        {"duration", "convergence_tolerance", "stop_when_converged", "feature_noise_std", "seed"}},
       {"arms[]", {"name", "base_link", "camera_link", "q_init", "q_star", "target"}},
@@ -1142,6 +1142,8 @@ inline void read_solver(const Reader& r, const YAML::Node& n, ControllerOptions*
   r.optional_bool(n, p, "precondition", &s->precondition);
   r.optional_number(n, p, "precondition_regularization", is_positive, "> 0",
                     &s->precondition_regularization);
+  r.optional_number(n, p, "precondition_damping", is_non_negative, ">= 0",
+                    &s->precondition_damping);
   r.optional_bool(n, p, "screening", &s->screening);
   r.optional_number(n, p, "screening_margin", is_positive, "> 0", &s->screening_margin);
   r.optional_bool(n, p, "screening_box", &s->screening_box);
@@ -2034,6 +2036,7 @@ inline std::string to_json(const Scenario& sc) {
   w.member("warm_start_unshifted", sc.solver.warm_start_unshifted);
   w.member("precondition", sc.solver.precondition);
   w.member("precondition_regularization", sc.solver.precondition_regularization);
+  w.member("precondition_damping", sc.solver.precondition_damping);
   w.member("screening", sc.solver.screening);
   w.member("screening_margin", sc.solver.screening_margin);
   w.member("screening_box", sc.solver.screening_box);

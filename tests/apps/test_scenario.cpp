@@ -308,6 +308,7 @@ TEST_F(ScenarioFiles, BaseFileLoads) {
   EXPECT_EQ(sc.solver.screening_box, lib_solver.screening_box);
   EXPECT_EQ(sc.solver.separate_arms, lib_solver.separate_arms);
   EXPECT_DOUBLE_EQ(sc.solver.precondition_regularization, lib_solver.precondition_regularization);
+  EXPECT_DOUBLE_EQ(sc.solver.precondition_damping, lib_solver.precondition_damping);
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, vpc::VpcOptions().input_weight);
   EXPECT_DOUBLE_EQ(sc.controller.input_rate_weight, vpc::VpcOptions().input_rate_weight);
   const vpc::ClosedLoopOptions lib_loop;
@@ -339,6 +340,7 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
                                                  "  warm_start_unshifted: false\n"
                                                  "  precondition: false\n"
                                                  "  precondition_regularization: 1e-3\n"
+                                                 "  precondition_damping: 0.5\n"
                                                  "  screening: true\n"
                                                  "  screening_margin: 0.25\n"
                                                  "  screening_box: false\n"
@@ -362,6 +364,7 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
   EXPECT_FALSE(s.warm_start_unshifted);
   EXPECT_FALSE(s.precondition);
   EXPECT_DOUBLE_EQ(s.precondition_regularization, 1e-3);
+  EXPECT_DOUBLE_EQ(s.precondition_damping, 0.5);
   EXPECT_TRUE(s.screening);
   EXPECT_DOUBLE_EQ(s.screening_margin, 0.25);
   EXPECT_FALSE(s.screening_box);
@@ -375,8 +378,9 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
   for (const char* key :
        {"\"input_weight\": 0.01", "\"algorithm\": \"mma\"", "\"xtol_abs\": 1e-08",
         "\"precondition\": false", "\"precondition_regularization\": 0.001",
-        "\"warm_start\": false", "\"warm_start_unshifted\": false", "\"screening_box\": false",
-        "\"separate_arms\": false", "\"stop_when_converged\": false", "\"seed\": 42"}) {
+        "\"precondition_damping\": 0.5", "\"warm_start\": false", "\"warm_start_unshifted\": false",
+        "\"screening_box\": false", "\"separate_arms\": false", "\"stop_when_converged\": false",
+        "\"seed\": 42"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   }
 }
@@ -475,6 +479,8 @@ TEST_F(ScenarioFiles, OutOfRangeValuesAreNamed) {
                "expected >= 0");
   expect_error(base_yaml() + "solver: {precondition_regularization: 0}\n",
                "solver.precondition_regularization", "expected > 0");
+  expect_error(base_yaml() + "solver: {precondition_damping: -0.1}\n",
+               "solver.precondition_damping", "expected >= 0");
   expect_error(base_yaml() + "solver: {xtol_abs: -1}\n", "solver.xtol_abs", "expected >= 0");
   expect_error(base_yaml() + "solver: {max_time_s: 0}\n", "solver.max_time_s", "expected > 0");
   expect_error(base_yaml() + "solver: {precondition: 2}\n", "solver.precondition",

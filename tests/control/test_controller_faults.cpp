@@ -263,6 +263,12 @@ TEST(ControllerFaults, BadOptionsThrowNamingTheField) {
   bad_co.screening_margin = 0.0;
   expect_throw(o, bad_co, "screening_margin = 0");
   bad_co = co;
+  bad_co.precondition_damping = -0.5;
+  expect_throw(o, bad_co, "precondition_damping = -0.5; expected a finite value >= 0");
+  bad_co = co;
+  bad_co.precondition_damping = std::numeric_limits<double>::quiet_NaN();
+  expect_throw(o, bad_co, "precondition_damping = nan");
+  bad_co = co;
   bad_co.solver.max_evaluations = 0;
   expect_throw(o, bad_co, "max_evaluations = 0");
   // An unreachable target: desired features outside the image bounds.

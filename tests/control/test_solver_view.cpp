@@ -116,6 +116,67 @@ TEST(SolverView, GuardRowAndWorkingSetMatchFiniteDifferencesInPreconditionedVari
   EXPECT_LE(e.last, 1e-6 * std::max(1.0, e.last_scale));
 }
 
+// P is read column by column through x = x0 + P u at the unit vectors u = e_i.
+vpc::MatX preconditioner(const vpc::detail::SolverView& view, const vpc::VecX& x0) {
+  const vpc::Index n = x0.size();
+  vpc::MatX P(n, n);
+  std::vector<double> u(static_cast<std::size_t>(n), 0.0);
+  vpc::VecX x(n);
+  for (vpc::Index i = 0; i < n; ++i) {
+    u[static_cast<std::size_t>(i)] = 1.0;
+    view.to_x(u.data(), x);
+    P.col(i) = x - x0;
+    u[static_cast<std::size_t>(i)] = 0.0;
+  }
+  return P;
+}
+
+// P = L^-T whitens the Gauss-Newton Hessian regularised by mu_rel mean(diag H) and damped, arm by
+// arm, by kappa f_a mean(diag H_aa), f_a the arm's cost share at x0: P^T (H + D) P = I.
+TEST(SolverView, PreconditionerWhitensTheGaussNewtonHessianDampedByEachArmsCostShare) {
+  TwoArmsAtRest s;
+  vpc::VpcProblem& p = s.problem;
+  vpc::detail::SolverView view(p);
+  const vpc::VecX x0 = some_plan(p);
+  const double mu_rel = 1e-5, kappa = 0.5;
+  vpc::MatX H;
+  p.gauss_newton_hessian(x0, H);
+  const vpc::Index n = p.variables();
+  vpc::MatX regularised = H;
+  regularised.diagonal().array() += mu_rel * H.diagonal().mean();
+  vpc::MatX damped = regularised;
+  p.evaluate(x0, false);
+  for (vpc::Index a = 0; a < 2; ++a) {
+    const vpc::Index off = p.x_offset(a), nb = n / 2;
+    ASSERT_GT(p.arm_cost(a), 1e-3);  // the features are off their goal: the damping matters
+    damped.diagonal().segment(off, nb).array() +=
+        kappa * p.arm_cost(a) * H.diagonal().segment(off, nb).mean();
+  }
+  // Two different shares, so that damping arm by arm differs from damping by the mean share.
+  const double f0 = p.arm_cost(0), f1 = p.arm_cost(1);
+  ASSERT_GT(std::abs(f1 - f0), 0.05 * (f0 + f1));
+  vpc::MatX by_mean_share = regularised;
+  for (vpc::Index a = 0; a < 2; ++a) {
+    const vpc::Index off = p.x_offset(a), nb = n / 2;
+    by_mean_share.diagonal().segment(off, nb).array() +=
+        kappa * 0.5 * (f0 + f1) * H.diagonal().segment(off, nb).mean();
+  }
+  const vpc::MatX I = vpc::MatX::Identity(n, n);
+
+  view.reset(x0, true, mu_rel);  // no damping by default
+  const vpc::MatX P0 = preconditioner(view, x0);
+  EXPECT_LE((P0.transpose() * regularised * P0 - I).norm(), 1e-8 * static_cast<double>(n));
+
+  view.reset(x0, true, mu_rel, kappa);
+  const vpc::MatX P = preconditioner(view, x0);
+  EXPECT_LE((P.transpose() * damped * P - I).norm(), 1e-8 * static_cast<double>(n));
+  EXPECT_GT((P0.transpose() * damped * P0 - I).norm(), 1e-2);       // the damping changed P
+  EXPECT_GT((P.transpose() * by_mean_share * P - I).norm(), 1e-3);  // and by each arm's share
+  // The damped P keeps the arms' blocks apart: x of arm a moves only with u of arm a.
+  EXPECT_EQ(P.block(0, n / 2, n / 2, n / 2).norm(), 0.0);
+  EXPECT_EQ(P.block(n / 2, 0, n / 2, n / 2).norm(), 0.0);
+}
+
 TEST(SolverView, GuardIsAnUpperBoundOfEveryRowLeftOutAndInactiveWhereTheyWereLeftOut) {
   TwoArmsAtRest s;
   vpc::detail::SolverView view(s.problem);

@@ -97,7 +97,11 @@ struct ControllerOptions {
                                      ///< is far off while the arms catch up with the plan.
   bool precondition = true;  ///< solve in variables preconditioned by the Gauss-Newton Hessian of
                              ///< the cost at the initial guess (box bounds become rows).
-  double precondition_regularization = 1e-5;        ///< mu / mean diagonal of that Hessian (> 0).
+  double precondition_regularization = 1e-5;  ///< mu / mean diagonal of that Hessian (> 0).
+  double precondition_damping = 0.02;  ///< kappa (>= 0): each arm's block of that Hessian also
+                                       ///< gets kappa f_a times its mean diagonal, f_a the arm's
+                                       ///< cost share at the initial guess (Levenberg-Marquardt
+                                       ///< damping, vanishing as the arm converges); 0 for none.
   GradientMode gradients = GradientMode::Analytic;  ///< CentralDifference: the naive baseline.
   bool screening = false;  ///< give the solver only the rows near active, and one guard row (a
                            ///< KS aggregate, an upper bound) for all the others; every row is
@@ -254,9 +258,21 @@ class SolverView {
     return false;
   }
 
-  /// @brief Sets x0 and, if `precondition`, P from the Gauss-Newton Hessian at x0 (`mu_rel`
-  /// scales the regularisation); otherwise x = u. Keeps the current selection.
-  void reset(const Eigen::Ref<const VecX>& x0, bool precondition, double mu_rel) {
+  /// @brief Sets x0 and, if `precondition`, P from the Gauss-Newton Hessian H at x0; otherwise
+  /// x = u. Keeps the current selection.
+  ///
+  /// P = L^-T with L L^T = H + mu_rel mean(diag H) I + sum_a damping f_a mean(diag H_aa) I_a:
+  /// `mu_rel` regularises every input, and `damping` adds to arm a's block a Levenberg-Marquardt
+  /// term in proportion to its cost share f_a at x0 (VpcProblem::arm_cost). The Gauss-Newton
+  /// Hessian leaves out the curvature sum_i r_i d2r_i, which grows with the residuals: far from
+  /// the target (the cold first step, the approach) SLSQP's first steps, taken with this model,
+  /// overshoot along the weakly determined directions and its quasi-Newton model takes dozens of
+  /// iterations to learn them. The term vanishes as the arm converges, where mu_rel alone keeps
+  /// the small, distant target's directions well scaled (docs/benchmarks.md, "Levers").
+  void reset(const Eigen::Ref<const VecX>& x0,
+             bool precondition,
+             double mu_rel,
+             double damping = 0.0) {
     x0_ = x0;
     preconditioned_ = precondition;
     P_.setIdentity();
@@ -268,6 +284,15 @@ class SolverView {
     p_.gauss_newton_hessian(x0, H_);
     const double mean = H_.diagonal().mean();
     const double mu = std::max(mu_rel * mean, 1e-12);
+    if (damping > 0.0) {
+      for (Index a = 0; a < p_.arms(); ++a) {
+        const double f = p_.arm_cost(a);
+        if (!(std::isfinite(f) && f > 0.0)) continue;
+        const Index off = p_.x_offset(a), nb = p_.task(a).model.dof() * p_.options().horizon;
+        auto d = H_.diagonal().segment(off, nb);
+        d.array() += damping * f * d.mean();
+      }
+    }
     H_.diagonal().array() += mu;
     llt_.compute(H_);
     if (llt_.info() == Eigen::Success) llt_.matrixU().solveInPlace(P_);  // P = L^-T
@@ -620,6 +645,11 @@ class VpcController {
         "precondition_regularization = " + detail::to_text(controller.precondition_regularization) +
             "; expected a finite value > 0 (1e-5 by default)");
     VPC_CHECK(
+        std::isfinite(controller.precondition_damping) && controller.precondition_damping >= 0,
+        "VpcController",
+        "precondition_damping = " + detail::to_text(controller.precondition_damping) +
+            "; expected a finite value >= 0 (0.02 by default, 0 for none)");
+    VPC_CHECK(
         std::isfinite(controller.feasibility_tolerance) && controller.feasibility_tolerance >= 0,
         "VpcController",
         "feasibility_tolerance = " + detail::to_text(controller.feasibility_tolerance) +
@@ -943,7 +973,8 @@ class VpcController {
     const Eigen::Map<const VecX> x_start(x.data(), n);
     const bool box = options_.screening_box && warm_guess_;
     try {
-      view_.reset(x_start, options_.precondition, options_.precondition_regularization);
+      view_.reset(x_start, options_.precondition, options_.precondition_regularization,
+                  options_.precondition_damping);
       if (options_.screening) {
         view_.select_near_active(x_start, options_.screening_margin, box);
         if (view_.box_rows_left_out() > 0) ++box_screened_solves_;
