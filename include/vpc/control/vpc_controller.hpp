@@ -264,11 +264,11 @@ class SolverView {
   /// P = L^-T with L L^T = H + mu_rel mean(diag H) I + sum_a damping f_a mean(diag H_aa) I_a:
   /// `mu_rel` regularises every input, and `damping` adds to arm a's block a Levenberg-Marquardt
   /// term in proportion to its cost share f_a at x0 (VpcProblem::arm_cost). The Gauss-Newton
-  /// Hessian leaves out the curvature sum_i r_i d2r_i, which grows with the residuals: far from
-  /// the target (the cold first step, the approach) SLSQP's first steps, taken with this model,
-  /// overshoot along the weakly determined directions and its quasi-Newton model takes dozens of
-  /// iterations to learn them. The term vanishes as the arm converges, where mu_rel alone keeps
-  /// the small, distant target's directions well scaled (docs/benchmarks.md, "Levers").
+  /// Hessian leaves out the curvature sum_i r_i d2r_i, which grows with the residuals, so far
+  /// from the target (the cold first step, the approach) it is the poorest model SLSQP could
+  /// start from: undamped, both arms' cold solves of §5.2 ran to the evaluation cap, damped they
+  /// converge in about half of it. The term vanishes as the arm converges, where mu_rel alone
+  /// keeps the small, distant target's directions well scaled (docs/benchmarks.md, "Levers").
   void reset(const Eigen::Ref<const VecX>& x0,
              bool precondition,
              double mu_rel,
