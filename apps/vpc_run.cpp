@@ -323,7 +323,8 @@ int run(const Args& args) {
       << ", \"box_screened_solves\": " << controller.box_screened_solves()
       << ", \"screening_resolves\": " << controller.screening_resolves()
       << ", \"separated_solves\": " << controller.separated_solves()
-      << ", \"separated_fallbacks\": " << controller.separated_fallbacks() << "},\n";
+      << ", \"separated_fallbacks\": " << controller.separated_fallbacks()
+      << ", \"coupled_holds\": " << controller.coupled_holds() << "},\n";
     f << "  \"status_counts\": {";
     bool first = true;
     for (const auto& [k, v] : status_counts) {

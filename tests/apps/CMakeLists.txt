@@ -131,7 +131,7 @@ if(TARGET vpc_run)
   if(Python3_Interpreter_FOUND)
     add_test(NAME vpc_run_summary_counters
              COMMAND ${Python3_EXECUTABLE} -c
-                     "import json,sys; s=json.load(open(sys.argv[1])); c=s['solver_counters']; assert c['separated_solves'] >= s['steps'] > 0 and c['separated_fallbacks'] == 0 and c['evaluations'] > 0, c"
+                     "import json,sys; s=json.load(open(sys.argv[1])); c=s['solver_counters']; assert c['separated_solves'] >= s['steps'] > 0 and c['separated_fallbacks'] == 0 and c['coupled_holds'] == 0 and c['evaluations'] > 0, c"
                      ${_out52}/summary.json)
     set_tests_properties(vpc_run_summary_counters PROPERTIES FIXTURES_REQUIRED run_5_2)
   endif()

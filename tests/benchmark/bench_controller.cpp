@@ -156,7 +156,13 @@ vpc::VecX resize_plan(const vpc::VecX& plan,
   return out;
 }
 
-using WarmStarts = std::vector<std::optional<vpc::VecX>>;  // one per kept state; none: cold
+// A previous step's plan and its StepResult::coupled, so that the replayed step takes the path
+// the loop took (VpcController::set_warm_start).
+struct WarmStart {
+  vpc::VecX plan;
+  bool coupled = false;
+};
+using WarmStarts = std::vector<std::optional<WarmStart>>;  // one per kept state; none: cold
 
 // The warm start of each kept state for a controller of horizon np.
 //
@@ -176,10 +182,10 @@ const WarmStarts& warm_starts(std::size_t scenario, int np) {
   const Recording& rec = recording(scenario);
   const vpc::Index np0 = rec.scenario.controller.horizon;
   WarmStarts warm;
-  auto recorded_plan = [&rec](std::size_t i) -> std::optional<vpc::VecX> {
+  auto recorded_plan = [&rec](std::size_t i) -> std::optional<WarmStart> {
     const vpc::LoopRecord& r = rec.records[i];
     if (r.source == vpc::CommandSource::Zero || r.plan.size() == 0) return std::nullopt;
-    return r.plan;
+    return WarmStart{r.plan, r.coupled};
   };
   if (np == np0) {
     for (const std::size_t i : rec.kept) {
@@ -195,15 +201,16 @@ const WarmStarts& warm_starts(std::size_t scenario, int np) {
         continue;
       }
       const std::size_t p = i - 1;
-      const std::optional<vpc::VecX> before = p == 0 ? std::nullopt : recorded_plan(p - 1);
+      const std::optional<WarmStart> before = p == 0 ? std::nullopt : recorded_plan(p - 1);
       if (before) {
-        controller.set_warm_start(resize_plan(*before, rec.tasks, np0, np));
+        controller.set_warm_start(resize_plan(before->plan, rec.tasks, np0, np), before->coupled);
       } else {
         controller.reset();
       }
       const vpc::StepResult res = controller.step(measurement(rec.records[p]), rec.records[p].t);
-      warm.push_back(res.source == vpc::CommandSource::Zero ? std::nullopt
-                                                            : std::optional<vpc::VecX>(res.plan));
+      warm.push_back(res.source == vpc::CommandSource::Zero
+                         ? std::nullopt
+                         : std::optional<WarmStart>(WarmStart{res.plan, res.coupled}));
     }
   }
   return cache.emplace(key, std::move(warm)).first->second;
@@ -292,7 +299,7 @@ void bm_controller_step(benchmark::State& state, const Variant& v) {
       if (v.cold || !warm[j]) {
         controller.reset();
       } else {
-        controller.set_warm_start(*warm[j]);
+        controller.set_warm_start(warm[j]->plan, warm[j]->coupled);
       }
       const auto start = std::chrono::steady_clock::now();
       const vpc::StepResult res = controller.step(measurements[j], rec.records[i].t);

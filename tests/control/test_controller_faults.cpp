@@ -554,6 +554,78 @@ TEST(ControllerSeparated, ACouplingRowViolatedAtTheJoinedPointSendsTheStepToTheC
   EXPECT_GE(closest, -1e-6);
 }
 
+// Largest scaled value of the rows coupling two arms (arm-arm distances) at plan x.
+double coupling_max_scaled(vpc::VpcController& c, const vpc::VecX& x) {
+  vpc::VpcProblem& p = c.problem();
+  p.evaluate(x, false);
+  double worst = -std::numeric_limits<double>::infinity();
+  for (vpc::Index r = 0; r < p.rows(); ++r) {
+    const vpc::RowInfo& info = p.row(r);
+    if (info.kind == vpc::RowKind::Distance &&
+        p.distance_set().pair(info.index).kind == vpc::DistancePairKind::ArmArm) {
+      worst = std::max(worst, info.scale * p.constraint_values()(r));
+    }
+  }
+  return worst;
+}
+
+// Section 5.3 again: once the coupled solve ends with a coupling row near active, the arms solved
+// alone at the next step would cross it, so that step solves the whole problem at once. The flag
+// says so (StepResult::coupled) exactly when the step's plan came from the coupled solve and has
+// such a row within the screening margin; the next step then makes no arm-by-arm attempt. A
+// second controller given each plan and its flag (set_warm_start) replays every step exactly,
+// and given the plan alone it takes the other path at some held step.
+TEST(ControllerSeparated, ACoupledSolutionNearACouplingRowHoldsTheNextStepCoupled) {
+  TwoArms s(vpc::pr2_paper_q_star_5_3());
+  vpc::VpcOptions o;
+  o.input_rate_weight = 1e-4;
+  vpc::ControllerOptions co = capped(60);
+  co.screening = true;
+  vpc::VpcController c(s.tasks, {}, o, co), replay(s.tasks, {}, o, co),
+      unflagged(s.tasks, {}, o, co);
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  vpc::StepResult last;
+  int flagged = 0, unflagged_differs = 0;
+  for (int k = 0; k < 24; ++k) {
+    SCOPED_TRACE("step " + std::to_string(k));
+    const auto m = s.measure(sim);
+    const long solves = c.separated_solves(), fallbacks = c.separated_fallbacks(),
+               holds = c.coupled_holds();
+    const vpc::StepResult r = c.step(m, sim.time());
+    ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+    expect_safe_command(r, o);
+    const bool separated = c.separated_solves() > solves;
+    if (last.coupled) {
+      EXPECT_EQ(c.separated_solves(), solves);
+      EXPECT_EQ(c.separated_fallbacks(), fallbacks);
+    } else {
+      EXPECT_EQ(c.coupled_holds(), holds);
+    }
+    const double near = coupling_max_scaled(c, r.plan);
+    EXPECT_EQ(r.coupled, !separated && near >= -co.screening_margin) << "largest " << near;
+    flagged += r.coupled ? 1 : 0;
+    if (k > 0) {
+      replay.set_warm_start(last.plan, last.coupled);
+      const vpc::StepResult a = replay.step(m, sim.time());
+      EXPECT_EQ(a.evaluations, r.evaluations);
+      EXPECT_EQ(a.coupled, r.coupled);
+      EXPECT_LE((a.plan - r.plan).cwiseAbs().maxCoeff(), 1e-12);
+      if (last.coupled) {
+        unflagged.set_warm_start(last.plan);
+        const vpc::StepResult b = unflagged.step(m, sim.time());
+        EXPECT_EQ(b.source, vpc::CommandSource::Solution) << b.message;
+        unflagged_differs += b.evaluations != r.evaluations ? 1 : 0;
+      }
+    }
+    sim.step(r.command, o.dt);
+    last = r;
+  }
+  EXPECT_GT(flagged, 0) << "no coupled solution came near a coupling row";
+  EXPECT_GT(c.coupled_holds(), 0);
+  EXPECT_GT(unflagged_differs, 0);
+}
+
 // Every row given to the solver, and the §5.2-5.5 setting: screening, the box rows left out, the
 // arms solved one by one.
 TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {

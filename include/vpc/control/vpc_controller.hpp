@@ -118,7 +118,9 @@ struct ControllerOptions {
                                   ///< where no row coupling two arms (an arm-arm distance) is
                                   ///< near active at the start, solve each arm alone on its own
                                   ///< rows, join the points and check the coupling rows there;
-                                  ///< if one is violated, solve the whole problem instead.
+                                  ///< if one is violated, solve the whole problem instead. Not
+                                  ///< tried after a step whose coupled solve ended with a
+                                  ///< coupling row near active (StepResult::coupled).
 };
 
 /// Result of one controller step.
@@ -134,7 +136,10 @@ struct StepResult {
   std::string worst_constraint;     ///< label of the most violated row, when the violation
                                     ///< exceeds the feasibility tolerance.
   int evaluations = 0;              ///< objective evaluations, all solves of this step.
-  double solve_time_s = 0.0;        ///< wall time of the step.
+  bool coupled = false;  ///< the plan is a solution with a row coupling two arms within the
+                         ///< screening margin of active: the next step solves the whole problem
+                         ///< at once (ControllerOptions::separate_arms).
+  double solve_time_s = 0.0;                           ///< wall time of the step.
   SolverStatus solver_status = SolverStatus::Failure;  ///< the last NLopt run's status.
   int nlopt_code = 0;                                  ///< its raw return code.
   std::string message;                                 ///< explanation of a non-Solved status.
@@ -244,6 +249,17 @@ class SolverView {
     for (Index r = 0; r < m_; ++r) {
       const std::size_t k = static_cast<std::size_t>(r);
       if (owner_[k] < 0 && keep_row_[k] == kKept) return true;
+    }
+    return false;
+  }
+  /// Whether a row that couples two arms is within `margin` of active (scaled value >= -margin)
+  /// in the problem's current evaluation.
+  bool coupling_near_active(double margin) const {
+    const VecX& c = p_.constraint_values();
+    for (Index r = 0; r < m_; ++r) {
+      if (owner_[static_cast<std::size_t>(r)] < 0 && !(p_.row(r).scale * c(r) < -margin)) {
+        return true;
+      }
     }
     return false;
   }
@@ -693,20 +709,25 @@ class VpcController {
   const VpcProblem& problem() const { return problem_; }
 
   /// Forgets the warm start and the last feasible plan.
-  void reset() { have_plan_ = false; }
+  void reset() {
+    have_plan_ = false;
+    couple_next_ = false;
+  }
 
   /// @brief Sets the last feasible plan (x layout of VpcProblem), as if the previous step had
   /// returned it: the next step warm-starts from it and may fall back on it. For replaying a
-  /// recorded closed loop from any of its states (benchmarks, debugging).
+  /// recorded closed loop from any of its states (benchmarks, debugging). `coupled` is that
+  /// step's StepResult::coupled, so that the replayed step takes the same path.
   /// @throws vpc::InvalidArgument if the size differs from problem().variables() or a value is
   /// not finite.
-  void set_warm_start(const Eigen::Ref<const VecX>& plan) {
+  void set_warm_start(const Eigen::Ref<const VecX>& plan, bool coupled = false) {
     VPC_CHECK_SIZE("VpcController::set_warm_start", "plan (problem().variables())",
                    problem_.variables(), plan.size());
     VPC_CHECK(plan.allFinite(), "VpcController::set_warm_start",
               "plan has a non-finite value; expected the finite plan of an earlier step");
     for (Index i = 0; i < plan.size(); ++i) plan_[static_cast<std::size_t>(i)] = plan(i);
     have_plan_ = true;
+    couple_next_ = coupled;
   }
 
   /// Times a solve was run again because a screened-out row was violated at its point.
@@ -720,6 +741,9 @@ class VpcController {
   long separated_solves() const { return separated_solves_; }
   /// Solves done arm by arm whose joined point violated a coupling row, then solved whole.
   long separated_fallbacks() const { return separated_fallbacks_; }
+  /// Solves of the whole problem at once, without the arm-by-arm attempt, because the previous
+  /// plan had a coupling row near active (StepResult::coupled).
+  long coupled_holds() const { return coupled_holds_; }
 
   /// Whether a last feasible plan is held (warm start and fallback available).
   bool has_plan() const { return have_plan_; }
@@ -749,6 +773,7 @@ class VpcController {
     res.terminal_violation = 0.0;
     res.worst_constraint.clear();
     res.evaluations = 0;
+    res.coupled = false;
     res.solver_status = SolverStatus::Failure;
     res.nlopt_code = 0;
     res.message.clear();
@@ -794,6 +819,7 @@ class VpcController {
     x_ = x0_;
     solver_.set_max_time(budget);
     SolverOutcome out = run_solver(x_, start);
+    bool separated = separated_;
     res.evaluations = out.evaluations;
     Eigen::Map<const VecX> x(x_.data(), problem_.variables());
     Index worst = -2;
@@ -822,6 +848,7 @@ class VpcController {
         if (violation2 <= tol || violation2 < violation) {
           x_ = x2_;
           out = out2;
+          separated = separated_;
           worst = worst2;
           violation = violation2;
           terminal = terminal_violation(Eigen::Map<const VecX>(x_.data(), problem_.variables()));
@@ -848,10 +875,17 @@ class VpcController {
     const bool capped =
         out.status == SolverStatus::MaxTime || out.status == SolverStatus::MaxEvaluations;
     const bool feasible = violation <= tol && !solver_broken && std::isfinite(res.cost);
+    couple_next_ = false;
     if (feasible) {
       res.source = CommandSource::Solution;
       plan_ = x_;
       have_plan_ = true;
+      // The problem is evaluated at x_ (above). Where the coupled solve ends with a coupling row
+      // near active, the arms solved alone at the next step would cross it: measured on §5.3,
+      // such steps fell back to the coupled solve. A separated solution may have one near active
+      // and the next separated solve still succeed (§5.5): no hold then.
+      res.coupled = couple_next_ =
+          separable() && !separated && view_.coupling_near_active(options_.screening_margin);
       if (capped) {
         res.status = StepStatus::TimeBudgetHit;
         res.message.append("solver stopped by ")
@@ -967,8 +1001,10 @@ class VpcController {
   // screened rows, then every row checked at its point; rows found violated (with the dropped
   // rows near them) join the working set and NLopt runs again from that point, at most
   // kScreeningRounds times. Without screening, one NLopt run on every row. Where no row coupling
-  // two arms is near active, each arm is solved alone first (run_separated).
+  // two arms is near active, each arm is solved alone first (run_separated), unless the last
+  // plan came from the coupled solve with such a row near active (StepResult::coupled).
   SolverOutcome run_solver(std::vector<double>& x, std::chrono::steady_clock::time_point start) {
+    separated_ = false;
     const Index n = problem_.variables();
     const Eigen::Map<const VecX> x_start(x.data(), n);
     const bool box = options_.screening_box && warm_guess_;
@@ -988,8 +1024,9 @@ class VpcController {
       return out;
     }
     int evaluations = 0;
-    if (options_.separate_arms && options_.screening && view_.preconditioned() &&
-        problem_.arms() > 1 && !view_.coupling_selected()) {
+    if (separable() && !view_.coupling_selected() && warm_guess_ && couple_next_) {
+      ++coupled_holds_;
+    } else if (separable() && !view_.coupling_selected()) {
       SolverOutcome out;
       if (run_separated(x, start, out)) return out;
       evaluations = out.evaluations;
@@ -1069,8 +1106,15 @@ class VpcController {
       return false;
     }
     x = joined_;
+    separated_ = true;
     ++separated_solves_;
     return true;
+  }
+
+  // Whether a step may solve the arms one by one (ControllerOptions::separate_arms).
+  bool separable() const {
+    return options_.separate_arms && options_.screening && options_.precondition &&
+           problem_.arms() > 1;
   }
 
   static bool is_broken(SolverStatus s) {
@@ -1292,6 +1336,9 @@ class VpcController {
   long unshifted_starts_ = 0;
   long separated_solves_ = 0;
   long separated_fallbacks_ = 0;
+  long coupled_holds_ = 0;
+  bool couple_next_ = false;  // the last plan had a coupling row near active (StepResult::coupled)
+  bool separated_ = false;    // the last run_solver's point is the joined point of the arms' solves
   // Separated solves: one solver and one u per arm, the joined point, one arm's point.
   std::vector<std::unique_ptr<NloptSolver>> arm_solvers_;
   std::vector<std::vector<double>> arm_u_, arm_free_lower_, arm_free_upper_;

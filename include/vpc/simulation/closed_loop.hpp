@@ -45,6 +45,7 @@ struct LoopRecord {
   CommandSource source = CommandSource::Solution;  ///< where the command came from.
   double solve_time_s = 0.0;                       ///< controller step time.
   int evaluations = 0;                             ///< objective evaluations of the step.
+  bool coupled = false;  ///< StepResult::coupled (replay with VpcController::set_warm_start).
 };
 
 /// Result of a closed-loop run.
@@ -172,6 +173,7 @@ inline ClosedLoopResult run_closed_loop(
     rec.source = step.source;
     rec.solve_time_s = step.solve_time_s;
     rec.evaluations = step.evaluations;
+    rec.coupled = step.coupled;
     result.records.push_back(rec);
     if (on_step) on_step(result.records.back());
     sim.step(step.command, dt);
