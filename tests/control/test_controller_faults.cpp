@@ -59,6 +59,20 @@ vpc::ControllerOptions capped(int evaluations) {
   return co;
 }
 
+// The cost of the §5.2-5.5 files: the paper's, with the input-rate term.
+vpc::VpcOptions rate_options() {
+  vpc::VpcOptions o;
+  o.input_rate_weight = 1e-4;
+  return o;
+}
+
+// capped(evaluations) with the guarded row screening of the §5.2-5.5 files.
+vpc::ControllerOptions screened_options(int evaluations) {
+  vpc::ControllerOptions co = capped(evaluations);
+  co.screening = true;
+  return co;
+}
+
 // The command is safe: within the first-step bound and, if it comes from a plan, re-checked
 // feasible by the controller (max_violation within tolerance) or zero.
 void expect_safe_command(const vpc::StepResult& r, const vpc::VpcOptions& o) {
@@ -529,10 +543,8 @@ TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
 // controller solves the whole problem instead, and every applied plan keeps every row.
 TEST(ControllerSeparated, ACouplingRowViolatedAtTheJoinedPointSendsTheStepToTheCoupledSolve) {
   TwoArms s(vpc::pr2_paper_q_star_5_3());
-  vpc::VpcOptions o;
-  o.input_rate_weight = 1e-4;
-  vpc::ControllerOptions co = capped(60);
-  co.screening = true;
+  const vpc::VpcOptions o = rate_options();
+  const vpc::ControllerOptions co = screened_options(60);
   vpc::VpcController c(s.tasks, {}, o, co);
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
@@ -577,10 +589,8 @@ double coupling_max_scaled(vpc::VpcController& c, const vpc::VecX& x) {
 // and given the plan alone it takes the other path at some held step.
 TEST(ControllerSeparated, ACoupledSolutionNearACouplingRowHoldsTheNextStepCoupled) {
   TwoArms s(vpc::pr2_paper_q_star_5_3());
-  vpc::VpcOptions o;
-  o.input_rate_weight = 1e-4;
-  vpc::ControllerOptions co = capped(60);
-  co.screening = true;
+  const vpc::VpcOptions o = rate_options();
+  const vpc::ControllerOptions co = screened_options(60);
   vpc::VpcController c(s.tasks, {}, o, co), replay(s.tasks, {}, o, co),
       unflagged(s.tasks, {}, o, co);
   vpc::Simulator sim(s.models, s.targets);
