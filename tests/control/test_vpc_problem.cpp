@@ -368,6 +368,8 @@ TEST(VpcProblem, IndicesOutOfRangeThrowNamingTheRange) {
   const vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), vpc::VpcOptions{});
   EXPECT_NO_THROW((void)p.task(1));
   EXPECT_EQ(p.x_offset(1), 7 * p.options().horizon);
+  EXPECT_EQ(p.arm_variables(0), 7 * p.options().horizon);
+  EXPECT_EQ(p.x_offset(1) + p.arm_variables(1), p.variables());
   auto expect_message = [](auto f, const std::string& text) {
     try {
       f();
@@ -378,6 +380,7 @@ TEST(VpcProblem, IndicesOutOfRangeThrowNamingTheRange) {
   };
   expect_message([&] { (void)p.task(2); }, "arm 2 out of range; expected 0 .. 1");
   expect_message([&] { (void)p.x_offset(-1); }, "VpcProblem::x_offset");
+  expect_message([&] { (void)p.arm_variables(2); }, "VpcProblem::arm_variables");
   expect_message([&] { (void)p.q_offset(5); }, "(the problem has 2 arms)");
   expect_message([&] { (void)p.row(p.rows()); }, "row " + std::to_string(p.rows()));
   expect_message([&] { (void)p.row_label(-1); }, "VpcProblem::row");

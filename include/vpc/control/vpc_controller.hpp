@@ -237,7 +237,7 @@ class SolverView {
               "a restriction to one arm needs preconditioned variables (reset with precondition)");
     block_arm_ = a;
     block_offset_ = a < 0 ? 0 : p_.x_offset(a);
-    block_n_ = a < 0 ? n_ : p_.task(a).model.dof() * p_.options().horizon;
+    block_n_ = a < 0 ? n_ : p_.arm_variables(a);
     rebuild_selection();
   }
   /// The arm of the restriction, -1 for none.
@@ -304,7 +304,7 @@ class SolverView {
       for (Index a = 0; a < p_.arms(); ++a) {
         const double f = p_.arm_cost(a);
         if (!(std::isfinite(f) && f > 0.0)) continue;
-        const Index off = p_.x_offset(a), nb = p_.task(a).model.dof() * p_.options().horizon;
+        const Index off = p_.x_offset(a), nb = p_.arm_variables(a);
         auto d = H_.diagonal().segment(off, nb);
         d.array() += damping * f * d.mean();
       }
@@ -689,7 +689,7 @@ class VpcController {
     arm_x_.assign(n, 0.0);
     if (problem_.arms() > 1) {
       for (Index a = 0; a < problem_.arms(); ++a) {
-        const Index nb = problem_.task(a).model.dof() * problem_.options().horizon;
+        const Index nb = problem_.arm_variables(a);
         const std::size_t k = static_cast<std::size_t>(nb);
         arm_solvers_.push_back(std::make_unique<NloptSolver>(
             static_cast<unsigned>(nb), static_cast<unsigned>(view_.max_rows()), controller.solver));
@@ -1024,18 +1024,20 @@ class VpcController {
       return out;
     }
     int evaluations = 0;
-    if (separable() && !view_.coupling_selected() && warm_guess_ && couple_next_) {
-      ++coupled_holds_;
-    } else if (separable() && !view_.coupling_selected()) {
-      SolverOutcome out;
-      if (run_separated(x, start, out)) return out;
-      evaluations = out.evaluations;
-      try {  // the coupled solve, from the same start and its own selection
-        view_.select_near_active(x_start, options_.screening_margin, box);
-      } catch (const std::exception& e) {
-        out.status = SolverStatus::CallbackError;
-        out.message = e.what();
-        return out;
+    if (separable() && !view_.coupling_selected()) {
+      if (warm_guess_ && couple_next_) {
+        ++coupled_holds_;
+      } else {
+        SolverOutcome out;
+        if (run_separated(x, start, out)) return out;
+        evaluations = out.evaluations;
+        try {  // the coupled solve, from the same start and its own selection
+          view_.select_near_active(x_start, options_.screening_margin, box);
+        } catch (const std::exception& e) {
+          out.status = SolverStatus::CallbackError;
+          out.message = e.what();
+          return out;
+        }
       }
     }
     if (view_.preconditioned()) {

@@ -166,6 +166,10 @@ class VpcProblem {
   /// Task, offset in x and offset in q of arm a (0-based; throws InvalidArgument out of range).
   const ArmTask& task(Index a) const { return slot("VpcProblem::task", a).task; }
   Index x_offset(Index a) const { return slot("VpcProblem::x_offset", a).x_offset; }
+  /// Arm a's share of x: its dof times Np inputs, from x_offset(a).
+  Index arm_variables(Index a) const {
+    return slot("VpcProblem::arm_variables", a).task.model.dof() * options_.horizon;
+  }
   Index q_offset(Index a) const { return slot("VpcProblem::q_offset", a).q_offset; }
   /// What constraint row r is (0-based; throws InvalidArgument out of range).
   const RowInfo& row(Index r) const {
@@ -642,7 +646,7 @@ class VpcProblem {
   double arm_objective(Index a, const double* x, double* grad) {
     const Slot& s = slot("VpcProblem::arm_objective", a);
     const bool ok = evaluate(Eigen::Map<const VecX>(x, nx_), grad != nullptr);
-    const Index nb = s.task.model.dof() * options_.horizon;
+    const Index nb = arm_variables(a);
     if (grad != nullptr) Eigen::Map<VecX>(grad, nb) = g_.segment(s.x_offset, nb);
     return penalised(arm_cost_(a), ok);
   }
