@@ -399,14 +399,12 @@ TEST(ControllerScreening, GuardBindingAddsTheRowsNearActiveAndSolvesAgain) {
 // the plan are inside the box. Without screening_box the same step leaves nothing out.
 TEST(ControllerScreening, BoxRowsLeftOutAndCrossedJoinAndTheStepSolvesAgain) {
   TwoArms s;
-  vpc::VpcOptions o;
-  o.input_rate_weight = 1e-4;
+  const vpc::VpcOptions o = rate_options();
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   const auto m = s.measure(sim);
   for (const bool box : {true, false}) {
-    vpc::ControllerOptions co = capped(60);
-    co.screening = true;
+    vpc::ControllerOptions co = screened_options(60);
     co.screening_box = box;
     vpc::VpcController c(s.tasks, {}, o, co);
     c.set_warm_start(vpc::VecX::Zero(c.problem().variables()));
@@ -430,13 +428,11 @@ TEST(ControllerScreening, BoxRowsLeftOutAndCrossedJoinAndTheStepSolvesAgain) {
 // same path (no QP of SLSQP makes a box row active), so the loop's evaluations are the same.
 TEST(ControllerScreening, BoxRowsLeftOutFarFromTheBoxChangeNothingButTheRows) {
   TwoArms s;
-  vpc::VpcOptions o;
-  o.input_rate_weight = 1e-4;
+  const vpc::VpcOptions o = rate_options();
   long evaluations[2] = {0, 0}, screened[2] = {0, 0};
   vpc::VecX last[2];
   for (const int box : {0, 1}) {
-    vpc::ControllerOptions co = capped(60);
-    co.screening = true;
+    vpc::ControllerOptions co = screened_options(60);
     co.screening_box = box == 1;
     vpc::VpcController c(s.tasks, {}, o, co);
     vpc::Simulator sim(s.models, s.targets);
@@ -508,10 +504,9 @@ TEST(ControllerFaults, BadMeasurementsNameTheFieldTheValueAndTheRange) {
 // feasible, and its cost that of the coupled solve.
 TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
   TwoArms s;
-  vpc::VpcOptions o;
-  o.input_rate_weight = 1e-4;
-  vpc::ControllerOptions together = capped(60), apart = capped(60);
-  together.screening = apart.screening = true;
+  const vpc::VpcOptions o = rate_options();
+  vpc::ControllerOptions together = screened_options(60);
+  const vpc::ControllerOptions apart = screened_options(60);
   together.separate_arms = false;
   vpc::VpcController c_together(s.tasks, {}, o, together), c_apart(s.tasks, {}, o, apart);
   vpc::Simulator sim(s.models, s.targets);
@@ -644,12 +639,8 @@ TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
       vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
   for (const bool screened : {false, true}) {
     SCOPED_TRACE(screened ? "screened, arms separated" : "every row");
-    vpc::VpcOptions o;
-    vpc::ControllerOptions co = capped(40);
-    if (screened) {
-      o.input_rate_weight = 1e-4;
-      co.screening = true;
-    }
+    const vpc::VpcOptions o = screened ? rate_options() : vpc::VpcOptions{};
+    const vpc::ControllerOptions co = screened ? screened_options(40) : capped(40);
     vpc::VpcController controller(s.tasks, obstacles, o, co);
     vpc::Simulator sim(s.models, s.targets);
     sim.reset(s.q0);

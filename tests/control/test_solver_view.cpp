@@ -144,23 +144,23 @@ TEST(SolverView, PreconditionerWhitensTheGaussNewtonHessianDampedByEachArmsCostS
   const vpc::Index n = p.variables();
   vpc::MatX regularised = H;
   regularised.diagonal().array() += mu_rel * H.diagonal().mean();
-  vpc::MatX damped = regularised;
   p.evaluate(x0, false);
-  for (vpc::Index a = 0; a < 2; ++a) {
-    const vpc::Index off = p.x_offset(a), nb = n / 2;
-    ASSERT_GT(p.arm_cost(a), 1e-3);  // the features are off their goal: the damping matters
-    damped.diagonal().segment(off, nb).array() +=
-        kappa * p.arm_cost(a) * H.diagonal().segment(off, nb).mean();
-  }
-  // Two different shares, so that damping arm by arm differs from damping by the mean share.
   const double f0 = p.arm_cost(0), f1 = p.arm_cost(1);
+  ASSERT_GT(std::min(f0, f1), 1e-3);  // the features are off their goal: the damping matters
+  // Two different shares, so that damping arm by arm differs from damping by the mean share.
   ASSERT_GT(std::abs(f1 - f0), 0.05 * (f0 + f1));
-  vpc::MatX by_mean_share = regularised;
-  for (vpc::Index a = 0; a < 2; ++a) {
-    const vpc::Index off = p.x_offset(a), nb = n / 2;
-    by_mean_share.diagonal().segment(off, nb).array() +=
-        kappa * 0.5 * (f0 + f1) * H.diagonal().segment(off, nb).mean();
-  }
+  // The regularised H, each arm's diagonal block damped by kappa share(a) mean(diag H_aa).
+  auto damped_by = [&](auto share) {
+    vpc::MatX D = regularised;
+    for (vpc::Index a = 0; a < 2; ++a) {
+      const vpc::Index off = p.x_offset(a), nb = n / 2;
+      D.diagonal().segment(off, nb).array() +=
+          kappa * share(a) * H.diagonal().segment(off, nb).mean();
+    }
+    return D;
+  };
+  const vpc::MatX damped = damped_by([&](vpc::Index a) { return a == 0 ? f0 : f1; });
+  const vpc::MatX by_mean_share = damped_by([&](vpc::Index) { return 0.5 * (f0 + f1); });
   const vpc::MatX I = vpc::MatX::Identity(n, n);
 
   view.reset(x0, true, mu_rel);  // no damping by default
