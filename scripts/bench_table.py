@@ -163,6 +163,7 @@ GROUPS = [
     ("Prediction: FeaturePredictor::predict() (4 points, Np = 5)", {"BM_Predict"}),
     ("Distances with gradients", {"BM_SegmentSegmentDistance", "BM_LinkObstacleDistance",
                                   "BM_DistanceSetHorizon", "BM_DistanceSet"}),
+    ("NLopt's SLSQP alone (synthetic problem, per solve)", {"BM_SlsqpRows"}),
 ]
 
 
@@ -303,6 +304,35 @@ def algorithm_table(results):
                  rows)
 
 
+def slsqp_rows_table(results):
+    """SLSQP's time per evaluation against its rows, the slope per row between the two largest
+    row counts of each size, and what the 2n zero rows of the infinite bounds cost at that slope."""
+    entries = {}
+    for r in results:
+        m = re.match(r"BM_SlsqpRows/vars:(\d+)/rows:(\d+)$", r.name)
+        if m and not r.error:
+            entries.setdefault(int(m.group(1)), []).append((int(m.group(2)), r))
+    rows = []
+    for n, runs in sorted(entries.items()):
+        runs.sort(key=lambda e: e[0])
+        per_eval = {m: r.seconds() / r.counter("evals") for m, r in runs if r.counter("evals")}
+        slope = None
+        if len(per_eval) >= 2:
+            (m0, t0), (m1, t1) = sorted(per_eval.items())[-2:]
+            slope = (t1 - t0) / (m1 - m0)
+        for m, r in runs:
+            t = per_eval.get(m)
+            bound = slope is not None and t and 2 * n * slope / t
+            rows.append([n, m, m + 2 * n, fmt_time(t * 1e6, "us") if t else "-", spread(r),
+                         fmt_time(slope * 1e6, "us") if slope is not None else "-",
+                         f"{100 * bound:.0f} %" if bound else "-"])
+    if not rows:
+        return ""
+    return table(["variables", "constraint rows", "subproblem rows (+ 2n)", "per evaluation",
+                  "per solve, min – max", "per row and evaluation (slope)",
+                  "the 2n bound rows' share at that slope"], rows)
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
@@ -326,6 +356,8 @@ def main(argv):
         ("Horizon scaling (warm steps, analytic gradients)", horizon_table(results)),
         ("NLopt algorithms on the same warm steps (preconditioned: the scenario's setting; no: "
          "the problem's own variables and box bounds)", algorithm_table(results)),
+        ("NLopt's SLSQP against its rows (synthetic problem, the same path at every row count)",
+         slsqp_rows_table(results)),
         ("Every benchmark", all_table(results)),
     ]
     for title, body in sections:
