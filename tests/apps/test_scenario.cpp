@@ -1,9 +1,11 @@
-// Tests of apps/scenario.hpp: the paper's scenario files, the expression evaluator, the error
-// messages of malformed files, the --set overrides and the JSON dump.
+// Tests of the scenario reader (apps/scenario.hpp): the paper's scenario files, the expression
+// evaluator, the error messages of malformed files, the --set overrides, the JSON dump and the
+// JSON writer every output of the apps shares (apps/json_writer.hpp).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -18,6 +20,7 @@
 #include <vpc/kinematics/pr2_convention.hpp>
 #include <vpc/simulation/closed_loop.hpp>
 
+#include "json_writer.hpp"
 #include "scenario.hpp"
 
 namespace {
@@ -965,6 +968,43 @@ TEST(Scenario, JsonIsValidAndComplete) {
   for (const std::string& f : paper_files()) {
     EXPECT_TRUE(JsonChecker(vpc::app::to_json(load_scenario(scenario_path(f)))).valid()) << f;
   }
+}
+
+// One writer and one escaper for every JSON output of the apps: block and inline containers, a
+// block list inside an inline object (a replayed run's targets), and the two number styles.
+TEST(ScenarioJson, OneWriterForEveryOutput) {
+  using vpc::app::JsonWriter;
+  constexpr JsonWriter::Layout kInline = JsonWriter::Layout::Inline;
+  JsonWriter w(JsonWriter::Numbers::TenDigits);
+  w.begin_object();
+  w.member("n", 1);
+  w.key("b");
+  w.begin_object(kInline);
+  w.member("x", 0.1 + 0.2);
+  w.key("v");
+  w.numbers(std::vector<double>{1.0, std::numeric_limits<double>::infinity()});
+  w.key("list");
+  w.begin_array();
+  w.value("s");
+  w.value(true);
+  w.end_array();
+  w.end_object();
+  w.key("empty");
+  w.begin_object(kInline);
+  w.end_object();
+  w.key("none");
+  w.null();
+  w.end_object();
+  EXPECT_EQ(w.str(),
+            "{\n  \"n\": 1,\n  \"b\": {\"x\": 0.3, \"v\": [1, null], \"list\": [\n    \"s\",\n    "
+            "true\n  ]},\n  \"empty\": {},\n  \"none\": null\n}\n");
+  EXPECT_TRUE(JsonChecker(w.str()).valid());
+  // scenario.json: every double reads back exactly.
+  const JsonWriter exact;
+  EXPECT_EQ(exact.number(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(exact.number(1e-7), "1e-07");
+  EXPECT_EQ(exact.number(std::numeric_limits<double>::quiet_NaN()), "null");
+  EXPECT_EQ(vpc::app::json_quote("a\"b\\c\n\t\x01\x7f"), "\"a\\\"b\\\\c\\n\\t\\u0001\x7f\"");
 }
 
 }  // namespace

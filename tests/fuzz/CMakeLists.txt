@@ -5,17 +5,25 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 find_package(yaml-cpp CONFIG REQUIRED)  # Debian's GCC build: linked as is, not instrumented.
 
-# The scenario reader of vpc_run (apps/scenario.hpp), with ASan and UBSan.
-add_executable(fuzz_scenario fuzz_scenario.cpp)
-target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/apps)
-target_link_libraries(fuzz_scenario PRIVATE vpc::vpc yaml-cpp)
 # The project's warnings (vpc_warnings) but -Wsign-conversion, which clang's -Wconversion implies
-# and GCC's does not: the library's headers are kept clean for GCC's set.
-target_compile_options(
-  fuzz_scenario
-  PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
-          $<$<BOOL:${VPC_WARNINGS_AS_ERRORS}>:-Werror> -fsanitize=fuzzer,address,undefined
-          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+# and GCC's does not: the library's headers are kept clean for GCC's set. ASan, UBSan and the
+# fuzzer's coverage instrumentation, for the scenario reader and the target alike.
+set(_fuzz_compile_options
+    -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
+    $<$<BOOL:${VPC_WARNINGS_AS_ERRORS}>:-Werror> -fsanitize=fuzzer,address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+
+# The scenario reader of vpc_run (the scenario part of vpc_app, apps/sources.cmake), compiled
+# here with the fuzzer's flags: the fuzz build has no apps folder (VPC_BUILD_APPS=OFF).
+include(${PROJECT_SOURCE_DIR}/apps/sources.cmake)
+add_library(vpc_app_fuzz STATIC ${VPC_APP_SCENARIO_SOURCES})
+target_include_directories(vpc_app_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(vpc_app_fuzz PUBLIC vpc::vpc yaml-cpp)
+target_compile_options(vpc_app_fuzz PRIVATE ${_fuzz_compile_options})
+
+add_executable(fuzz_scenario fuzz_scenario.cpp)
+target_link_libraries(fuzz_scenario PRIVATE vpc_app_fuzz)
+target_compile_options(fuzz_scenario PRIVATE ${_fuzz_compile_options})
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
 target_compile_definitions(fuzz_scenario
                            PRIVATE VPC_FUZZ_BASE_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")

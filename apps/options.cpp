@@ -1,0 +1,288 @@
+#include "options.hpp"
+
+#include <cstdint>
+
+#include "json_writer.hpp"
+#include "report_format.hpp"
+#include "yaml_reader.hpp"
+
+namespace vpc::app {
+
+using detail::child_path;
+using detail::index_path;
+using detail::is_non_negative;
+using detail::is_positive;
+using detail::keys_of;
+
+// --- Keys ----------------------------------------------------------------------------------------
+
+const std::vector<std::string>& controller_keys() {
+  static const std::vector<std::string> keys = {"model",
+                                                "depth",
+                                                "horizon",
+                                                "dt",
+                                                "velocity_bound_first",
+                                                "velocity_bound_later",
+                                                "image_min",
+                                                "image_max",
+                                                "d_min",
+                                                "terminal_tolerance",
+                                                "link_radius",
+                                                "input_weight",
+                                                "input_rate_weight",
+                                                "constraints"};
+  return keys;
+}
+
+const std::vector<std::string>& constraint_keys() {
+  static const std::vector<std::string> keys = {"joint_limits", "image_bounds", "arm_distances",
+                                                "obstacle_distances", "terminal"};
+  return keys;
+}
+
+const std::vector<std::string>& solver_keys() {
+  static const std::vector<std::string> keys = {"algorithm",
+                                                "max_time_s",
+                                                "max_evaluations",
+                                                "ftol_rel",
+                                                "ftol_abs",
+                                                "xtol_rel",
+                                                "xtol_abs",
+                                                "constraint_tolerance",
+                                                "feasibility_tolerance",
+                                                "warm_start",
+                                                "warm_start_unshifted",
+                                                "precondition",
+                                                "precondition_regularization",
+                                                "precondition_damping",
+                                                "screening",
+                                                "screening_margin",
+                                                "screening_box",
+                                                "separate_arms"};
+  return keys;
+}
+
+const std::vector<std::string>& simulation_keys() {
+  static const std::vector<std::string> keys = {"duration", "convergence_tolerance",
+                                                "stop_when_converged", "feature_noise_std", "seed"};
+  return keys;
+}
+
+// --- Readers -------------------------------------------------------------------------------------
+
+VpcOptions read_controller(const detail::Reader& r, const YAML::Node& n, VpcOptions c) {
+  const std::string p = "controller";
+  r.check_map(n, p, keys_of("controller"));
+  if (n["model"].IsDefined()) {
+    const std::string m =
+        r.choice(n["model"], child_path(p, "model"), {"global", "local_euler", "local_rk4"});
+    c.model = m == "global"        ? PredictionModel::Global
+              : m == "local_euler" ? PredictionModel::LocalEuler
+                                   : PredictionModel::LocalRK4;
+  }
+  if (n["depth"].IsDefined()) {
+    c.depth = r.choice(n["depth"], child_path(p, "depth"), {"real", "desired"}) == "real"
+                  ? DepthPolicy::Real
+                  : DepthPolicy::Desired;
+  }
+  if (n["horizon"].IsDefined()) {
+    c.horizon = static_cast<int>(
+        r.integer(n["horizon"], child_path(p, "horizon"), 1, kMaxHorizon,
+                  "the controller's matrices grow as horizon squared; the paper uses 5"));
+  }
+  c.dt = r.number_or(n, p, "dt", c.dt, is_positive, "> 0 s");
+  c.velocity_bound_first =
+      r.number_or(n, p, "velocity_bound_first", c.velocity_bound_first, is_positive, "> 0 rad/s");
+  c.velocity_bound_later =
+      r.number_or(n, p, "velocity_bound_later", c.velocity_bound_later, is_positive, "> 0 rad/s");
+  if (n["image_min"].IsDefined()) {
+    c.image_min = r.vector(n["image_min"], child_path(p, "image_min"), 2);
+  }
+  if (n["image_max"].IsDefined()) {
+    c.image_max = r.vector(n["image_max"], child_path(p, "image_max"), 2);
+  }
+  for (Index i = 0; i < 2; ++i) {
+    if (!(c.image_min(i) < c.image_max(i))) {
+      const std::string k = n["image_min"].IsDefined() ? "image_min" : "image_max";
+      const std::string at = std::to_string(i);
+      r.fail(index_path(child_path(p, k), static_cast<std::size_t>(i)), n[k],
+             "image_min[" + at + "] = " + format_exact(c.image_min(i)) + " must be < image_max[" +
+                 at + "] = " + format_exact(c.image_max(i)));
+    }
+  }
+  c.d_min = r.number_or(n, p, "d_min", c.d_min, is_non_negative, ">= 0 m");
+  c.terminal_tolerance =
+      r.number_or(n, p, "terminal_tolerance", c.terminal_tolerance, is_non_negative, ">= 0");
+  c.link_radius = r.number_or(n, p, "link_radius", c.link_radius, is_non_negative, ">= 0 m");
+  c.input_weight = r.number_or(n, p, "input_weight", c.input_weight, is_non_negative, ">= 0");
+  c.input_rate_weight =
+      r.number_or(n, p, "input_rate_weight", c.input_rate_weight, is_non_negative, ">= 0");
+  if (n["constraints"].IsDefined()) {
+    const YAML::Node k = n["constraints"];
+    const std::string kp = child_path(p, "constraints");
+    r.check_map(k, kp, keys_of("controller.constraints"));
+    c.joint_limits = r.boolean_or(k, kp, "joint_limits", c.joint_limits);
+    c.image_bounds = r.boolean_or(k, kp, "image_bounds", c.image_bounds);
+    c.arm_distances = r.boolean_or(k, kp, "arm_distances", c.arm_distances);
+    c.obstacle_distances = r.boolean_or(k, kp, "obstacle_distances", c.obstacle_distances);
+    c.terminal = r.boolean_or(k, kp, "terminal", c.terminal);
+  }
+  return c;
+}
+
+ControllerOptions read_solver(const detail::Reader& r, const YAML::Node& n, ControllerOptions s) {
+  const std::string p = "solver";
+  r.check_map(n, p, keys_of("solver"));
+  SolverOptions& o = s.solver;
+  if (n["algorithm"].IsDefined()) {
+    const std::string a =
+        r.choice(n["algorithm"], child_path(p, "algorithm"), {"slsqp", "mma", "ccsaq"});
+    o.algorithm = a == "slsqp" ? NLOPT_LD_SLSQP : a == "mma" ? NLOPT_LD_MMA : NLOPT_LD_CCSAQ;
+  }
+  o.max_time_s = r.number_or(n, p, "max_time_s", o.max_time_s, is_positive, "> 0 s");
+  if (n["max_evaluations"].IsDefined()) {
+    o.max_evaluations = static_cast<int>(
+        r.integer(n["max_evaluations"], child_path(p, "max_evaluations"), 1, 100000000));
+  }
+  o.ftol_rel = r.number_or(n, p, "ftol_rel", o.ftol_rel, is_non_negative, ">= 0");
+  o.ftol_abs = r.number_or(n, p, "ftol_abs", o.ftol_abs, is_non_negative, ">= 0");
+  o.xtol_rel = r.number_or(n, p, "xtol_rel", o.xtol_rel, is_non_negative, ">= 0");
+  o.xtol_abs = r.number_or(n, p, "xtol_abs", o.xtol_abs, is_non_negative, ">= 0");
+  o.constraint_tolerance =
+      r.number_or(n, p, "constraint_tolerance", o.constraint_tolerance, is_non_negative, ">= 0");
+  s.feasibility_tolerance =
+      r.number_or(n, p, "feasibility_tolerance", s.feasibility_tolerance, is_non_negative, ">= 0");
+  s.warm_start = r.boolean_or(n, p, "warm_start", s.warm_start);
+  s.warm_start_unshifted = r.boolean_or(n, p, "warm_start_unshifted", s.warm_start_unshifted);
+  s.precondition = r.boolean_or(n, p, "precondition", s.precondition);
+  s.precondition_regularization = r.number_or(n, p, "precondition_regularization",
+                                              s.precondition_regularization, is_positive, "> 0");
+  s.precondition_damping =
+      r.number_or(n, p, "precondition_damping", s.precondition_damping, is_non_negative, ">= 0");
+  s.screening = r.boolean_or(n, p, "screening", s.screening);
+  s.screening_margin =
+      r.number_or(n, p, "screening_margin", s.screening_margin, is_positive, "> 0");
+  s.screening_box = r.boolean_or(n, p, "screening_box", s.screening_box);
+  s.separate_arms = r.boolean_or(n, p, "separate_arms", s.separate_arms);
+  return s;
+}
+
+SimulationConfig read_simulation(const detail::Reader& r, const YAML::Node& n, SimulationConfig s) {
+  const std::string p = "simulation";
+  r.check_map(n, p, keys_of("simulation"));
+  s.loop.duration = r.number_or(n, p, "duration", s.loop.duration, is_positive, "> 0 s");
+  s.loop.convergence_tolerance = r.number_or(n, p, "convergence_tolerance",
+                                             s.loop.convergence_tolerance, is_non_negative, ">= 0");
+  s.loop.stop_when_converged =
+      r.boolean_or(n, p, "stop_when_converged", s.loop.stop_when_converged);
+  s.feature_noise_std =
+      r.number_or(n, p, "feature_noise_std", s.feature_noise_std, is_non_negative, ">= 0");
+  if (n["seed"].IsDefined()) {
+    // The simulator's std::mt19937 takes a 32-bit seed: a larger one would be truncated.
+    s.seed =
+        static_cast<std::uint64_t>(r.integer(n["seed"], child_path(p, "seed"), 0, 4294967295LL));
+  }
+  return s;
+}
+
+// --- JSON ----------------------------------------------------------------------------------------
+
+void write_controller(JsonWriter& w, const std::string& key, const VpcOptions& c) {
+  w.key(key);
+  w.begin_object();
+  w.key("model");
+  w.value(c.model == PredictionModel::Global       ? "global"
+          : c.model == PredictionModel::LocalEuler ? "local_euler"
+                                                   : "local_rk4");
+  w.member("depth", c.depth == DepthPolicy::Real ? "real" : "desired");
+  w.member("horizon", c.horizon);
+  w.member("dt", c.dt);
+  w.member("velocity_bound_first", c.velocity_bound_first);
+  w.member("velocity_bound_later", c.velocity_bound_later);
+  w.key("image_min");
+  w.numbers(c.image_min);
+  w.key("image_max");
+  w.numbers(c.image_max);
+  w.member("d_min", c.d_min);
+  w.member("terminal_tolerance", c.terminal_tolerance);
+  w.member("link_radius", c.link_radius);
+  w.member("input_weight", c.input_weight);
+  w.member("input_rate_weight", c.input_rate_weight);
+  w.key("constraints");
+  w.begin_object();
+  w.member("joint_limits", c.joint_limits);
+  w.member("image_bounds", c.image_bounds);
+  w.member("arm_distances", c.arm_distances);
+  w.member("obstacle_distances", c.obstacle_distances);
+  w.member("terminal", c.terminal);
+  w.end_object();
+  w.end_object();
+}
+
+void write_solver(JsonWriter& w, const std::string& key, const ControllerOptions& s) {
+  const SolverOptions& o = s.solver;
+  w.key(key);
+  w.begin_object();
+  w.member("algorithm", algorithm_name(o.algorithm));
+  w.member("max_time_s", o.max_time_s);
+  w.member("max_evaluations", o.max_evaluations);
+  w.member("ftol_rel", o.ftol_rel);
+  w.member("ftol_abs", o.ftol_abs);
+  w.member("xtol_rel", o.xtol_rel);
+  w.member("xtol_abs", o.xtol_abs);
+  w.member("constraint_tolerance", o.constraint_tolerance);
+  w.member("feasibility_tolerance", s.feasibility_tolerance);
+  w.member("warm_start", s.warm_start);
+  w.member("warm_start_unshifted", s.warm_start_unshifted);
+  w.member("precondition", s.precondition);
+  w.member("precondition_regularization", s.precondition_regularization);
+  w.member("precondition_damping", s.precondition_damping);
+  w.member("screening", s.screening);
+  w.member("screening_margin", s.screening_margin);
+  w.member("screening_box", s.screening_box);
+  w.member("separate_arms", s.separate_arms);
+  w.end_object();
+}
+
+void write_simulation(JsonWriter& w, const std::string& key, const SimulationConfig& s) {
+  w.key(key);
+  w.begin_object();
+  w.member("duration", s.loop.duration);
+  w.member("convergence_tolerance", s.loop.convergence_tolerance);
+  w.member("stop_when_converged", s.loop.stop_when_converged);
+  w.member("feature_noise_std", s.feature_noise_std);
+  w.member("seed", s.seed);
+  w.end_object();
+}
+
+std::string algorithm_name(nlopt_algorithm a) {
+  switch (a) {
+    case NLOPT_LD_SLSQP:
+      return "slsqp";
+    case NLOPT_LD_MMA:
+      return "mma";
+    case NLOPT_LD_CCSAQ:
+      return "ccsaq";
+    default:
+      return nlopt_algorithm_name(a);
+  }
+}
+
+// --- The paper's settings ------------------------------------------------------------------------
+
+VpcOptions paper_vpc_options() {
+  VpcOptions o;
+  o.input_weight = 1e-7;
+  o.input_rate_weight = 1e-4;
+  return o;
+}
+
+ControllerOptions paper_controller_options() {
+  ControllerOptions c;
+  c.solver.max_evaluations = 60;
+  c.solver.max_time_s = 1.0;
+  c.screening = true;
+  return c;
+}
+
+}  // namespace vpc::app

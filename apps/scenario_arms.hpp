@@ -1,0 +1,56 @@
+/// @file
+/// @brief The arms of a scenario (internal to the scenario reader): their chains, their joint
+/// vectors and their targets, with what each camera sees at q_init.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include <vpc/control/vpc_problem.hpp>
+#include <vpc/core/types.hpp>
+
+#include "scenario_types.hpp"
+
+namespace vpc::app::detail {
+
+class Reader;
+struct ModelText;
+
+/// Reads the links of arms[i] (`a`) and builds its model; `sc` holds the arms read before it and
+/// the joint convention. Joint vectors and target come later.
+ScenarioArm read_arm_links(const Reader& r,
+                           const YAML::Node& a,
+                           std::size_t i,
+                           const ModelText& model,
+                           const Scenario& sc);
+
+/// @brief Reads `key` (q_init or q_star) of every arm of `sc`: per arm, or stacked at the top
+/// level, converted to the URDF convention and checked against the joint limits.
+/// @return one entry per arm; q_init is required, a missing q_star is empty.
+std::vector<std::optional<VecX>> read_joint_vectors(const Reader& r,
+                                                    const YAML::Node& top,
+                                                    const YAML::Node& arms,
+                                                    const std::string& key,
+                                                    const Scenario& sc);
+
+/// An arm's resolved target and what its camera sees at q_init.
+struct ArmTarget {
+  ScenarioTarget target;
+  VecX s_init;                        ///< features at q_init (2N).
+  VecX z_init;                        ///< depths at q_init (N).
+  std::vector<std::string> warnings;  ///< points outside the image bounds.
+};
+
+/// Reads the target of arms[i] (`a`) of `arm` (whose joint vectors are read), with warnings for
+/// points outside the image bounds `c`.
+ArmTarget read_target(const Reader& r,
+                      const YAML::Node& a,
+                      std::size_t i,
+                      const VpcOptions& c,
+                      const ScenarioArm& arm);
+
+}  // namespace vpc::app::detail

@@ -1,0 +1,114 @@
+#include "scenario_json.hpp"
+
+#include <vpc/kinematics/pr2_convention.hpp>
+
+#include "json_writer.hpp"
+#include "options.hpp"
+
+namespace vpc::app {
+
+std::string to_json(const Scenario& sc) {
+  JsonWriter w;
+  w.begin_object();
+  w.member("name", sc.name);
+  w.member("description", sc.description);
+  w.member("source_file", sc.source_file);
+  w.member("model_file", sc.model_file);
+  w.member("joint_convention", to_string(sc.joint_convention));
+  w.member("model_comparison", sc.model_comparison);
+  w.member("total_dof", static_cast<long long>(sc.total_dof()));
+
+  w.key("arms");
+  w.begin_array();
+  for (const ScenarioArm& a : sc.arms) {
+    const ArmModel<double>& m = *a.model;
+    w.begin_object();
+    w.member("name", a.name);
+    w.member("base_link", a.base_link);
+    w.member("camera_link", a.camera_link);
+    w.member("dof", static_cast<long long>(m.dof()));
+    w.key("joint_names");
+    std::vector<std::string> names;
+    for (Index i = 0; i < m.dof(); ++i) names.push_back(m.joint_name(i));
+    w.strings(names);
+    w.key("lower_limits");
+    w.numbers(m.lower_limits());
+    w.key("upper_limits");
+    w.numbers(m.upper_limits());
+    w.key("velocity_limits");
+    w.numbers(m.velocity_limits());
+    w.key("q_init");
+    w.numbers(a.q_init);
+    w.key("q_star");
+    if (a.q_star) {
+      w.numbers(*a.q_star);
+    } else {
+      w.null();
+    }
+    if (sc.joint_convention == JointConvention::Pr2Paper) {
+      w.key("q_init_paper");
+      w.numbers(urdf_to_paper(a.q_init));
+      w.key("q_star_paper");
+      if (a.q_star) {
+        w.numbers(urdf_to_paper(*a.q_star));
+      } else {
+        w.null();
+      }
+    }
+    w.key("target");
+    w.begin_object();
+    w.member("kind", a.target.kind == TargetKind::Square ? "square" : "points");
+    if (a.target.kind == TargetKind::Square) {
+      w.member("side", a.target.side);
+      w.member("depth", a.target.depth);
+    }
+    w.key("points");
+    w.begin_array();
+    for (const Vec3& p : a.target.points) w.numbers(p);
+    w.end_array();
+    w.key("s_star");
+    w.numbers(a.target.s_star);
+    w.key("z_star");
+    w.numbers(a.target.z_star);
+    w.end_object();
+    w.key("s_init");
+    w.numbers(a.s_init);
+    w.key("z_init");
+    w.numbers(a.z_init);
+    w.end_object();
+  }
+  w.end_array();
+
+  w.key("obstacles");
+  w.begin_array();
+  for (const Obstacle& o : sc.obstacles) {
+    w.begin_object();
+    w.member("name", o.name);
+    w.member("shape", to_string(o.shape));
+    w.key("center");
+    w.numbers(o.base_T_obstacle.translation());
+    w.key("rotation");
+    w.begin_array();
+    for (Index r = 0; r < 3; ++r) w.numbers(o.base_T_obstacle.linear().row(r));
+    w.end_array();
+    w.member("radius", o.radius);
+    w.key("half_extents");
+    w.numbers(o.half_extents);
+    w.member("length", o.length);
+    w.end_object();
+  }
+  w.end_array();
+
+  write_controller(w, "controller", sc.controller);
+  write_solver(w, "solver", sc.solver);
+  write_simulation(w, "simulation", sc.simulation);
+
+  w.key("overrides");
+  w.strings(sc.overrides);
+  w.key("warnings");
+  w.strings(sc.warnings);
+  w.end_object();
+  return w.str();
+}
+
+}  // namespace vpc::app
