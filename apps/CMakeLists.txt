@@ -2,8 +2,8 @@
 find_package(yaml-cpp CONFIG REQUIRED)  # Debian libyaml-cpp-dev 0.7: imported target `yaml-cpp`
 find_package(Threads REQUIRED)
 
-# vpc_app: the scenario reader, compiled once and linked by vpc_run, vpc_campaign, tests/apps and
-# vpc_bench (sources.cmake lists the files).
+# vpc_app: the scenario reader, the ground-truth checker and the campaign, compiled once and
+# linked by vpc_run, vpc_campaign, tests/apps and vpc_bench (sources.cmake lists the files).
 include(${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
 add_library(vpc_app STATIC ${VPC_APP_SCENARIO_SOURCES} ${VPC_APP_CAMPAIGN_SOURCES})
 target_include_directories(vpc_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

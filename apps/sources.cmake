@@ -16,5 +16,9 @@ set(VPC_APP_SCENARIO_SOURCES
     ${VPC_APP_DIR}/scenario_resolver.cpp
     ${VPC_APP_DIR}/scenario_reader.cpp
     ${VPC_APP_DIR}/scenario_json.cpp)
-# The campaign (campaign.hpp, header-only for now).
-set(VPC_APP_CAMPAIGN_SOURCES)
+# The ground-truth checker (vpc_run, vpc_campaign) and the campaign (campaign.hpp).
+set(VPC_APP_CAMPAIGN_SOURCES
+    ${VPC_APP_DIR}/ground_truth.cpp
+    ${VPC_APP_DIR}/campaign_generator.cpp
+    ${VPC_APP_DIR}/campaign_run.cpp
+    ${VPC_APP_DIR}/campaign_report.cpp)

@@ -1,4 +1,5 @@
-# Scenario reader of vpc_run (apps/scenario.hpp); needs the apps folder (VPC_BUILD_APPS).
+# The scenario reader of vpc_run (apps/scenario.hpp, in the library vpc_app); needs the apps
+# folder (VPC_BUILD_APPS).
 if(TARGET vpc_app)
   vpc_add_test(test_scenario test_scenario.cpp)
   target_link_libraries(test_scenario PRIVATE vpc_app)
@@ -137,26 +138,58 @@ if(TARGET vpc_run)
   endif()
 endif()
 
-# vpc_campaign (apps/campaign.hpp): the generator, the ground-truth counters, the command line, and
-# a short campaign that must finish with no ground-truth violation and write campaign.json.
+# The campaign of vpc_campaign (apps/campaign.hpp) and the ground-truth checker it shares with
+# vpc_run (apps/ground_truth.hpp): the generator, the ground-truth counters, reproducible runs.
 if(TARGET vpc_app)
-  find_package(Threads REQUIRED)
   vpc_add_test(test_campaign test_campaign.cpp)
-  target_link_libraries(test_campaign PRIVATE vpc_app Threads::Threads)
+  target_link_libraries(test_campaign PRIVATE vpc_app)
   target_compile_definitions(test_campaign
                              PRIVATE VPC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 endif()
+# vpc_campaign: a short campaign that must finish with no ground-truth violation and write
+# campaign.json, and the command line (apps/vpc_campaign.cpp).
 if(TARGET vpc_campaign)
+  function(vpc_campaign_test name rc args expect)
+    add_test(NAME vpc_campaign_${name}
+             COMMAND ${CMAKE_COMMAND} -DVPC_RUN=$<TARGET_FILE:vpc_campaign> "-DARGS=${args}"
+                     -DRC=${rc} "-DEXPECT=${expect}" "-DFILES=${ARGN}" -P
+                     ${CMAKE_CURRENT_SOURCE_DIR}/run_vpc_run.cmake)
+  endfunction()
   set(_campaign ${CMAKE_CURRENT_BINARY_DIR}/campaign-short)
-  add_test(NAME vpc_campaign_short
-           COMMAND ${CMAKE_COMMAND} -DVPC_RUN=$<TARGET_FILE:vpc_campaign>
-                   "-DARGS=--n;8;--jobs;2;--seed;1;--duration;2;--quiet;--out;${_campaign}" -DRC=0
-                   "-DEXPECT=d_min 0, joint limits 0, velocity bound 0"
-                   "-DFILES=${_campaign}/campaign.json;${_campaign}/runs.csv" -P
-                   ${CMAKE_CURRENT_SOURCE_DIR}/run_vpc_run.cmake)
+  vpc_campaign_test(short 0 "--n;8;--jobs;2;--seed;1;--duration;2;--quiet;--out;${_campaign}"
+                    "d_min 0, joint limits 0, velocity bound 0" ${_campaign}/campaign.json
+                    ${_campaign}/runs.csv)
   set_tests_properties(vpc_campaign_short PROPERTIES TIMEOUT 1200)
-  add_test(NAME vpc_campaign_bad_option
-           COMMAND ${CMAKE_COMMAND} -DVPC_RUN=$<TARGET_FILE:vpc_campaign> "-DARGS=--n;zero" -DRC=2
-                   "-DEXPECT=vpc_campaign: --n: expected an integer >= 1, got 'zero'" -P
-                   ${CMAKE_CURRENT_SOURCE_DIR}/run_vpc_run.cmake)
+  # Every option is read: a campaign says its runs, seed, threads and time per target; a replay
+  # (--only) its run and seed, and writes the run's scenario and step log.
+  set(_pr2 ${VPC_MODELS_DIR}/pr2_arms.urdf)
+  set(_out ${CMAKE_CURRENT_BINARY_DIR}/campaign-options)
+  vpc_campaign_test(reads_options 0
+                    "--n;2;--seed;5;--jobs;3;--duration;0.1;--model;${_pr2};--out;${_out}"
+                    "vpc_campaign: 2 runs, seed 5, 3 thread(s), 0.1 s per target -> ${_out}"
+                    ${_out}/campaign.json ${_out}/runs.csv ${_out}/targets.csv)
+  vpc_campaign_test(replays_one_run 0
+                    "--only;4;--seed;18446744073709551615;--duration;0.1;--quiet;--out;${_out}"
+                    "vpc_campaign: run 4 of seed 18446744073709551615" ${_out}/run-4.json
+                    ${_out}/run-4.csv)
+  vpc_campaign_test(default_seed 0 "--only;0;--duration;0.1;--out;${_out}"
+                    "vpc_campaign: run 0 of seed 1;\"seed\": 1," ${_out}/run-0.json)
+  vpc_campaign_test(help 0 "--help" "usage: vpc_campaign [--n N]")
+  # A bad command line is one line on stderr, naming the option and the expected value, and exit
+  # code 2.
+  vpc_campaign_test(bad_option 2 "--n;zero" "vpc_campaign: --n: expected an integer >= 1, got 'zero'")
+  vpc_campaign_test(bad_n_zero 2 "--n;0" "vpc_campaign: --n: expected an integer >= 1, got '0'")
+  vpc_campaign_test(bad_n_suffix 2 "--n;5x" "vpc_campaign: --n: expected an integer >= 1, got '5x'")
+  vpc_campaign_test(bad_n_missing 2 "--n" "vpc_campaign: --n needs a value")
+  vpc_campaign_test(bad_jobs 2 "--jobs;0" "vpc_campaign: --jobs: expected an integer in [1, 4096]")
+  vpc_campaign_test(bad_seed_negative 2 "--seed;-1" "vpc_campaign: --seed: expected an integer in")
+  vpc_campaign_test(bad_seed_huge 2 "--seed;99999999999999999999"
+                    "vpc_campaign: --seed: expected an integer")
+  vpc_campaign_test(bad_duration 2 "--duration;0"
+                    "vpc_campaign: --duration: expected seconds per target in (0, 600]")
+  vpc_campaign_test(bad_duration_nan 2 "--duration;nan" "vpc_campaign: --duration: expected seconds")
+  vpc_campaign_test(bad_only 2 "--only;-2" "vpc_campaign: --only: expected a run index >= 0")
+  vpc_campaign_test(bad_out 2 "--out;--quiet" "vpc_campaign: --out: expected a path")
+  vpc_campaign_test(bad_unknown 2 "--frobnicate" "vpc_campaign: unknown option '--frobnicate'")
+  vpc_campaign_test(bad_extra 2 "extra" "vpc_campaign: unknown option 'extra'")
 endif()

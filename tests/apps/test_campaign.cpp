@@ -1,15 +1,20 @@
-// Tests of apps/campaign.hpp (vpc_campaign): the scenario generator is a pure function of
+// Tests of the campaign of vpc_campaign (apps/campaign.hpp) and of the ground-truth checker it
+// shares with vpc_run (apps/ground_truth.hpp): the scenario generator is a pure function of
 // (seed, index) and every start and goal it returns satisfies the constraints, the ground-truth
-// violation counters count, runs and campaigns are reproducible, and the command line is checked.
+// violation counters count and agree with the closed loop's records, and runs and campaigns are
+// reproducible. The command line is tested through the program (tests/apps/CMakeLists.txt).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include <vpc/camera/pinhole_camera.hpp>
+#include <vpc/control/vpc_controller.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
+#include <vpc/simulation/closed_loop.hpp>
 #include <vpc/simulation/simulator.hpp>
 
 #include "campaign.hpp"
@@ -18,6 +23,7 @@
 namespace {
 
 namespace vc = vpc::campaign;
+namespace app = vpc::app;
 
 // The campaign runs the controller of the paper's files: the same added cost terms, evaluation
 // cap, time budget and screening as section 5.5's file.
@@ -112,14 +118,14 @@ TEST(CampaignGenerator, StartsAndGoalsSatisfyTheConstraints) {
       std::vector<std::vector<VecX>> configs(2);
       for (std::size_t a = 0; a < 2; ++a) {
         const auto& model = robot().arms[a];
-        EXPECT_GE(vc::joint_margin(model, sc.q_start[a]), 0.0);
+        EXPECT_GE(app::joint_margin(model, sc.q_start[a]), 0.0);
         configs[a].push_back(sc.q_start[a]);
         ASSERT_GE(static_cast<int>(sc.targets[a].size()), g.min_targets);
         ASSERT_LE(static_cast<int>(sc.targets[a].size()), g.max_targets);
         VecX q_from = sc.q_start[a];
         for (const vc::TargetSpec& t : sc.targets[a]) {
           ++targets;
-          EXPECT_GE(vc::joint_margin(model, t.q_goal), 0.0);
+          EXPECT_GE(app::joint_margin(model, t.q_goal), 0.0);
           EXPECT_LE((t.q_goal - q_from).cwiseAbs().maxCoeff(), g.max_joint_travel + 1e-12);
           EXPECT_GE(t.side, g.side_min);
           EXPECT_LE(t.side, g.side_max);
@@ -158,15 +164,13 @@ TEST(CampaignGenerator, StartsAndGoalsSatisfyTheConstraints) {
         }
       }
       // Every start/goal of one arm against every start/goal of the other, and the obstacles.
-      const vc::GroundTruth gt(robot().arms, sc.obstacles, o);
+      const app::GroundTruth gt(robot().arms, sc.obstacles, o);
       for (const VecX& q0 : configs[0]) {
         for (const VecX& q1 : configs[1]) {
-          const vc::TrueState s = gt.measure(simulator_at(q0, q1));
+          const app::TrueState s = gt.measure(simulator_at(q0, q1));
           EXPECT_GE(s.d.arms, clear);
           EXPECT_GE(s.d.min_obstacle(), clear);
-          vc::Violations v;
-          EXPECT_EQ(gt.check_state(s, 0.0, &v), 0);
-          EXPECT_EQ(v.total(), 0);
+          EXPECT_EQ(gt.check_state(s).total(), 0);
         }
       }
     }
@@ -184,48 +188,135 @@ TEST(CampaignGroundTruth, CountsEveryKindOfViolation) {
   const VecX q0 = VecX::Zero(7), q1 = VecX::Zero(7);
   {
     // Safe: the paper's q_init, a far obstacle, a command at the bound.
-    const vc::GroundTruth gt(robot().arms, {vpc::Obstacle::sphere(Vec3(2, 0, 0), 0.0)}, o);
-    vc::Violations v;
-    EXPECT_EQ(gt.check_state(gt.measure(simulator_at(q0, q1)), 0.0, &v), 0);
-    EXPECT_EQ(gt.check_command({VecX::Constant(7, 0.2), VecX::Constant(7, -0.2)}, 0.0, &v), 0);
+    const app::GroundTruth gt(robot().arms, {vpc::Obstacle::sphere(Vec3(2, 0, 0), 0.0)}, o);
+    const app::Violations v = gt.check_state(gt.measure(simulator_at(q0, q1)));
+    const app::CommandCheck c =
+        gt.check_command({VecX::Constant(7, 0.2), VecX::Constant(7, -0.2)}, 0.0);
     EXPECT_EQ(v.total(), 0);
-    EXPECT_TRUE(v.first.empty());
+    EXPECT_EQ(c.violations.total(), 0);
+    EXPECT_DOUBLE_EQ(c.max_abs_dq, 0.2);
+    EXPECT_FALSE(v.first.has_value());
   }
   {
     // The arms cross.
-    const vc::GroundTruth gt(robot().arms, {}, o);
-    vc::Violations v;
-    const vc::TrueState s = gt.measure(simulator_at(crossing(0), crossing(1)));
+    const app::GroundTruth gt(robot().arms, {}, o);
+    vpc::Simulator sim = simulator_at(crossing(0), crossing(1));
+    const app::TrueState s = gt.measure(sim);
     EXPECT_LT(s.d.arms, o.d_min);
-    EXPECT_EQ(gt.check_state(s, 1.5, &v), 1);
+    EXPECT_EQ(s.t, sim.time());
+    const app::Violations v = gt.check_state(s);
     EXPECT_EQ(v.d_min_arms, 1);
     EXPECT_EQ(v.d_min(), 1);
     EXPECT_EQ(v.total(), 1);
-    EXPECT_NE(v.first.find("inter-arm"), std::string::npos);
+    ASSERT_TRUE(v.first.has_value());
+    EXPECT_EQ(v.first->kind, app::ViolationKind::ArmDistance);
+    EXPECT_EQ(v.first->value, s.d.arms);
+    EXPECT_NE(app::describe(*v.first).find("inter-arm distance"), std::string::npos);
   }
   {
     // An obstacle 5 cm from the right camera, a joint 1e-6 rad beyond its limit, a command
     // 1e-6 rad/s above the bound.
     vpc::Simulator sim = simulator_at(q0, q1);
     const Vec3 cam = sim.data(0).base_T_tip.translation();
-    const vc::GroundTruth gt(robot().arms, {vpc::Obstacle::sphere(cam + Vec3(0.05, 0, 0), 0.0)}, o);
+    const app::GroundTruth gt(robot().arms, {vpc::Obstacle::sphere(cam + Vec3(0.05, 0, 0), 0.0)},
+                              o);
     VecX beyond = q1;
     beyond(3) = robot().arms[1].upper_limits()(3) + 1e-6;
-    vc::Violations v;
-    EXPECT_EQ(gt.check_state(gt.measure(simulator_at(q0, beyond)), 0.0, &v), 2);
+    const app::TrueState s = gt.measure(simulator_at(q0, beyond));
+    ASSERT_EQ(s.d.obstacle.size(), 2u);
+    EXPECT_LT(s.d.obstacle[0], o.d_min);
+    EXPECT_NEAR(s.joint_margin[1], -1e-6, 1e-12);
+    app::Violations v = gt.check_state(s);
     EXPECT_EQ(v.d_min_obstacle, 1);
     EXPECT_EQ(v.joint_limits, 1);
-    EXPECT_EQ(gt.check_command({VecX::Zero(7), VecX::Constant(7, 0.2 + 1e-6)}, 0.0, &v), 1);
-    EXPECT_EQ(v.velocity_bound, 1);
+    EXPECT_EQ(v.total(), 2);
+    EXPECT_EQ(v.first->kind, app::ViolationKind::ObstacleDistance);  // the first checked
+    const app::CommandCheck c =
+        gt.check_command({VecX::Zero(7), VecX::Constant(7, 0.2 + 1e-6)}, 0.0);
+    EXPECT_EQ(c.violations.velocity_bound, 1);
+    v += c.violations;
     EXPECT_EQ(v.total(), 3);
+    EXPECT_EQ(v.first->kind, app::ViolationKind::ObstacleDistance);
     // Within the tolerances: not counted.
     beyond(3) = robot().arms[1].upper_limits()(3) + 1e-12;
-    vc::Violations w;
-    const vc::GroundTruth far(robot().arms, {}, o);
-    EXPECT_EQ(far.check_state(far.measure(simulator_at(q0, beyond)), 0.0, &w), 0);
-    EXPECT_EQ(far.check_command({VecX::Constant(7, 0.2 + 1e-12), VecX::Zero(7)}, 0.0, &w), 0);
-    EXPECT_EQ(w.total(), 0);
+    const app::GroundTruth far(robot().arms, {}, o);
+    EXPECT_EQ(far.check_state(far.measure(simulator_at(q0, beyond))).total(), 0);
+    EXPECT_EQ(
+        far.check_command({VecX::Constant(7, 0.2 + 1e-12), VecX::Zero(7)}, 0.0).violations.total(),
+        0);
   }
+}
+
+// A command counts once for vpc_campaign (total) and once per arm beyond the bound for vpc_run
+// (total_per_arm); a command that is not finite is beyond any bound.
+TEST(CampaignGroundTruth, CountsCommandsAndArms) {
+  const vpc::VpcOptions o = vc::paper_vpc_options();
+  const app::GroundTruth gt(robot().arms, {}, o);
+  const app::CommandCheck both =
+      gt.check_command({VecX::Constant(7, 0.3), VecX::Constant(7, -0.25)}, 2.5);
+  EXPECT_EQ(both.violations.velocity_bound, 1);
+  EXPECT_EQ(both.violations.velocity_bound_arms, 2);
+  EXPECT_EQ(both.violations.total(), 1);
+  EXPECT_EQ(both.violations.total_per_arm(), 2);
+  EXPECT_DOUBLE_EQ(both.max_abs_dq, 0.3);
+  ASSERT_TRUE(both.violations.first.has_value());
+  EXPECT_EQ(both.violations.first->kind, app::ViolationKind::VelocityBound);
+  EXPECT_EQ(both.violations.first->t, 2.5);
+  EXPECT_EQ(app::describe(*both.violations.first),
+            "applied |dq| = 0.300000 rad/s > velocity_bound_first at t = 2.500000 s");
+  VecX nan = VecX::Zero(7);
+  nan(2) = std::numeric_limits<double>::quiet_NaN();
+  const app::CommandCheck bad = gt.check_command({nan, VecX::Zero(7)}, 0.0);
+  EXPECT_EQ(bad.violations.velocity_bound, 1);
+  EXPECT_TRUE(std::isinf(bad.max_abs_dq));
+  // A record adds states, commands and runs: counts add up, extremes stay extremes.
+  app::GroundTruthRecord run;
+  const app::TrueState s = gt.measure(simulator_at(crossing(0), crossing(1)));
+  run.add(s, gt.check_state(s));
+  run.add(both);
+  EXPECT_EQ(run.violations.total(), 2);
+  EXPECT_EQ(run.violations.first->kind, app::ViolationKind::ArmDistance);
+  EXPECT_EQ(run.min_d_arms, s.d.arms);
+  EXPECT_EQ(run.max_abs_dq, 0.3);
+  app::GroundTruthRecord campaign;
+  campaign += run;
+  campaign += run;
+  EXPECT_EQ(campaign.violations.total(), 4);
+  EXPECT_EQ(campaign.min_d_arms, s.d.arms);
+  EXPECT_EQ(campaign.min_joint_margin, s.min_joint_margin());
+}
+
+// The checker measures what the closed loop records as the truth (the same distance pairs, the
+// same joint margins), so vpc_run's summary is the records' extremes.
+TEST(CampaignGroundTruth, AgreesWithTheClosedLoopRecords) {
+  const vpc::app::Scenario sc =
+      vpc::app::load_scenario(std::string(VPC_SCENARIOS_DIR) + "/5.4-external-collision.yaml");
+  std::vector<vpc::ArmTask> tasks;
+  std::vector<vpc::ArmModel<double>> models;
+  std::vector<vpc::SimulatedTarget> targets;
+  std::vector<VecX> q0;
+  for (const vpc::app::ScenarioArm& arm : sc.arms) {
+    tasks.push_back({*arm.model, arm.target.s_star, arm.target.z_star});
+    models.push_back(*arm.model);
+    targets.push_back({arm.target.points, {}});
+    q0.push_back(arm.q_init);
+  }
+  vpc::VpcController controller(tasks, sc.obstacles, sc.controller, sc.solver);
+  vpc::Simulator sim(models, targets);
+  sim.reset(q0);
+  const app::GroundTruth gt(models, sc.obstacles, sc.controller);
+  vpc::ClosedLoopOptions lo;
+  lo.duration = 0.5;
+  int records = 0;
+  vpc::run_closed_loop(controller, sim, lo, [&](const vpc::LoopRecord& r) {
+    const app::TrueState s = gt.measure(sim);
+    EXPECT_EQ(s.t, r.t);
+    EXPECT_EQ(s.d.arms, r.min_d_arms) << "t = " << r.t;
+    EXPECT_EQ(s.d.min_obstacle(), r.min_d_obstacle) << "t = " << r.t;
+    EXPECT_EQ(s.min_joint_margin(), r.min_joint_margin) << "t = " << r.t;
+    ++records;
+  });
+  EXPECT_EQ(records, 11);
 }
 
 // A run that starts in collision reports it: the counters sit on the run's path, not beside it.
@@ -236,14 +327,16 @@ TEST(CampaignRun, ReportsAViolationOfTheGroundTruth) {
   ro.duration = 0.1;
   const vc::RunResult r = vc::run_scenario(robot(), sc, ro);
   ASSERT_TRUE(r.ok);
-  EXPECT_GT(r.violations.d_min_arms, 0);
-  EXPECT_GT(r.violations.total(), 0);
-  EXPECT_LT(r.min_d_arms, ro.vpc.d_min);
+  EXPECT_GT(r.truth.violations.d_min_arms, 0);
+  EXPECT_GT(r.truth.violations.total(), 0);
+  EXPECT_LT(r.truth.min_d_arms, ro.vpc.d_min);
   const vc::Summary s = vc::summarize({r});
-  EXPECT_EQ(s.violations.total(), r.violations.total());
+  EXPECT_EQ(s.truth.violations.total(), r.truth.violations.total());
   EXPECT_EQ(s.runs_with_violations, 1);
   const std::string json = vc::campaign_json(s, vc::CampaignConfig{}, 1.0);
-  EXPECT_NE(json.find("\"total\": " + std::to_string(r.violations.total())), std::string::npos);
+  EXPECT_NE(json.find("\"total\": " + std::to_string(r.truth.violations.total())),
+            std::string::npos);
+  EXPECT_NE(json.find("\"first\": \"inter-arm distance "), std::string::npos);
 }
 
 // Runs are reproducible (an evaluation cap bounds each solve) and a campaign does not depend on
@@ -266,15 +359,15 @@ TEST(CampaignRun, IsReproducibleAndIndependentOfTheThreads) {
     EXPECT_EQ(two[i].index, static_cast<int>(i));
     EXPECT_GT(one[i].steps, 0);
     EXPECT_EQ(one[i].steps, two[i].steps);
-    EXPECT_EQ(one[i].min_d_arms, two[i].min_d_arms);
-    EXPECT_EQ(one[i].min_joint_margin, two[i].min_joint_margin);
+    EXPECT_EQ(one[i].truth.min_d_arms, two[i].truth.min_d_arms);
+    EXPECT_EQ(one[i].truth.min_joint_margin, two[i].truth.min_joint_margin);
     EXPECT_EQ(one[i].status_counts, two[i].status_counts);
     ASSERT_EQ(one[i].targets.size(), two[i].targets.size());
     for (std::size_t k = 0; k < one[i].targets.size(); ++k) {
       EXPECT_EQ(one[i].targets[k].final_error, two[i].targets[k].final_error);
       EXPECT_EQ(one[i].targets[k].reached, two[i].targets[k].reached);
     }
-    EXPECT_EQ(one[i].violations.total(), 0);
+    EXPECT_EQ(one[i].truth.violations.total(), 0);
   }
   // Every target is accounted for: reached, or given up with a cause.
   const vc::Summary s = vc::summarize(one);
@@ -300,62 +393,6 @@ TEST(CampaignRun, IsReproducibleAndIndependentOfTheThreads) {
   EXPECT_EQ(vc::known_values<vpc::CommandSource>().size(), 3u);
   const std::string csv = vc::runs_csv(one);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);  // header + one line per run
-}
-
-// --- Command line --------------------------------------------------------------------------------
-
-bool parse(const std::vector<std::string>& args, vc::CliOptions* o, std::string* error) {
-  *o = vc::CliOptions{};
-  error->clear();
-  return vc::parse_cli(args, o, error);
-}
-
-TEST(CampaignCli, ReadsEveryOption) {
-  vc::CliOptions o;
-  std::string error;
-  ASSERT_TRUE(parse({"--n", "12", "--seed", "18446744073709551615", "--jobs", "3", "--out", "d",
-                     "--duration", "2.5", "--only", "4", "--model", "m.urdf", "--quiet"},
-                    &o, &error))
-      << error;
-  EXPECT_EQ(o.n, 12);
-  EXPECT_EQ(o.seed, 18446744073709551615ull);
-  EXPECT_EQ(o.jobs, 3);
-  EXPECT_EQ(o.out, "d");
-  EXPECT_EQ(o.duration, 2.5);
-  EXPECT_EQ(o.only, 4);
-  EXPECT_EQ(o.model, "m.urdf");
-  EXPECT_TRUE(o.quiet);
-  ASSERT_TRUE(parse({}, &o, &error));
-  EXPECT_EQ(o.n, 1000);
-  EXPECT_EQ(o.out, "results/campaign");
-  EXPECT_EQ(o.only, -1);
-}
-
-TEST(CampaignCli, RejectsBadArgumentsWithOneClearLine) {
-  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--n", "0"}, "--n: expected an integer >= 1, got '0'"},
-      {{"--n", "abc"}, "--n: expected an integer >= 1, got 'abc'"},
-      {{"--n", "5x"}, "--n: expected an integer >= 1"},
-      {{"--n"}, "--n needs a value"},
-      {{"--jobs", "0"}, "--jobs: expected an integer in [1, 4096]"},
-      {{"--seed", "-1"}, "--seed: expected an integer in [0, 2^64)"},
-      {{"--seed", "99999999999999999999"}, "--seed: expected an integer"},
-      {{"--duration", "0"}, "--duration: expected seconds per target in (0, 600]"},
-      {{"--duration", "nan"}, "--duration: expected seconds"},
-      {{"--only", "-2"}, "--only: expected a run index >= 0"},
-      {{"--out", "--quiet"}, "--out: expected a path"},
-      {{"--frobnicate"}, "unknown option '--frobnicate'"},
-      {{"extra"}, "unknown option 'extra'"},
-  };
-  for (const auto& [args, expected] : cases) {
-    SCOPED_TRACE(args[0]);
-    vc::CliOptions o;
-    std::string error;
-    EXPECT_FALSE(parse(args, &o, &error));
-    EXPECT_NE(error.find(expected), std::string::npos) << error;
-    EXPECT_EQ(error.rfind("vpc_campaign: ", 0), 0u) << error;
-    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
-  }
 }
 
 }  // namespace

@@ -1,0 +1,276 @@
+#include "campaign_report.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <utility>
+
+#include "json_writer.hpp"
+#include "report_format.hpp"
+
+namespace vpc::campaign {
+
+using app::JsonWriter;
+using app::num;
+using app::percentile;
+
+namespace {
+
+constexpr JsonWriter::Layout kInline = JsonWriter::Layout::Inline;
+
+/// The member `key`: the percentiles `ps` (name, p) of the sample v, on one line.
+void stats(JsonWriter& w,
+           const std::string& key,
+           const std::vector<double>& v,
+           const std::vector<std::pair<std::string, double>>& ps) {
+  w.key(key);
+  w.begin_object(kInline);
+  for (const auto& [name, p] : ps) w.member(name, percentile(v, p));
+  w.end_object();
+}
+
+/// The member `key`: the counts of m, on one line.
+template <typename Count>
+void counts(JsonWriter& w, const std::string& key, const std::map<std::string, Count>& m) {
+  w.key(key);
+  w.begin_object(kInline);
+  for (const auto& [k, v] : m) w.member(k, v);
+  w.end_object();
+}
+
+/// Every value of Enum the library names, with its count (0 if absent).
+template <typename Enum>
+std::map<std::string, long> every(const std::map<Enum, long>& m) {
+  std::map<std::string, long> out;
+  for (Enum k : known_values<Enum>()) {
+    const auto it = m.find(k);
+    out[to_string(k)] = it == m.end() ? 0 : it->second;
+  }
+  return out;
+}
+
+}  // namespace
+
+Summary summarize(const std::vector<RunResult>& results) {
+  Summary s;
+  for (const RunResult& r : results) {
+    ++s.runs;
+    if (!r.ok) {
+      ++s.errors[r.error];
+      continue;
+    }
+    ++s.runs_ok;
+    s.runs_succeeded += r.succeeded() ? 1 : 0;
+    s.steps += r.steps;
+    s.truth += r.truth;
+    s.runs_with_violations += r.truth.violations.total() > 0 ? 1 : 0;
+    for (const TargetOutcome& t : r.targets) {
+      ++s.targets;
+      s.targets_reached += t.reached ? 1 : 0;
+      s.moving_targets += t.moving ? 1 : 0;
+      s.moving_reached += t.moving && t.reached ? 1 : 0;
+      if (t.reached) {
+        s.time_to_converge.push_back(t.time_to_converge);
+      } else {
+        ++s.failure_causes[t.cause];
+        ++s.failure_status[to_string(t.dominant_status)];
+      }
+    }
+    s.step_ms.insert(s.step_ms.end(), r.step_ms.begin(), r.step_ms.end());
+    for (const auto& [k, v] : r.status_counts) s.status_counts[k] += v;
+    for (const auto& [k, v] : r.source_counts) s.source_counts[k] += v;
+    for (const auto& [k, v] : r.zero_reasons) s.zero_reasons[k] += v;
+    s.sim_time += r.sim_time;
+  }
+  return s;
+}
+
+std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall_time_s) {
+  const app::Violations& v = s.truth.violations;
+  JsonWriter w(JsonWriter::Numbers::TenDigits);
+  w.begin_object();
+  w.member("n", c.n);
+  w.member("seed", c.seed);
+  w.member("jobs", c.jobs);
+  w.member("duration_per_target_s", c.run.duration);
+  w.member("tolerance", c.run.tolerance);
+  w.member("tracking_tolerance", c.run.tracking_tolerance);
+  w.member("runs", s.runs);
+  w.member("runs_completed", s.runs_ok);
+  w.member("runs_succeeded", s.runs_succeeded);
+  w.member("steps", s.steps);
+  w.member("simulated_time_s", s.sim_time);
+  w.member("targets", s.targets);
+  w.member("targets_reached", s.targets_reached);
+  w.member("success_rate", s.success_rate());
+  w.key("static_targets");
+  w.begin_object(kInline);
+  w.member("targets", s.targets - s.moving_targets);
+  w.member("reached", s.targets_reached - s.moving_reached);
+  w.end_object();
+  w.key("moving_targets");
+  w.begin_object(kInline);
+  w.member("targets", s.moving_targets);
+  w.member("reached", s.moving_reached);
+  w.end_object();
+  w.key("violations");
+  w.begin_object(kInline);
+  w.member("d_min", v.d_min());
+  w.member("d_min_arms", v.d_min_arms);
+  w.member("d_min_obstacle", v.d_min_obstacle);
+  w.member("joint_limits", v.joint_limits);
+  w.member("velocity_bound", v.velocity_bound);
+  w.member("total", v.total());
+  w.member("runs", s.runs_with_violations);
+  w.key("first");
+  if (v.first) {
+    w.value(app::describe(*v.first));
+  } else {
+    w.null();
+  }
+  w.end_object();
+  w.key("ground_truth_extremes");
+  w.begin_object(kInline);
+  w.member("min_d_arms", s.truth.min_d_arms);
+  w.member("min_d_obstacle", s.truth.min_d_obstacle);
+  w.member("min_joint_margin", s.truth.min_joint_margin);
+  w.member("max_abs_dq", s.truth.max_abs_dq);
+  w.end_object();
+  stats(w, "time_to_converge", s.time_to_converge, {{"median", 0.5}, {"p90", 0.9}, {"max", 1.0}});
+  stats(w, "step_time_ms", s.step_ms, {{"median", 0.5}, {"p99", 0.99}, {"max", 1.0}});
+  counts(w, "status_counts", every(s.status_counts));
+  counts(w, "source_counts", every(s.source_counts));
+  counts(w, "failure_causes", s.failure_causes);
+  counts(w, "failure_dominant_status", s.failure_status);
+  counts(w, "zero_command_reasons", s.zero_reasons);
+  counts(w, "run_errors", s.errors);
+  w.member("wall_time_s", wall_time_s);
+  w.end_object();
+  return w.str();
+}
+
+std::string runs_csv(const std::vector<RunResult>& results) {
+  std::ostringstream f;
+  f << "run,completed,targets,reached,moving,obstacles,noise_std,steps,sim_time_s,wall_time_s,"
+       "violations,v_d_min,v_joint_limits,v_velocity_bound,min_d_arms,min_d_obstacle,"
+       "min_joint_margin,max_abs_dq,zero_commands,statuses,first_failure,error\n";
+  for (const RunResult& r : results) {
+    std::string failure;
+    for (const TargetOutcome& t : r.targets) {
+      if (!t.reached) {
+        failure = "arm " + std::to_string(t.arm + 1) + " target " + std::to_string(t.index + 1) +
+                  ": " + t.cause;
+        break;
+      }
+    }
+    std::string err = r.error;
+    std::replace(err.begin(), err.end(), '"', '\'');
+    std::string statuses;
+    for (const auto& [k, v] : r.status_counts) {
+      statuses +=
+          (statuses.empty() ? "" : ";") + std::string(to_string(k)) + ":" + std::to_string(v);
+    }
+    const auto zero = r.source_counts.find(CommandSource::Zero);
+    const app::Violations& v = r.truth.violations;
+    f << r.index << "," << (r.ok ? 1 : 0) << "," << r.targets.size() << "," << r.reached() << ","
+      << r.moving << "," << r.obstacles << "," << num(r.noise_std) << "," << r.steps << ","
+      << num(r.sim_time) << "," << num(r.wall_time) << "," << v.total() << "," << v.d_min() << ","
+      << v.joint_limits << "," << v.velocity_bound << "," << num(r.truth.min_d_arms) << ","
+      << num(r.truth.min_d_obstacle) << "," << num(r.truth.min_joint_margin) << ","
+      << num(r.truth.max_abs_dq) << "," << (zero == r.source_counts.end() ? 0L : zero->second)
+      << ",\"" << statuses << "\",\"" << failure << "\",\"" << err << "\"\n";
+  }
+  return f.str();
+}
+
+std::string targets_csv(const std::vector<RunResult>& results) {
+  std::ostringstream f;
+  f << "run,arm,target,moving,reached,time_to_converge_s,start_error,final_error,cause,"
+       "dominant_status\n";
+  for (const RunResult& r : results) {
+    for (const TargetOutcome& t : r.targets) {
+      f << r.index << "," << t.arm + 1 << "," << t.index + 1 << "," << (t.moving ? 1 : 0) << ","
+        << (t.reached ? 1 : 0) << "," << num(t.time_to_converge) << "," << num(t.start_error) << ","
+        << num(t.final_error) << ",\"" << t.cause << "\",\"" << to_string(t.dominant_status)
+        << "\"\n";
+    }
+  }
+  return f.str();
+}
+
+std::string log_csv_header() {
+  std::string h =
+      "t,target_arm1,target_arm2,error_arm1,error_arm2,d_arms,d_obstacle_arm1,d_obstacle_arm2,"
+      "joint_margin,status,source,step_ms,evaluations,max_abs_dq,message";
+  for (int a = 1; a <= kArms; ++a) {
+    for (int j = 1; j <= 7; ++j) h += ",q" + std::to_string(j) + "_arm" + std::to_string(a);
+  }
+  return h + "\n";
+}
+std::string log_csv_line(const StepLog& l) {
+  std::ostringstream f;
+  f << num(l.t) << "," << l.target[0] + 1 << "," << l.target[1] + 1 << "," << num(l.error[0]) << ","
+    << num(l.error[1]) << "," << num(l.d.arms) << "," << num(l.d.obstacle[0]) << ","
+    << num(l.d.obstacle[1]) << "," << num(l.joint_margin) << "," << to_string(l.status) << ","
+    << to_string(l.source) << "," << num(l.step_ms) << "," << l.evaluations << ","
+    << num(l.max_abs_dq) << ",\"" << l.message << "\"";
+  for (const VecX& q : l.q) {
+    for (Index j = 0; j < q.size(); ++j) f << "," << num(q(j));
+  }
+  f << "\n";
+  return f.str();
+}
+
+std::string scenario_json(const Scenario& sc) {
+  JsonWriter w(JsonWriter::Numbers::TenDigits);
+  w.begin_object();
+  w.member("seed", sc.seed);
+  w.member("index", sc.index);
+  w.member("attempts", sc.attempts);
+  w.member("noise_std", sc.noise_std);
+  w.key("arms");
+  w.begin_array();
+  for (std::size_t a = 0; a < sc.q_start.size(); ++a) {
+    w.begin_object(kInline);
+    w.member("arm", a + 1);
+    w.key("q_start");
+    w.numbers(sc.q_start[a]);
+    w.key("targets");
+    w.begin_array();  // one target a line
+    for (const TargetSpec& t : sc.targets[a]) {
+      w.begin_object(kInline);
+      w.key("q_goal");
+      w.numbers(t.q_goal);
+      w.member("side", t.side);
+      w.member("depth", t.depth);
+      w.member("depth_error", t.depth_error);
+      w.member("moving", t.moving);
+      if (t.moving) {
+        w.key("direction");
+        w.numbers(t.direction);
+        w.member("amplitude", t.amplitude);
+        w.member("frequency", t.frequency);
+        w.member("phase", t.phase);
+      }
+      w.key("s_star");
+      w.numbers(t.s_star);
+      w.end_object();
+    }
+    w.end_array();
+    w.end_object();
+  }
+  w.end_array();
+  w.key("obstacles");
+  w.begin_array(kInline);
+  for (const Obstacle& o : sc.obstacles) {
+    w.begin_object(kInline);
+    w.key("center");
+    w.numbers(o.base_T_obstacle.translation());
+    w.member("radius", o.radius);
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  return w.str();
+}
+
+}  // namespace vpc::campaign
