@@ -21,6 +21,8 @@
 
 #include <vpc/vpc.hpp>
 
+#include "ground_truth.hpp"
+#include "json_writer.hpp"
 #include "report_format.hpp"
 #include "scenario.hpp"
 
@@ -42,38 +44,41 @@ struct Args {
 constexpr const char* kUsage =
     "usage: vpc_run SCENARIO.yaml [--out DIR] [--set key.path=value ...] [--quiet] [--no-plots]";
 
-bool parse_args(int argc, char** argv, Args* args, std::string* error) {
+/// The command line, or (error non-empty) why it is not one: one line, or the usage for --help.
+struct CommandLine {
+  Args args;
+  std::string error;
+};
+
+CommandLine parse_args(int argc, char** argv) {
+  CommandLine c;
+  Args& args = c.args;
+  const auto fail = [&](const std::string& error) {
+    c.error = error;
+    return c;
+  };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" || a == "--set") {
-      if (i + 1 >= argc) {
-        *error = "vpc_run: " + a + " needs a value; " + kUsage;
-        return false;
-      }
-      (a == "--out" ? args->out : (args->sets.emplace_back(), args->sets.back())) = argv[++i];
+      if (i + 1 >= argc) return fail("vpc_run: " + a + " needs a value; " + kUsage);
+      (a == "--out" ? args.out : (args.sets.emplace_back(), args.sets.back())) = argv[++i];
     } else if (a == "--quiet") {
-      args->quiet = true;
+      args.quiet = true;
     } else if (a == "--no-plots") {
-      args->plots = false;
+      args.plots = false;
     } else if (a == "-h" || a == "--help") {
-      *error = kUsage;
-      return false;
+      return fail(kUsage);
     } else if (!a.empty() && a[0] == '-') {
-      *error = "vpc_run: unknown option '" + a + "'; " + kUsage;
-      return false;
-    } else if (args->scenario.empty()) {
-      args->scenario = a;
+      return fail("vpc_run: unknown option '" + a + "'; " + kUsage);
+    } else if (args.scenario.empty()) {
+      args.scenario = a;
     } else {
-      *error =
-          "vpc_run: more than one scenario file ('" + args->scenario + "', '" + a + "'); " + kUsage;
-      return false;
+      return fail("vpc_run: more than one scenario file ('" + args.scenario + "', '" + a + "'); " +
+                  kUsage);
     }
   }
-  if (args->scenario.empty()) {
-    *error = std::string("vpc_run: no scenario file; ") + kUsage;
-    return false;
-  }
-  return true;
+  if (args.scenario.empty()) return fail(std::string("vpc_run: no scenario file; ") + kUsage);
+  return c;
 }
 
 std::string slug(const std::string& name) {
@@ -134,6 +139,151 @@ class ModelComparison {
   std::ofstream file_;
 };
 
+/// The header of log.csv: time, joints, commands, features, the step's figures, and the origins
+/// of every arm's joints and its camera.
+std::string log_header(const std::vector<vpc::ArmModel<double>>& models, vpc::Index ns) {
+  vpc::Index nq = 0;
+  for (const auto& m : models) nq += m.dof();
+  std::ostringstream h;
+  h << "t";
+  for (vpc::Index i = 0; i < nq; ++i) h << ",q" << i;
+  for (vpc::Index i = 0; i < nq; ++i) h << ",dq" << i;
+  for (vpc::Index i = 0; i < ns; ++i) h << ",s" << i;
+  h << ",cost,d_arms,d_obstacle,solve_ms,status,source,evaluations,feature_error";
+  for (std::size_t a = 0; a < models.size(); ++a) {
+    for (vpc::Index k = 0; k <= models[a].dof(); ++k) {
+      for (const char* c : {"x", "y", "z"}) h << ",arm" << a << "_p" << k << "_" << c;
+    }
+  }
+  h << "\n";
+  return h.str();
+}
+
+/// One line of log.csv.
+std::string log_line(const vpc::LoopRecord& r, const std::vector<vpc::ArmModel<double>>& models) {
+  const bool last = r.plan.size() == 0;
+  std::ostringstream log;
+  log << num(r.t);
+  for (const auto& q : r.q) {
+    for (vpc::Index i = 0; i < q.size(); ++i) log << "," << num(q(i));
+  }
+  for (const auto& dq : r.dq) {
+    for (vpc::Index i = 0; i < dq.size(); ++i) log << "," << num(dq(i));
+  }
+  for (const auto& s : r.s) {
+    for (vpc::Index i = 0; i < s.size(); ++i) log << "," << num(s(i));
+  }
+  log << "," << num(r.cost) << "," << num(r.min_d_arms) << "," << num(r.min_d_obstacle) << ","
+      << (last ? "" : num(1e3 * r.solve_time_s)) << "," << (last ? "end" : vpc::to_string(r.status))
+      << "," << (last ? "" : vpc::to_string(r.source)) << "," << r.evaluations << ","
+      << num(r.feature_error);
+  for (std::size_t a = 0; a < models.size(); ++a) {
+    vpc::ArmData<double> d(models[a]);
+    vpc::forward_kinematics(models[a], r.q[a], d);
+    for (vpc::Index k = 0; k < d.origins.cols(); ++k) {
+      log << "," << num(d.origins(0, k)) << "," << num(d.origins(1, k)) << ","
+          << num(d.origins(2, k));
+    }
+    const vpc::Vec3 tip = d.base_T_tip.translation();
+    log << "," << num(tip.x()) << "," << num(tip.y()) << "," << num(tip.z());
+  }
+  log << "\n";
+  return log.str();
+}
+
+/// What vpc_run adds up along a run, besides the records.
+struct Totals {
+  vpc::app::GroundTruthRecord truth;  ///< the ground truth's violations and extremes.
+  std::vector<double> solve_ms;       ///< per controller step.
+  long evaluations = 0;
+  std::map<std::string, int> status_counts;
+};
+
+/// vpc_run's words for the first ground-truth violation.
+std::string first_violation(const vpc::app::Violation& v) {
+  using K = vpc::app::ViolationKind;
+  const char* what = v.kind == K::ArmDistance        ? "d_arms < d_min"
+                     : v.kind == K::ObstacleDistance ? "d_obstacle < d_min"
+                     : v.kind == K::JointLimit       ? "joint limit"
+                                                     : "|dq| > velocity_bound_first";
+  return std::string(what) + " at t = " + num(v.t) + " s";
+}
+
+/// Per arm, where the camera ended against the literal goal pose of its q* (NaN without one): a
+/// small image residual can hide centimetres of pose (a small, distant target).
+struct GoalOffsets {
+  std::vector<double> offset_m, angle_deg;
+};
+
+GoalOffsets goal_offsets(const vpc::app::Scenario& sc, const vpc::LoopRecord& last) {
+  GoalOffsets g;
+  for (std::size_t a = 0; a < sc.arms.size(); ++a) {
+    const auto& arm = sc.arms[a];
+    if (!arm.q_star) {
+      g.offset_m.push_back(NAN);
+      g.angle_deg.push_back(NAN);
+      continue;
+    }
+    vpc::ArmData<double> goal(*arm.model), now(*arm.model);
+    vpc::forward_kinematics(*arm.model, *arm.q_star, goal);
+    vpc::forward_kinematics(*arm.model, last.q[a], now);
+    g.offset_m.push_back((now.base_T_tip.translation() - goal.base_T_tip.translation()).norm());
+    g.angle_deg.push_back(
+        Eigen::AngleAxisd(goal.base_T_tip.linear().transpose() * now.base_T_tip.linear()).angle() *
+        180.0 / 3.14159265358979323846);
+  }
+  return g;
+}
+
+/// summary.json.
+std::string summary_json(const vpc::app::Scenario& sc,
+                         const vpc::ClosedLoopResult& result,
+                         const std::vector<double>& camera_error,
+                         const Totals& totals,
+                         const vpc::VpcController& controller) {
+  using Layout = vpc::app::JsonWriter::Layout;
+  const GoalOffsets goal = goal_offsets(sc, result.records.back());
+  vpc::app::JsonWriter w(vpc::app::JsonWriter::Numbers::TenDigits);
+  w.begin_object();
+  w.member("scenario", sc.name);
+  w.member("converged", result.converged);
+  w.member("time_to_converge_s", result.time_to_converge);
+  w.key("final_feature_error");
+  w.numbers(camera_error);
+  w.key("camera_goal_offset_m");
+  w.numbers(goal.offset_m);
+  w.key("camera_goal_angle_deg");
+  w.numbers(goal.angle_deg);
+  w.member("min_d_arms", totals.truth.min_d_arms);
+  w.member("min_d_obstacle", totals.truth.min_d_obstacle);
+  w.member("max_abs_dq", totals.truth.max_abs_dq);
+  w.member("min_joint_limit_margin", totals.truth.min_joint_margin);
+  w.member("ground_truth_violations", totals.truth.violations.total_per_arm());
+  w.member("steps", totals.solve_ms.size());
+  w.key("solve_ms");
+  w.begin_object(Layout::Inline);
+  w.member("median", percentile(totals.solve_ms, 0.5));
+  w.member("p95", percentile(totals.solve_ms, 0.95));
+  w.member("max", percentile(totals.solve_ms, 1.0));
+  w.end_object();
+  w.key("solver_counters");
+  w.begin_object(Layout::Inline);
+  w.member("evaluations", totals.evaluations);
+  w.member("unshifted_starts", controller.unshifted_starts());
+  w.member("box_screened_solves", controller.box_screened_solves());
+  w.member("screening_resolves", controller.screening_resolves());
+  w.member("separated_solves", controller.separated_solves());
+  w.member("separated_fallbacks", controller.separated_fallbacks());
+  w.member("coupled_holds", controller.coupled_holds());
+  w.end_object();
+  w.key("status_counts");
+  w.begin_object(Layout::Inline);
+  for (const auto& [k, v] : totals.status_counts) w.member(k, v);
+  w.end_object();
+  w.end_object();
+  return w.str();
+}
+
 int run(const Args& args) {
   const vpc::app::Scenario sc = vpc::app::load_scenario(args.scenario, args.sets);
   for (const std::string& w : sc.warnings) std::cerr << "vpc_run: warning: " << w << "\n";
@@ -154,11 +304,13 @@ int run(const Args& args) {
   std::vector<vpc::ArmModel<double>> models;
   std::vector<vpc::SimulatedTarget> targets;
   std::vector<vpc::VecX> q0;
+  vpc::Index ns = 0;
   for (const vpc::app::ScenarioArm& arm : sc.arms) {
     tasks.push_back({*arm.model, arm.target.s_star, arm.target.z_star});
     models.push_back(*arm.model);
     targets.push_back({arm.target.points, {}});
     q0.push_back(arm.q_init);
+    ns += arm.target.s_star.size();
   }
   const vpc::VpcOptions& o = sc.controller;
   vpc::VpcController controller(tasks, sc.obstacles, o, sc.solver);
@@ -167,27 +319,10 @@ int run(const Args& args) {
   so.seed = static_cast<unsigned>(sc.simulation.seed);  // 0 ... 2^32 - 1, checked by the reader
   vpc::Simulator sim(models, targets, so);
   sim.reset(q0);
+  const vpc::app::GroundTruth ground_truth(models, sc.obstacles, o);
 
   std::ofstream log(out / "log.csv");
-  const vpc::Index narms = static_cast<vpc::Index>(sc.arms.size());
-  vpc::Index nq = 0, ns = 0;
-  for (const auto& a : sc.arms) {
-    nq += a.model->dof();
-    ns += a.target.s_star.size();
-  }
-  log << "t";
-  for (vpc::Index i = 0; i < nq; ++i) log << ",q" << i;
-  for (vpc::Index i = 0; i < nq; ++i) log << ",dq" << i;
-  for (vpc::Index i = 0; i < ns; ++i) log << ",s" << i;
-  log << ",cost,d_arms,d_obstacle,solve_ms,status,source,evaluations,feature_error";
-  for (vpc::Index a = 0; a < narms; ++a) {
-    for (vpc::Index k = 0; k <= models[static_cast<std::size_t>(a)].dof(); ++k) {
-      for (const char* c : {"x", "y", "z"}) log << ",arm" << a << "_p" << k << "_" << c;
-    }
-  }
-  log << "\n";
-  std::vector<vpc::ArmData<double>> fk;
-  for (const auto& m : models) fk.emplace_back(m);
+  log << log_header(models, ns);
   std::unique_ptr<ModelComparison> comparison;
   if (sc.model_comparison) {
     comparison = std::make_unique<ModelComparison>(models[0], sc.arms[0], o,
@@ -199,59 +334,18 @@ int run(const Args& args) {
                 sc.name.c_str(), args.scenario.c_str(), sc.arms.size(), sc.obstacles.size(),
                 vpc::to_string(o.model), vpc::to_string(o.depth), o.horizon, o.dt);
   }
-  std::vector<double> solve_ms;
-  long evaluations = 0;
-  std::map<std::string, int> status_counts;
-  double max_abs_dq = 0, min_d_arms = INFINITY, min_d_obstacle = INFINITY, min_margin = INFINITY;
-  int violations = 0;
-  std::string first_violation;
+  Totals totals;
+  // Called before the command is applied: the simulator is in the state of the record.
   const auto on_step = [&](const vpc::LoopRecord& r) {
     const bool last = r.plan.size() == 0;
-    log << num(r.t);
-    for (const auto& q : r.q) {
-      for (vpc::Index i = 0; i < q.size(); ++i) log << "," << num(q(i));
-    }
-    for (const auto& dq : r.dq) {
-      for (vpc::Index i = 0; i < dq.size(); ++i) log << "," << num(dq(i));
-    }
-    for (const auto& s : r.s) {
-      for (vpc::Index i = 0; i < s.size(); ++i) log << "," << num(s(i));
-    }
-    log << "," << num(r.cost) << "," << num(r.min_d_arms) << "," << num(r.min_d_obstacle) << ","
-        << (last ? "" : num(1e3 * r.solve_time_s)) << ","
-        << (last ? "end" : vpc::to_string(r.status)) << ","
-        << (last ? "" : vpc::to_string(r.source)) << "," << r.evaluations << ","
-        << num(r.feature_error);
-    for (vpc::Index a = 0; a < narms; ++a) {
-      auto& d = fk[static_cast<std::size_t>(a)];
-      vpc::forward_kinematics(models[static_cast<std::size_t>(a)], r.q[static_cast<std::size_t>(a)],
-                              d);
-      for (vpc::Index k = 0; k < d.origins.cols(); ++k) {
-        log << "," << num(d.origins(0, k)) << "," << num(d.origins(1, k)) << ","
-            << num(d.origins(2, k));
-      }
-      const vpc::Vec3 tip = d.base_T_tip.translation();
-      log << "," << num(tip.x()) << "," << num(tip.y()) << "," << num(tip.z());
-    }
-    log << "\n";
-    min_d_arms = std::min(min_d_arms, r.min_d_arms);
-    min_d_obstacle = std::min(min_d_obstacle, r.min_d_obstacle);
-    min_margin = std::min(min_margin, r.min_joint_margin);
-    auto violate = [&](const std::string& what) {
-      if (violations++ == 0) first_violation = what + " at t = " + num(r.t) + " s";
-    };
-    if (o.arm_distances && r.min_d_arms < o.d_min - 1e-6) violate("d_arms < d_min");
-    if (o.obstacle_distances && r.min_d_obstacle < o.d_min - 1e-6) violate("d_obstacle < d_min");
-    if (o.joint_limits && r.min_joint_margin < -1e-9) violate("joint limit");
+    log << log_line(r, models);
+    const vpc::app::TrueState truth = ground_truth.measure(sim);
+    totals.truth.add(truth, ground_truth.check_state(truth));
     if (last) return;
-    for (const auto& dq : r.dq) {
-      const double m = dq.cwiseAbs().maxCoeff();
-      max_abs_dq = std::max(max_abs_dq, m);
-      if (m > o.velocity_bound_first + 1e-9) violate("|dq| > velocity_bound_first");
-    }
-    solve_ms.push_back(1e3 * r.solve_time_s);
-    evaluations += r.evaluations;
-    ++status_counts[vpc::to_string(r.status)];
+    totals.truth.add(ground_truth.check_command(r.dq, r.t));
+    totals.solve_ms.push_back(1e3 * r.solve_time_s);
+    totals.evaluations += r.evaluations;
+    ++totals.status_counts[vpc::to_string(r.status)];
     if (comparison) comparison->record(r);
     const int k = static_cast<int>(std::lround(r.t / o.dt));
     if (!args.quiet && k % static_cast<int>(std::lround(1.0 / o.dt)) == 0) {
@@ -271,77 +365,23 @@ int run(const Args& args) {
 
   std::vector<double> camera_error;
   const vpc::LoopRecord& last = result.records.back();
-  for (vpc::Index a = 0; a < narms; ++a) {
-    const auto& sa = last.s[static_cast<std::size_t>(a)];
-    camera_error.push_back((sa - tasks[static_cast<std::size_t>(a)].s_star).cwiseAbs().maxCoeff());
+  for (std::size_t a = 0; a < sc.arms.size(); ++a) {
+    camera_error.push_back((last.s[a] - tasks[a].s_star).cwiseAbs().maxCoeff());
   }
-  // Where each camera ended, against the literal goal pose of its q* (when the scenario gives
-  // one): a small image residual can hide centimetres of pose (a small, distant target).
-  std::vector<double> goal_offset_m, goal_angle_deg;
-  for (vpc::Index a = 0; a < narms; ++a) {
-    const auto& arm = sc.arms[static_cast<std::size_t>(a)];
-    if (!arm.q_star) {
-      goal_offset_m.push_back(NAN);
-      goal_angle_deg.push_back(NAN);
-      continue;
-    }
-    vpc::ArmData<double> goal(*arm.model), now(*arm.model);
-    vpc::forward_kinematics(*arm.model, *arm.q_star, goal);
-    vpc::forward_kinematics(*arm.model, last.q[static_cast<std::size_t>(a)], now);
-    goal_offset_m.push_back((now.base_T_tip.translation() - goal.base_T_tip.translation()).norm());
-    goal_angle_deg.push_back(
-        Eigen::AngleAxisd(goal.base_T_tip.linear().transpose() * now.base_T_tip.linear()).angle() *
-        180.0 / 3.14159265358979323846);
-  }
-  auto json_list = [](const std::vector<double>& v) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_num(v[i]);
-    return s + "]";
-  };
   {
     std::ofstream f(out / "summary.json");
-    f << "{\n  \"scenario\": \"" << sc.name << "\",\n";
-    f << "  \"converged\": " << (result.converged ? "true" : "false") << ",\n";
-    f << "  \"time_to_converge_s\": " << json_num(result.time_to_converge) << ",\n";
-    f << "  \"final_feature_error\": [";
-    for (std::size_t a = 0; a < camera_error.size(); ++a) {
-      f << (a ? ", " : "") << json_num(camera_error[a]);
-    }
-    f << "],\n  \"camera_goal_offset_m\": " << json_list(goal_offset_m) << ",\n";
-    f << "  \"camera_goal_angle_deg\": " << json_list(goal_angle_deg) << ",\n";
-    f << "  \"min_d_arms\": " << json_num(min_d_arms) << ",\n";
-    f << "  \"min_d_obstacle\": " << json_num(min_d_obstacle) << ",\n";
-    f << "  \"max_abs_dq\": " << json_num(max_abs_dq) << ",\n";
-    f << "  \"min_joint_limit_margin\": " << json_num(min_margin) << ",\n";
-    f << "  \"ground_truth_violations\": " << violations << ",\n";
-    f << "  \"steps\": " << solve_ms.size() << ",\n";
-    f << "  \"solve_ms\": {\"median\": " << json_num(percentile(solve_ms, 0.5))
-      << ", \"p95\": " << json_num(percentile(solve_ms, 0.95))
-      << ", \"max\": " << json_num(percentile(solve_ms, 1.0)) << "},\n";
-    f << "  \"solver_counters\": {\"evaluations\": " << evaluations
-      << ", \"unshifted_starts\": " << controller.unshifted_starts()
-      << ", \"box_screened_solves\": " << controller.box_screened_solves()
-      << ", \"screening_resolves\": " << controller.screening_resolves()
-      << ", \"separated_solves\": " << controller.separated_solves()
-      << ", \"separated_fallbacks\": " << controller.separated_fallbacks()
-      << ", \"coupled_holds\": " << controller.coupled_holds() << "},\n";
-    f << "  \"status_counts\": {";
-    bool first = true;
-    for (const auto& [k, v] : status_counts) {
-      f << (first ? "" : ", ") << "\"" << k << "\": " << v;
-      first = false;
-    }
-    f << "}\n}\n";
+    f << summary_json(sc, result, camera_error, totals, controller);
   }
+  const vpc::app::GroundTruthRecord& truth = totals.truth;
   if (!args.quiet) {
     std::printf(
         "vpc_run: %s: converged %s (t = %s s), final feature error %s, smallest distances "
         "arms %s m, obstacle %s m, max |dq| %s rad/s, solve median %s ms, max %s ms -> %s\n",
         sc.name.c_str(), result.converged ? "yes" : "no", json_num(result.time_to_converge).c_str(),
         json_num(*std::max_element(camera_error.begin(), camera_error.end())).c_str(),
-        json_num(min_d_arms).c_str(), json_num(min_d_obstacle).c_str(), num(max_abs_dq).c_str(),
-        num(percentile(solve_ms, 0.5)).c_str(), num(percentile(solve_ms, 1.0)).c_str(),
-        out.string().c_str());
+        json_num(truth.min_d_arms).c_str(), json_num(truth.min_d_obstacle).c_str(),
+        num(truth.max_abs_dq).c_str(), num(percentile(totals.solve_ms, 0.5)).c_str(),
+        num(percentile(totals.solve_ms, 1.0)).c_str(), out.string().c_str());
   }
   int rc = 0;
   if (!result.converged) {
@@ -350,9 +390,11 @@ int run(const Args& args) {
               << num(result.final_feature_error) << ")\n";
     rc = 1;
   }
+  const long violations = truth.violations.total_per_arm();
   if (violations > 0) {
     std::cerr << "vpc_run: " << sc.name << ": " << violations
-              << " ground-truth constraint violation(s), first: " << first_violation << "\n";
+              << " ground-truth constraint violation(s), first: "
+              << first_violation(*truth.violations.first) << "\n";
     rc = 3;
   }
   if (args.plots) {
@@ -370,12 +412,12 @@ int run(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Args args;
-  std::string error;
-  if (!parse_args(argc, argv, &args, &error)) {
-    std::cerr << error << "\n";
+  const CommandLine command_line = parse_args(argc, argv);
+  if (!command_line.error.empty()) {
+    std::cerr << command_line.error << "\n";
     return 2;
   }
+  const Args& args = command_line.args;
   try {
     return run(args);
   } catch (const vpc::app::ScenarioError& e) {
