@@ -7,7 +7,7 @@ packages=(
   build-essential cmake g++ clang libclang-rt-14-dev
   libeigen3-dev libnlopt-cxx-dev liburdfdom-dev libfcl-dev
   libgtest-dev libbenchmark-dev
-  libyaml-cpp-dev python3 python3-matplotlib
+  libyaml-cpp-dev python3 python3-matplotlib python3-pil
 )
 
 missing=()
