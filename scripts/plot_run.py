@@ -43,6 +43,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 GREEN, RED, BLUE, BLACK = "tab:green", "tab:red", "tab:blue", "black"
+ARM_COLORS = [BLUE, "tab:orange", "tab:purple", "tab:brown"]
+VIEW = {"elev": 22, "azim": -150}  # arms_3d.png's and arms.gif's point of view
 
 
 class RunError(Exception):
@@ -131,6 +133,19 @@ class Run:
 
     def s(self, arm, k):
         return self.col[f"s{self.s_off[arm] + k}"]
+
+    def chain(self, arm, row):
+        """The arm's link points [(x, y, z)] at a log row, without the non-finite ones."""
+        pts = [(self.col[x][row], self.col[y][row], self.col[z][row])
+               for x, y, z in self.links.get(arm, [])]
+        return [p for p in pts if all(math.isfinite(v) for v in p)]
+
+    def tip_path(self, arm, end=None):
+        """The arm's end-effector points (its last link point) of rows [0, end)."""
+        if arm not in self.links:
+            return []
+        x, y, z = (self.col[c][:end] for c in self.links[arm][-1])
+        return [p for p in zip(x, y, z) if all(math.isfinite(v) for v in p)]
 
     def _link_columns(self):
         """{arm index: [(x col, y col, z col) for each point k in order]} from the header."""
@@ -312,6 +327,21 @@ def draw_obstacle(ax, o):
     ax.scatter([c[0]], [c[1]], [c[2]], marker=".", color=BLACK, label=o["name"])
 
 
+def set_equal_axes(ax, pts):
+    """Limits of a 3D axes around the points [(x, y, z)], with an equal scale on the three axes."""
+    lo = [min(p[k] for p in pts) for k in range(3)]
+    hi = [max(p[k] for p in pts) for k in range(3)]
+    half = max(h - l for l, h in zip(lo, hi)) / 2 + 0.05
+    mid = [(l + h) / 2 for l, h in zip(lo, hi)]
+    ax.set_xlim(mid[0] - half, mid[0] + half)
+    ax.set_ylim(mid[1] - half, mid[1] + half)
+    ax.set_zlim(mid[2] - half, mid[2] + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+
+
 def plot_arms_3d(run, out_dir, written):
     if not run.links:
         print("plot_run.py: log.csv has no link-point columns (arm<i>_p<k>_x/y/z); "
@@ -320,14 +350,11 @@ def plot_arms_3d(run, out_dir, written):
     fig = plt.figure(figsize=(8, 7))
     ax = fig.add_subplot(projection="3d")
     pts = []
-    colors = [BLUE, "tab:orange", "tab:purple", "tab:brown"]
     for i, arm in enumerate(run.arms):
-        cols = run.links.get(i)
-        color = colors[i % len(colors)]
-        if cols:
+        color = ARM_COLORS[i % len(ARM_COLORS)]
+        if i in run.links:
             for row, style, tag in ((0, "--", "initial"), (len(run.t) - 1, "-", "final")):
-                chain = [(run.col[x][row], run.col[y][row], run.col[z][row]) for x, y, z in cols]
-                chain = [p for p in chain if all(math.isfinite(v) for v in p)]
+                chain = run.chain(i, row)
                 if not chain:
                     continue
                 pts += chain
@@ -335,10 +362,7 @@ def plot_arms_3d(run, out_dir, written):
                         marker="o", ms=3, label=f"{arm['name']} {tag}")
                 if tag == "initial":
                     ax.scatter(*[[v] for v in chain[-1]], marker="x", s=80, color=GREEN)
-            # End-effector path.
-            x, y, z = cols[-1]
-            path = [(a, b, c) for a, b, c in zip(run.col[x], run.col[y], run.col[z])
-                    if math.isfinite(a) and math.isfinite(b) and math.isfinite(c)]
+            path = run.tip_path(i)
             if path:
                 ax.plot(*zip(*path), ":", color=color, lw=1)
         target = arm["target"]["points"]
@@ -352,22 +376,11 @@ def plot_arms_3d(run, out_dir, written):
     for o in run.scenario.get("obstacles", []):
         draw_obstacle(ax, o)
         pts.append(tuple(o["center"]))
-    # Equal scale on the three axes.
-    lo = [min(p[k] for p in pts) for k in range(3)]
-    hi = [max(p[k] for p in pts) for k in range(3)]
-    half = max(h - l for l, h in zip(lo, hi)) / 2 + 0.05
-    mid = [(l + h) / 2 for l, h in zip(lo, hi)]
-    ax.set_xlim(mid[0] - half, mid[0] + half)
-    ax.set_ylim(mid[1] - half, mid[1] + half)
-    ax.set_zlim(mid[2] - half, mid[2] + half)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_zlabel("z (m)")
+    set_equal_axes(ax, pts)
     base = run.arms[0].get("base_link", "F_b")
     ax.set_title(f"{run.scenario.get('name', '')}: arms in {base}\n"
                  "dashed: initial, solid: final, green x: initial end effectors, red: targets")
-    ax.view_init(elev=22, azim=-150)
+    ax.view_init(**VIEW)
     ax.legend(loc="upper left", fontsize=7)
     save(fig, out_dir, "arms_3d.png", written)
 
