@@ -14,13 +14,17 @@ Reads RUN_DIR/log.csv and RUN_DIR/scenario.json (docs/scenarios.md) and writes P
   arms_3d.png          initial and final configurations in 3D with targets and obstacles, when
                        log.csv has link-point columns arm<i>_p<k>_{x,y,z} or p_<arm>_<k>_{x,y,z}
                        (Figs. 5, 8, 12, 14)
+  picks.png            when some arm of scenario.json has next_targets (pick after pick): per arm,
+                       its feature error, its target index (log.csv's target<i>) and the times
+                       summary.json's reach_times_s gives (scripts/plot_picks.py)
   model_errors.png     if RUN_DIR/model_errors.csv exists (section 5.1): the prediction errors of the
                        six models over time, log scale (Fig. 2)
   model_errors_sum.png and their sums over the run (Fig. 3)
 
 log.csv columns: t, q0..q{n-1}, dq0..dq{n-1}, s0..s{m-1}, cost, d_arms, d_obstacle, solve_ms,
-status, then optional link points; n = total dof and m = total features, arm after arm, as in
-scenario.json. Needs only python3 and matplotlib (Agg backend).
+status, source, evaluations, feature_error, then optional target0..target{arms-1} (each arm's
+current target in its sequence) and link points; n = total dof and m = total features, arm after
+arm, as in scenario.json. Needs only python3 and matplotlib (Agg backend).
 """
 
 import argparse
@@ -124,6 +128,12 @@ class Run:
         self.q_off = [sum(self.dofs[:i]) for i in range(len(self.arms))]
         self.s_off = [sum(self.nfeat[:i]) for i in range(len(self.arms))]
         self.links = self._link_columns()
+        self.summary = {}  # summary.json, optional: only picks.png's reach times use it
+        try:
+            with open(os.path.join(run_dir, "summary.json")) as f:
+                self.summary = json.load(f)
+        except (OSError, ValueError):
+            pass
 
     def q(self, arm, j):
         return self.col[f"q{self.q_off[arm] + j}"]
@@ -133,6 +143,29 @@ class Run:
 
     def s(self, arm, k):
         return self.col[f"s{self.s_off[arm] + k}"]
+
+    def targets(self, arm):
+        """The arm's target sequence: scenario.json's target, then its next_targets (if any)."""
+        return [self.arms[arm]["target"]] + list(self.arms[arm].get("next_targets") or [])
+
+    def target_index(self, arm):
+        """Per row, the index of the arm's current target in targets(arm): log.csv's column
+        target<arm>, clamped to the sequence; 0 on every row of a log without it."""
+        cells, last, out = self.col.get(f"target{arm}"), len(self.targets(arm)) - 1, []
+        for v in cells if cells is not None else [0] * len(self.t):
+            out.append(min(max(int(v), 0), last) if math.isfinite(v) else (out[-1] if out else 0))
+        return out
+
+    def arm_error(self, arm):
+        """Per row, max |s - s*| over the arm's features with the s* of its current target (the
+        largest of these over the arms is log.csv's feature_error); NaN if one is not finite."""
+        stars = [t["s_star"] for t in self.targets(arm)]
+        cols = [self.s(arm, k) for k in range(self.nfeat[arm])]
+        out = []
+        for row, k in enumerate(self.target_index(arm)):
+            errs = [abs(c[row] - v) for c, v in zip(cols, stars[k])]
+            out.append(max(errs) if errs and all(map(math.isfinite, errs)) else math.nan)
+        return out
 
     def chain(self, arm, row):
         """The arm's link points [(x, y, z)] at a log row, without the non-finite ones."""
@@ -429,8 +462,11 @@ def plot_model_errors(run, out_dir, written):
     save(fig, out_dir, "model_errors_sum.png", written)
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def run_main(doc, plotters, argv=None):
+    """The command line of plot_run.py and of its sibling scripts: RUN_DIR [--out DIR], then each
+    plotter(run, out_dir, written) in turn; 2 and one line on stderr if the run cannot be read."""
+    prog = os.path.basename(sys.argv[0])
+    parser = argparse.ArgumentParser(description=doc.split("\n\n")[0])
     parser.add_argument("run_dir", help="directory with log.csv and scenario.json")
     parser.add_argument("--out", help="output directory (default: run_dir)")
     args = parser.parse_args(argv)
@@ -439,16 +475,13 @@ def main(argv=None):
         run = Run(args.run_dir)
         os.makedirs(out_dir, exist_ok=True)
         written = []
-        plot_features(run, out_dir, written)
-        plot_joints(run, out_dir, written)
-        plot_distances(run, out_dir, written)
-        plot_arms_3d(run, out_dir, written)
-        plot_model_errors(run, out_dir, written)
+        for plot in plotters:
+            plot(run, out_dir, written)
     except RunError as e:
-        print(f"plot_run.py: {e}", file=sys.stderr)
+        print(f"{prog}: {e}", file=sys.stderr)
         return 2
     except (KeyError, IndexError, TypeError, ValueError) as e:
-        print(f"plot_run.py: {args.run_dir}: unexpected content in scenario.json or log.csv: "
+        print(f"{prog}: {args.run_dir}: unexpected content in scenario.json or log.csv: "
               f"{type(e).__name__}: {e}", file=sys.stderr)
         return 2
     for p in written:
@@ -456,5 +489,13 @@ def main(argv=None):
     return 0
 
 
+def main(argv=None):
+    import plot_picks  # here, not at the top: it imports this module
+
+    return run_main(__doc__, [plot_features, plot_joints, plot_distances, plot_arms_3d,
+                              plot_picks.plot_picks, plot_model_errors], argv)
+
+
 if __name__ == "__main__":
+    sys.modules.setdefault("plot_run", sys.modules[__name__])  # the sibling scripts import it
     sys.exit(main())
