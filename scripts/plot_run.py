@@ -3,8 +3,8 @@
 
 Usage: plot_run.py RUN_DIR [--out DIR]
 
-Reads RUN_DIR/log.csv and RUN_DIR/scenario.json (docs/scenarios.md) and writes PNGs into DIR
-(default RUN_DIR):
+Reads RUN_DIR/log.csv and RUN_DIR/scenario.json (docs/scenarios.md) and writes these figures
+into DIR (default RUN_DIR):
 
   features_arm<i>.png  feature trajectories in each camera's image: initial (green), final (red),
                        desired (blue x) points, image bounds (Figs. 4, 7, 13a, 15)
@@ -20,11 +20,15 @@ Reads RUN_DIR/log.csv and RUN_DIR/scenario.json (docs/scenarios.md) and writes P
   model_errors.png     if RUN_DIR/model_errors.csv exists (section 5.1): the prediction errors of the
                        six models over time, log scale (Fig. 2)
   model_errors_sum.png and their sums over the run (Fig. 3)
+  arms.gif             an animation of the arms, their end-effector trails, the obstacles and the
+                       targets over the run, in arms_3d.png's view (scripts/animate_run.py); needs
+                       Pillow and the link-point columns, else skipped with one line on stderr
 
 log.csv columns: t, q0..q{n-1}, dq0..dq{n-1}, s0..s{m-1}, cost, d_arms, d_obstacle, solve_ms,
 status, source, evaluations, feature_error, then optional target0..target{arms-1} (each arm's
 current target in its sequence) and link points; n = total dof and m = total features, arm after
-arm, as in scenario.json. Needs only python3 and matplotlib (Agg backend).
+arm, as in scenario.json. Needs only python3 and matplotlib (Agg backend), and Pillow for
+arms.gif (Debian: python3-pil).
 """
 
 import argparse
@@ -490,10 +494,11 @@ def run_main(doc, plotters, argv=None):
 
 
 def main(argv=None):
-    import plot_picks  # here, not at the top: it imports this module
+    import animate_run  # here, not at the top: they import this module
+    import plot_picks
 
     return run_main(__doc__, [plot_features, plot_joints, plot_distances, plot_arms_3d,
-                              plot_picks.plot_picks, plot_model_errors], argv)
+                              plot_picks.plot_picks, plot_model_errors, animate_run.animate], argv)
 
 
 if __name__ == "__main__":
