@@ -14,12 +14,12 @@
 
 namespace {
 
-constexpr std::size_t kSamples = 1024;  // random inputs, cycled (a power of 2)
+constexpr std::size_t kCameraSamples = 1024;  // random inputs, cycled (a power of 2)
 
 // Points of the camera frame in front of the camera (z in [0.5, 1.5] m).
 std::vector<vpc::Vec3> camera_points() {
   vpc::test::Random rng(13);
-  std::vector<vpc::Vec3> p(kSamples);
+  std::vector<vpc::Vec3> p(kCameraSamples);
   for (vpc::Vec3& v : p)
     v = vpc::Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(0.5, 1.5));
   return p;
@@ -37,7 +37,7 @@ void BM_Project(benchmark::State& state) {
     benchmark::DoNotOptimize(status);
     benchmark::DoNotOptimize(s.data());
     benchmark::DoNotOptimize(J.data());
-    i = (i + 1) % kSamples;
+    i = (i + 1) % kCameraSamples;
   }
 }
 BENCHMARK(BM_Project)->ArgName("jacobian")->Arg(0)->Arg(1)->Apply(vpc::bench::spread);
@@ -50,7 +50,7 @@ void BM_InteractionMatrix(benchmark::State& state) {
     const vpc::Vec2 s = p[i].head<2>() / p[i].z();
     const vpc::Matrix26<double> L = vpc::interaction_matrix(s, p[i].z());
     benchmark::DoNotOptimize(L.data());
-    i = (i + 1) % kSamples;
+    i = (i + 1) % kCameraSamples;
   }
 }
 BENCHMARK(BM_InteractionMatrix)->Apply(vpc::bench::spread);
@@ -61,7 +61,7 @@ void BM_StackedInteractionMatrix(benchmark::State& state) {
   const vpc::Index n = static_cast<vpc::Index>(state.range(0));
   const std::vector<vpc::Vec3> p = camera_points();
   std::vector<vpc::VecX> S, z;
-  for (std::size_t k = 0; k + static_cast<std::size_t>(n) <= kSamples;
+  for (std::size_t k = 0; k + static_cast<std::size_t>(n) <= kCameraSamples;
        k += static_cast<std::size_t>(n)) {
     S.emplace_back(2 * n);
     z.emplace_back(n);
@@ -88,7 +88,7 @@ void BM_FeatureDepthVelocity(benchmark::State& state) {
   const bool derivatives = state.range(0) != 0;
   const std::vector<vpc::Vec3> p = camera_points();
   vpc::test::Random rng(17);
-  std::vector<vpc::Vector6<double>> twist(kSamples);
+  std::vector<vpc::Vector6<double>> twist(kCameraSamples);
   for (vpc::Vector6<double>& t : twist) t = rng.vector(6, -0.5, 0.5);
   vpc::Matrix2<double> J_sd_s;
   vpc::Vec2 J_sd_z;
@@ -107,7 +107,7 @@ void BM_FeatureDepthVelocity(benchmark::State& state) {
     benchmark::DoNotOptimize(J_sd_z.data());
     benchmark::DoNotOptimize(J_zd_s.data());
     benchmark::DoNotOptimize(J_zd_z);
-    i = (i + 1) % kSamples;
+    i = (i + 1) % kCameraSamples;
   }
 }
 BENCHMARK(BM_FeatureDepthVelocity)

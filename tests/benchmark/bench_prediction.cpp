@@ -14,10 +14,10 @@
 namespace {
 
 constexpr vpc::Index kPoints = 4;
-constexpr vpc::Index kHorizon = 5;
+constexpr vpc::Index kPredictionHorizon = 5;
 constexpr double kDt = 0.05;
 
-const vpc::ArmModel<double>& pr2_right() {
+const vpc::ArmModel<double>& prediction_arm() {
   static const vpc::ArmModel<double> model = vpc::test::pr2_arm("r");
   return model;
 }
@@ -26,7 +26,7 @@ void bm_predict(benchmark::State& state,
                 vpc::PredictionModel model,
                 vpc::DepthPolicy depth,
                 bool sensitivities) {
-  const vpc::ArmModel<double>& arm = pr2_right();
+  const vpc::ArmModel<double>& arm = prediction_arm();
   vpc::test::Random rng(7);
   const vpc::VecX q0 = rng.vector(7, -1.0, 1.0);
   vpc::ArmData<double> data(arm);
@@ -37,8 +37,8 @@ void bm_predict(benchmark::State& state,
     z0(p) = rng.uniform(0.5, 1.0);
     z_star(p) = 0.6;
   }
-  const vpc::VecX dq = rng.vector(7 * kHorizon, -0.3, 0.3);
-  vpc::FeaturePredictor<double> predictor(arm, kPoints, kHorizon);
+  const vpc::VecX dq = rng.vector(7 * kPredictionHorizon, -0.3, 0.3);
+  vpc::FeaturePredictor<double> predictor(arm, kPoints, kPredictionHorizon);
   for (auto _ : state) {
     const vpc::PredictionStatus status =
         predictor.predict(model, depth, s0, z0, z_star, q0, dq, kDt, sensitivities);
@@ -50,7 +50,7 @@ void bm_predict(benchmark::State& state,
 }
 
 // BM_Predict/<model>/<depth>/sens:0|1.
-const bool kRegistered = [] {
+const bool kPredictionRegistered = [] {
   for (vpc::PredictionModel m : {vpc::PredictionModel::Global, vpc::PredictionModel::LocalEuler,
                                  vpc::PredictionModel::LocalRK4}) {
     for (vpc::DepthPolicy d : {vpc::DepthPolicy::Real, vpc::DepthPolicy::Desired}) {

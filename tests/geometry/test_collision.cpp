@@ -38,10 +38,10 @@ using vpc::Pose;
 using vpc::Vec3;
 using vpc::VecX;
 
-const std::string kModels = VPC_MODELS_DIR;
+const std::string kCollisionModels = VPC_MODELS_DIR;
 
 // The paper's setting: right arm first, left arm second (pr2_convention.hpp).
-struct TwoArms {
+struct PaperArms {
   vpc::ArmModel<double> right = pr2_arm("r");
   vpc::ArmModel<double> left = pr2_arm("l");
   std::vector<const vpc::ArmModel<double>*> models() const { return {&right, &left}; }
@@ -91,7 +91,7 @@ void expect_gradient_matches(
 // Paper §5, q_init (both arms straight forward): the right arm is 0.115 m from the point obstacle
 // (0.79, -0.27, -0.08) and the arms are 0.376 m apart (Fig. 16 at t = 0).
 TEST(DistanceSet, Pr2PaperInitialConfiguration) {
-  const TwoArms arms;
+  const PaperArms arms;
   const DistanceSet set(arms.models(),
                         {Obstacle::sphere(Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")});
   ASSERT_EQ(set.size(), 16 + 8);
@@ -118,7 +118,7 @@ TEST(DistanceSet, Pr2PaperInitialConfiguration) {
 
 // Layout: inter-arm pairs first (arm, link, link), then link–obstacle pairs; labels name them.
 TEST(DistanceSet, PairLayoutAndLabels) {
-  const TwoArms arms;
+  const PaperArms arms;
   const DistanceSet set(arms.models(), {Obstacle::sphere(Vec3(0.5, 0, 0), 0.1, "ball"),
                                         Obstacle::box(Pose::Identity(), Vec3(1, 1, 0.1), "table")});
   ASSERT_EQ(set.size(), 16 + 2 * 4 * 2);
@@ -148,7 +148,7 @@ TEST(DistanceSet, PairLayoutAndLabels) {
 // Every distance gradient against central differences of FK + distance at random configurations,
 // with capsule radii and every obstacle shape.
 TEST(DistanceSet, GradientMatchesFiniteDifferencesAtRandomConfigurations) {
-  const TwoArms arms;
+  const PaperArms arms;
   vpc::DistanceSetOptions options;
   options.link_radius = 0.03;
   const DistanceSet set(
@@ -173,7 +173,7 @@ TEST(DistanceSet, GradientMatchesFiniteDifferencesAtRandomConfigurations) {
 // where the closest points slide fast along the links; and the exactly parallel q_init itself,
 // whose translational derivatives (lift and pan of a straight arm) are still exact.
 TEST(DistanceSet, GradientMatchesFiniteDifferencesForNearlyParallelLinks) {
-  const TwoArms arms;
+  const PaperArms arms;
   const DistanceSet set(arms.models(), {});
   const Evaluator ev{set, arms.models()};
   vpc::test::Random rng;
@@ -192,7 +192,7 @@ TEST(DistanceSet, GradientMatchesFiniteDifferencesForNearlyParallelLinks) {
 // found by bisecting the right pan between a configuration with the arms apart and one where they
 // come closer than the target.
 TEST(DistanceSet, GradientMatchesFiniteDifferencesForLinksAboutToTouch) {
-  const TwoArms arms;
+  const PaperArms arms;
   const DistanceSet set(arms.models(), {Obstacle::sphere(Vec3(0.5, -0.2, 0.0), 0.05, "ball")});
   const Evaluator ev{set, arms.models()};
   const auto closest_links = [&](const VecX& q) { return ev.distances(q).head(16).minCoeff(); };
@@ -224,7 +224,7 @@ TEST(DistanceSet, GradientMatchesFiniteDifferencesForLinksAboutToTouch) {
 
 // A moving obstacle is measured at the requested time; its gradient is still in q only.
 TEST(DistanceSet, MovingObstacleUsesTheRequestedTime) {
-  const TwoArms arms;
+  const PaperArms arms;
   const Obstacle ball =
       Obstacle::sphere(Vec3(0.5, -0.188, 0.3), 0.0, "ball").with_motion([](double t) {
         Pose p = Pose::Identity();
@@ -247,7 +247,7 @@ TEST(DistanceSet, MovingObstacleUsesTheRequestedTime) {
 
 // Per-link radii: every distance shrinks by the radii of its links.
 TEST(DistanceSet, PerLinkRadiiShiftTheDistances) {
-  const TwoArms arms;
+  const PaperArms arms;
   const std::vector<Obstacle> obstacles = {Obstacle::sphere(Vec3(0.79, -0.27, -0.08), 0.0)};
   const DistanceSet bare(arms.models(), obstacles);
   std::vector<vpc::LinkGeometry<double>> links = {vpc::LinkGeometry<double>(arms.right, 0.04),
@@ -268,9 +268,9 @@ TEST(DistanceSet, PerLinkRadiiShiftTheDistances) {
 
 // Three arms (the PR2 pair and a third arm above them): all pairs of arms, columns in model order.
 TEST(DistanceSet, ThreeArmsStackTheirJoints) {
-  const TwoArms arms;
+  const PaperArms arms;
   const auto third = vpc::ArmModel<double>::from_urdf_file(
-      kModels + "/third_arm.urdf", "torso_lift_link", "c_camera_optical_frame");
+      kCollisionModels + "/third_arm.urdf", "torso_lift_link", "c_camera_optical_frame");
   const vpc::LinkGeometry<double> third_links(third);
   const std::vector<const vpc::ArmModel<double>*> models = {&arms.right, &arms.left, &third};
   const DistanceSet set(models, {Obstacle::sphere(Vec3(0.4, 0.0, 0.2), 0.02)});
@@ -287,7 +287,7 @@ TEST(DistanceSet, ThreeArmsStackTheirJoints) {
 }
 
 TEST(DistanceSet, SizeMismatchesThrow) {
-  const TwoArms arms;
+  const PaperArms arms;
   const DistanceSet set(arms.models(), {Obstacle::sphere(Vec3::Zero(), 0.1)});
   vpc::ArmData<double> dr(arms.right), dl(arms.left);
   VecX d(set.size());
@@ -303,8 +303,8 @@ TEST(DistanceSet, SizeMismatchesThrow) {
   bad.link_radius = -0.1;
   EXPECT_THROW(DistanceSet(arms.models(), {}, bad), vpc::InvalidArgument);
   // A link geometry built for a different model.
-  const auto planar = vpc::ArmModel<double>::from_urdf_file(kModels + "/planar_2dof.urdf", "base",
-                                                            "camera_optical_frame");
+  const auto planar = vpc::ArmModel<double>::from_urdf_file(kCollisionModels + "/planar_2dof.urdf",
+                                                            "base", "camera_optical_frame");
   EXPECT_THROW(
       DistanceSet(arms.models(),
                   {vpc::LinkGeometry<double>(arms.right), vpc::LinkGeometry<double>(planar)}, {}),
@@ -313,7 +313,7 @@ TEST(DistanceSet, SizeMismatchesThrow) {
 
 // compute() neither allocates nor moves the caller's buffers (sphere obstacles: the paper's case).
 TEST(DistanceSet, ComputeDoesNotAllocate) {
-  const TwoArms arms;
+  const PaperArms arms;
   const DistanceSet set(arms.models(),
                         {Obstacle::sphere(Vec3(0.79, -0.27, -0.08), 0.0),
                          Obstacle::sphere(Vec3(0.5, 0.3, 0.1), 0.05).with_motion([](double t) {

@@ -23,7 +23,7 @@ using vpc::Obstacle;
 using vpc::Pose;
 using vpc::Vec3;
 
-Vec3 random_unit(vpc::test::Random& rng) {
+Vec3 random_direction(vpc::test::Random& rng) {
   Vec3 v;
   do {
     v = rng.vec3(-1, 1);
@@ -125,7 +125,7 @@ void random_pair(vpc::test::Random& rng, PairKind kind, Vec3* a0, Vec3* a1, Vec3
       }
       break;
     case PairKind::NearlyParallel: {
-      const Vec3 axis = d.cross(random_unit(rng)).normalized();
+      const Vec3 axis = d.cross(random_direction(rng)).normalized();
       *b1 = *b0 + Eigen::AngleAxisd(std::pow(10.0, rng.uniform(-6, -2)), axis) * d *
                       rng.uniform(0.1, 2.0);
       break;
@@ -161,7 +161,7 @@ void random_pair(vpc::test::Random& rng, PairKind kind, Vec3* a0, Vec3* a1, Vec3
       *b0 = *a0 + (*a1 - *a0) * rng.uniform(0.0, 1.0);
       break;
     case PairKind::Short:
-      *a1 = *a0 + random_unit(rng) * std::pow(10.0, rng.uniform(-9, -3));
+      *a1 = *a0 + random_direction(rng) * std::pow(10.0, rng.uniform(-9, -3));
       break;
   }
 }
@@ -233,9 +233,9 @@ TEST(FclDistance, NearlyParallelAccuracyComparedWithFcl) {
   vpc::test::Random rng;
   double worst_vpc = 0.0, worst_fcl = 0.0;
   for (int trial = 0; trial < vpc::test::test_trials(2000); ++trial) {
-    const Vec3 d = random_unit(rng);
+    const Vec3 d = random_direction(rng);
     const double angle = std::pow(10.0, rng.uniform(-12, -4));
-    const Vec3 n = d.cross(random_unit(rng)).normalized();  // turn d about n: e stays ⟂ n
+    const Vec3 n = d.cross(random_direction(rng)).normalized();  // turn d about n: e stays ⟂ n
     const Vec3 e = (Eigen::AngleAxisd(angle, n) * d).normalized();
     const Vec3 c = rng.vec3(-1, 1);
     const double gap = trial % 2 == 0 ? 0.0 : rng.uniform(0.0, 0.2);
@@ -448,8 +448,8 @@ TEST(FclDistance, ObstacleDistancesAgreeWithSurfaceSampling) {
     Obstacle o = shape == 0   ? Obstacle::box(pose, h)
                  : shape == 1 ? Obstacle::cylinder(pose, 0.2, 0.5)
                               : Obstacle::capsule(pose, 0.15, 0.4);
-    const Vec3 a0 = random_unit(rng) * rng.uniform(0.8, 1.5);
-    const Vec3 a1 = a0 + random_unit(rng) * rng.uniform(0.1, 0.8);
+    const Vec3 a0 = random_direction(rng) * rng.uniform(0.8, 1.5);
+    const Vec3 a1 = a0 + random_direction(rng) * rng.uniform(0.1, 0.8);
     const double d = vpc::capsule_obstacle_distance(a0, a1, 0.0, o).distance;
     if (d < 1e-3) continue;  // a link through the surface: sampling only bounds from above
     double sampled = std::numeric_limits<double>::infinity();

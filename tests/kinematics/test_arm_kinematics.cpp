@@ -16,11 +16,11 @@ namespace {
 
 using vpc::test::pr2_arm;
 
-const std::string kModels = VPC_MODELS_DIR;
-constexpr double kPi = 3.14159265358979323846;
+const std::string kArmModels = VPC_MODELS_DIR;
+constexpr double kArmPi = 3.14159265358979323846;
 
 vpc::ArmModel<double> planar() {
-  return vpc::ArmModel<double>::from_urdf_file(kModels + "/planar_2dof.urdf", "base",
+  return vpc::ArmModel<double>::from_urdf_file(kArmModels + "/planar_2dof.urdf", "base",
                                                "camera_optical_frame");
 }
 
@@ -109,7 +109,7 @@ TEST(ArmKinematics, Pr2AtThePapersConfigurations) {
   EXPECT_MATRIX_NEAR(dl.base_T_tip.translation(), vpc::Vec3(1.001, 0.188, 0), 1e-9);
   // Section 5.2 q* of the right arm in the URDF convention.
   vpc::VecX q(7);
-  q << -kPi / 16, kPi / 8, 0, -kPi / 4, 0, -kPi / 8, 0;
+  q << -kArmPi / 16, kArmPi / 8, 0, -kArmPi / 4, 0, -kArmPi / 8, 0;
   vpc::forward_kinematics(right, q, dr);
   EXPECT_MATRIX_NEAR(dr.base_T_tip.translation(), pr2_tool_by_hand(q, -0.188), 1e-9);
   EXPECT_MATRIX_NEAR(dr.base_T_tip.translation(), vpc::Vec3(0.876, -0.362, 0.097), 1e-3);
@@ -128,8 +128,8 @@ TEST(ArmKinematics, Pr2AtThePapersConfigurations) {
 TEST(ArmKinematics, Pr2LimitsAndContinuousJoints) {
   const auto right = pr2_arm("r");
   const auto left = pr2_arm("l");
-  EXPECT_NEAR(right.lower_limits()(0), -kPi / 4 - 1.5, 1e-9);
-  EXPECT_NEAR(left.upper_limits()(0), kPi / 4 + 1.5, 1e-9);
+  EXPECT_NEAR(right.lower_limits()(0), -kArmPi / 4 - 1.5, 1e-9);
+  EXPECT_NEAR(left.upper_limits()(0), kArmPi / 4 + 1.5, 1e-9);
   EXPECT_NEAR(right.lower_limits()(2), -3.9, 1e-12);
   EXPECT_NEAR(left.upper_limits()(2), 3.9, 1e-12);
   EXPECT_NEAR(right.upper_limits()(3), 0.0, 1e-12);
@@ -199,7 +199,7 @@ TEST(ArmKinematics, PointJacobianMatchesFiniteDifferences) {
 
 TEST(ArmKinematics, PrismaticJoint) {
   const auto model =
-      vpc::ArmModel<double>::from_urdf_file(kModels + "/planar_prismatic.urdf", "base", "tip");
+      vpc::ArmModel<double>::from_urdf_file(kArmModels + "/planar_prismatic.urdf", "base", "tip");
   ASSERT_EQ(model.dof(), 2);
   EXPECT_EQ(model.joint_type(1), vpc::JointType::Prismatic);
   vpc::ArmData<double> data(model);
@@ -215,7 +215,7 @@ TEST(ArmKinematics, PrismaticJoint) {
 }
 
 TEST(ArmKinematics, FloatAgreesWithDouble) {
-  const auto chain = vpc::parse_urdf_chain_file(kModels + "/pr2_arms.urdf", "torso_lift_link",
+  const auto chain = vpc::parse_urdf_chain_file(kArmModels + "/pr2_arms.urdf", "torso_lift_link",
                                                 "r_camera_optical_frame");
   const vpc::ArmModel<double> md(chain);
   const vpc::ArmModel<float> mf(chain);

@@ -14,7 +14,7 @@
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPr2Pi = 3.14159265358979323846;
 using Vec7 = Eigen::Matrix<double, 7, 1>;
 
 Vec7 vec7(double a, double b, double c, double d, double e, double f, double g) {
@@ -41,15 +41,15 @@ void expect_invalid(F&& fn,
 
 TEST(Pr2Convention, SignAndOffset) {
   EXPECT_MATRIX_NEAR(vpc::pr2_paper_sign(), vec7(1, -1, 1, -1, 1, -1, 1), 0.0);
-  EXPECT_MATRIX_NEAR(vpc::pr2_paper_offset(), vec7(0, kPi / 2, 0, 0, 0, 0, 0), 0.0);
+  EXPECT_MATRIX_NEAR(vpc::pr2_paper_offset(), vec7(0, kPr2Pi / 2, 0, 0, 0, 0, 0), 0.0);
 }
 
 TEST(Pr2Convention, SingleArmMapping) {
   const Vec7 q_paper = vec7(0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7);
   EXPECT_MATRIX_NEAR(vpc::paper_to_urdf(q_paper),
-                     vec7(0.1, kPi / 2 - 0.2, 0.3, -0.4, 0.5, -0.6, 0.7), 1e-15);
+                     vec7(0.1, kPr2Pi / 2 - 0.2, 0.3, -0.4, 0.5, -0.6, 0.7), 1e-15);
   EXPECT_MATRIX_NEAR(vpc::urdf_to_paper(q_paper),
-                     vec7(0.1, kPi / 2 - 0.2, 0.3, -0.4, 0.5, -0.6, 0.7), 1e-15);
+                     vec7(0.1, kPr2Pi / 2 - 0.2, 0.3, -0.4, 0.5, -0.6, 0.7), 1e-15);
 }
 
 // paper -> urdf -> paper and urdf -> paper -> urdf are the identity, for 1, 2 and 3 arms.
@@ -84,8 +84,9 @@ TEST(Pr2Convention, QInitIsTheUrdfZero) {
 TEST(Pr2Convention, QStar52MapsToTheTabulatedUrdfValues) {
   const Eigen::VectorXd q = vpc::paper_to_urdf(vpc::pr2_paper_q_star_5_2());
   ASSERT_EQ(q.size(), 14);
-  EXPECT_MATRIX_NEAR(q.head<7>(), vec7(-kPi / 16, kPi / 8, 0, -kPi / 4, 0, -kPi / 8, 0), 1e-15);
-  EXPECT_MATRIX_NEAR(q.tail<7>(), vec7(kPi / 16, 0, kPi / 4, -kPi / 8, 0, 0, 0), 1e-15);
+  EXPECT_MATRIX_NEAR(q.head<7>(), vec7(-kPr2Pi / 16, kPr2Pi / 8, 0, -kPr2Pi / 4, 0, -kPr2Pi / 8, 0),
+                     1e-15);
+  EXPECT_MATRIX_NEAR(q.tail<7>(), vec7(kPr2Pi / 16, 0, kPr2Pi / 4, -kPr2Pi / 8, 0, 0, 0), 1e-15);
   // §5.4 uses the same q*.
   EXPECT_MATRIX_NEAR(vpc::pr2_paper_q_star_5_4(), vpc::pr2_paper_q_star_5_2(), 0.0);
 }
