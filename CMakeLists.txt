@@ -7,6 +7,9 @@ option(VPC_BUILD_BENCHMARKS "Build vpc_bench (Google Benchmark)" ${PROJECT_IS_TO
 option(VPC_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets" OFF)
 option(VPC_SANITIZE "Build the project's own targets with ASan+UBSan" OFF)
 option(VPC_BUILD_FUZZERS "Build the libFuzzer targets (clang only; scripts/fuzz.sh)" OFF)
+# Unity builds of the test executables and of vpc_bench (tests/CMakeLists.txt says why and what
+# it asks of the test files).
+option(VPC_UNITY_BUILD "One translation unit each for vpc_tests, vpc_tests_alloc, vpc_bench" ON)
 
 if(PROJECT_IS_TOP_LEVEL)
   set(CMAKE_EXPORT_COMPILE_COMMANDS ON)

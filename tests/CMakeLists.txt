@@ -1,13 +1,59 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-# vpc_add_test(<name> <sources...>): one GoogleTest executable, discovered by ctest.
-function(vpc_add_test name)
-  add_executable(${name} ${ARGN})
+# How the tests are built
+# -----------------------
+# Adding a test file: put tests/<folder>/test_<what>.cpp into the folder and its name into the
+# folder's vpc_add_tests(...) list (tests/<folder>/CMakeLists.txt). Nothing else.
+#
+# vpc_add_tests(<files...>) puts each file into one of two shared GoogleTest executables:
+#   vpc_tests        the files that do not count heap allocations;
+#   vpc_tests_alloc  the files that include "support/allocation_counter.hpp" (CMake reads the
+#                    file when it configures): that header replaces the global operator new and
+#                    configures Eigen, so these files never share an executable with the others.
+# With VPC_UNITY_BUILD=ON (the default) each of the two is ONE translation unit (a CMake unity
+# build). Why: GCC spends 30-40 s instantiating the vpc headers' templates in every translation
+# unit that includes vpc/vpc.hpp, whatever the file itself adds, and the optimizer compiles the
+# same instantiations again in each; one translation unit per group pays that once. The price:
+# the files of a group share one scope. A name at file scope, anonymous namespaces included
+# (kPi, TwoArms, a helper function), must not be defined in two files of a group; a clash is a
+# compile error ("redefinition of ..."), fixed by renaming in the new file. Re-run CMake when a
+# file gains or loses the allocation_counter.hpp include (a change of a list re-runs it anyway).
+# -DVPC_UNITY_BUILD=OFF compiles one translation unit per file (vpc_tests links them; each
+# allocation-counting file is an executable of its own): quicker while editing one file, and it
+# checks that each file includes what it uses.
+#
+# vpc_add_test(<name> <sources...>): a GoogleTest executable of its own (tests/apps uses it), for
+# a file that needs other libraries or must not share the scope of the others.
+#
+# Either way every TEST is one ctest test named Suite.Name (gtest_discover_tests); select them
+# with `ctest -R <regex>`.
+function(vpc_test_target name)
   target_link_libraries(${name} PRIVATE vpc::vpc vpc_warnings GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+endfunction()
+
+function(vpc_add_test name)
+  add_executable(${name} ${ARGN})
+  vpc_test_target(${name})
+endfunction()
+
+function(vpc_add_tests)
+  foreach(_file ${ARGN})
+    get_filename_component(_file ${_file} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    if(NOT EXISTS ${_file})
+      message(FATAL_ERROR "vpc_add_tests: no file ${_file}")
+    endif()
+    file(STRINGS ${_file} _counts
+         REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<]support/allocation_counter\\.hpp[\">]")
+    if(_counts)
+      set_property(GLOBAL APPEND PROPERTY VPC_ALLOC_TEST_SOURCES ${_file})
+    else()
+      set_property(GLOBAL APPEND PROPERTY VPC_TEST_SOURCES ${_file})
+    endif()
+  endforeach()
 endfunction()
 
 # One folder per header group, mirroring include/vpc/.
@@ -16,6 +62,25 @@ foreach(_dir core camera kinematics prediction geometry control simulation integ
     add_subdirectory(${_dir})
   endif()
 endforeach()
+
+# The shared executables, from the files the folders listed (in the folders' order).
+get_property(_sources GLOBAL PROPERTY VPC_TEST_SOURCES)
+if(_sources)
+  vpc_add_test(vpc_tests ${_sources})
+  if(VPC_UNITY_BUILD)
+    set_target_properties(vpc_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
+endif()
+get_property(_sources GLOBAL PROPERTY VPC_ALLOC_TEST_SOURCES)
+if(_sources AND VPC_UNITY_BUILD)
+  vpc_add_test(vpc_tests_alloc ${_sources})
+  set_target_properties(vpc_tests_alloc PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+else()
+  foreach(_src ${_sources})
+    get_filename_component(_name ${_src} NAME_WE)
+    vpc_add_test(${_name} ${_src})
+  endforeach()
+endif()
 
 # Package checks (they test the build and install, not the code: the sanitizer run skips them).
 option(VPC_PACKAGE_TESTS "Test that each header compiles alone and that the install is usable" ON)

@@ -9,6 +9,11 @@ if(NOT TARGET vpc_app)
 endif()
 if(_vpc_bench_sources)
   add_executable(vpc_bench ${_vpc_bench_sources})
+  # One translation unit (VPC_UNITY_BUILD): the vpc headers cost each one 30-40 s of GCC's time.
+  # Names at file scope, anonymous namespaces included, must differ between the bench_*.cpp.
+  if(VPC_UNITY_BUILD)
+    set_target_properties(vpc_bench PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
   target_link_libraries(vpc_bench PRIVATE vpc::vpc vpc_warnings benchmark::benchmark_main)
   target_include_directories(vpc_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(vpc_bench PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")

@@ -1,2 +1,1 @@
-vpc_add_test(test_pinhole_camera test_pinhole_camera.cpp)
-vpc_add_test(test_interaction_matrix test_interaction_matrix.cpp)
+vpc_add_tests(test_pinhole_camera.cpp test_interaction_matrix.cpp)

@@ -1,5 +1,2 @@
-vpc_add_test(test_nlopt_solver test_nlopt_solver.cpp)
-vpc_add_test(test_vpc_problem test_vpc_problem.cpp)
-vpc_add_test(test_vpc_controller test_vpc_controller.cpp)
-vpc_add_test(test_controller_faults test_controller_faults.cpp)
-vpc_add_test(test_solver_view test_solver_view.cpp)
+vpc_add_tests(test_nlopt_solver.cpp test_vpc_problem.cpp test_vpc_controller.cpp
+              test_controller_faults.cpp test_solver_view.cpp)

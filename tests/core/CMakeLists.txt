@@ -1,1 +1,1 @@
-vpc_add_test(test_input_validation test_input_validation.cpp)
+vpc_add_tests(test_input_validation.cpp)

@@ -1,4 +1,2 @@
-vpc_add_test(test_segment_distance test_segment_distance.cpp)
-vpc_add_test(test_fcl_distance test_fcl_distance.cpp)
-vpc_add_test(test_link_geometry test_link_geometry.cpp)
-vpc_add_test(test_collision test_collision.cpp)
+vpc_add_tests(test_segment_distance.cpp test_fcl_distance.cpp test_link_geometry.cpp
+              test_collision.cpp)

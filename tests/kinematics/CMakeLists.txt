@@ -1,5 +1,4 @@
-vpc_add_test(test_urdf_chain test_urdf_chain.cpp)
-vpc_add_test(test_arm_kinematics test_arm_kinematics.cpp)
+vpc_add_tests(test_urdf_chain.cpp test_arm_kinematics.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_pr2_convention.cpp)
-  vpc_add_test(test_pr2_convention test_pr2_convention.cpp)
+  vpc_add_tests(test_pr2_convention.cpp)
 endif()

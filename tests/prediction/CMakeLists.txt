@@ -1,1 +1,1 @@
-vpc_add_test(test_feature_predictor test_feature_predictor.cpp)
+vpc_add_tests(test_feature_predictor.cpp)

@@ -1,1 +1,1 @@
-vpc_add_test(test_simulator test_simulator.cpp)
+vpc_add_tests(test_simulator.cpp)
