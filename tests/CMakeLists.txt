@@ -89,7 +89,11 @@ if(NOT VPC_PACKAGE_TESTS)
 endif()
 
 # Every public header compiles on its own (C++17, the floor), and the umbrella header, which
-# includes them all, compiles as C++20 too.
+# includes them all, compiles as C++20 too. The objects are part of the build (make packs their
+# 22 translation units, 200 s of GCC's time, with the others on both cores) and the test checks
+# that they are up to date, compiling what changed since; a header that does not compile alone
+# fails the build and this test. Never unity-built, whatever CMAKE_UNITY_BUILD says: each
+# header needs a translation unit of its own.
 file(GLOB_RECURSE _vpc_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/vpc/*.hpp)
 set(_vpc_header_sources)
@@ -99,24 +103,27 @@ foreach(_h ${_vpc_headers})
   file(GENERATE OUTPUT ${_src} CONTENT "#include <${_h}>\n#include <${_h}>  // include guard\n")
   list(APPEND _vpc_header_sources ${_src})
 endforeach()
-add_library(vpc_headers_cxx17 OBJECT EXCLUDE_FROM_ALL ${_vpc_header_sources})
+add_library(vpc_headers_cxx17 OBJECT ${_vpc_header_sources})
 set(_vpc_umbrella ${CMAKE_CURRENT_BINARY_DIR}/headers/umbrella_cxx20.cpp)
 file(GENERATE OUTPUT ${_vpc_umbrella} CONTENT "#include <vpc/vpc.hpp>\n")
-add_library(vpc_headers_cxx20 OBJECT EXCLUDE_FROM_ALL ${_vpc_umbrella})
+add_library(vpc_headers_cxx20 OBJECT ${_vpc_umbrella})
 foreach(_std 17 20)
   target_link_libraries(vpc_headers_cxx${_std} PRIVATE vpc::vpc vpc_warnings)
   set_target_properties(vpc_headers_cxx${_std} PROPERTIES CXX_STANDARD ${_std}
-                                                          CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+                                                          CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
+                                                          UNITY_BUILD OFF)
 endforeach()
 add_test(NAME headers_compile_alone
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --parallel 2 --target
                  vpc_headers_cxx17 vpc_headers_cxx20)
+# Serial (ctest runs it last, alone): it may re-run CMake and compile on both cores.
 set_tests_properties(headers_compile_alone PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
-# A consumer project builds against a fresh `cmake --install` of this tree.
+# A consumer project builds against a fresh `cmake --install` of this tree. One compiler process:
+# it runs beside the other tests.
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
                  -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -P
                  ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
