@@ -16,6 +16,12 @@ if(PROJECT_IS_TOP_LEVEL)
   if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
   endif()
+  # ccache, when installed, for rebuilds (a fresh clone gains nothing: nothing is cached yet). A
+  # launcher given on the command line (-DCMAKE_CXX_COMPILER_LAUNCHER=...) wins.
+  find_program(VPC_CCACHE ccache)
+  if(VPC_CCACHE AND NOT DEFINED CMAKE_CXX_COMPILER_LAUNCHER)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${VPC_CCACHE})
+  endif()
 endif()
 
 include(GNUInstallDirs)
