@@ -40,11 +40,12 @@ target_include_directories(vpc INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}
 target_link_libraries(vpc INTERFACE Eigen3::Eigen NLopt::nlopt urdfdom::urdfdom_model fcl)
 
 # Warnings and sanitizers for the project's own targets only: never exported to consumers.
+# VPC_WARNING_FLAGS: GCC's and clang's set (the install test compiles its consumer with them too).
+set(VPC_WARNING_FLAGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wnon-virtual-dtor)
 add_library(vpc_warnings INTERFACE)
 target_compile_options(
-  vpc_warnings
-  INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion
-            -Wnon-virtual-dtor> $<$<BOOL:${VPC_WARNINGS_AS_ERRORS}>:-Werror>)
+  vpc_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:${VPC_WARNING_FLAGS}>
+                         $<$<BOOL:${VPC_WARNINGS_AS_ERRORS}>:-Werror>)
 if(VPC_SANITIZE)
   target_compile_options(vpc_warnings INTERFACE -fsanitize=address,undefined
                                                 -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

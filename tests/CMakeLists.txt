@@ -88,11 +88,11 @@ if(NOT VPC_PACKAGE_TESTS)
   return()
 endif()
 
-# Every public header compiles on its own (C++17, the floor), and the umbrella header, which
-# includes them all, compiles as C++20 too. The objects are part of the build (make packs their
-# 22 translation units, 200 s of GCC's time, with the others on both cores) and the test checks
-# that they are up to date, compiling what changed since; a header that does not compile alone
-# fails the build and this test. Never unity-built, whatever CMAKE_UNITY_BUILD says: each
+# Every public header compiles on its own as C++17, the floor (and the umbrella header as C++20:
+# install_consumer below). The objects are part of the build, so that make compiles their 21
+# translation units (190 s of GCC's time) on both cores together with the others, and the test
+# checks that they are up to date, compiling what changed since: a header that does not compile
+# alone fails the build and this test. Never unity-built, whatever CMAKE_UNITY_BUILD says: each
 # header needs a translation unit of its own.
 file(GLOB_RECURSE _vpc_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/vpc/*.hpp)
@@ -104,26 +104,31 @@ foreach(_h ${_vpc_headers})
   list(APPEND _vpc_header_sources ${_src})
 endforeach()
 add_library(vpc_headers_cxx17 OBJECT ${_vpc_header_sources})
-set(_vpc_umbrella ${CMAKE_CURRENT_BINARY_DIR}/headers/umbrella_cxx20.cpp)
-file(GENERATE OUTPUT ${_vpc_umbrella} CONTENT "#include <vpc/vpc.hpp>\n")
-add_library(vpc_headers_cxx20 OBJECT ${_vpc_umbrella})
-foreach(_std 17 20)
-  target_link_libraries(vpc_headers_cxx${_std} PRIVATE vpc::vpc vpc_warnings)
-  set_target_properties(vpc_headers_cxx${_std} PROPERTIES CXX_STANDARD ${_std}
-                                                          CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
-                                                          UNITY_BUILD OFF)
-endforeach()
+target_link_libraries(vpc_headers_cxx17 PRIVATE vpc::vpc vpc_warnings)
+set_target_properties(vpc_headers_cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                                                   CXX_EXTENSIONS OFF UNITY_BUILD OFF)
 add_test(NAME headers_compile_alone
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --parallel 2 --target
-                 vpc_headers_cxx17 vpc_headers_cxx20)
+                 vpc_headers_cxx17)
 # Serial (ctest runs it last, alone): it may re-run CMake and compile on both cores.
 set_tests_properties(headers_compile_alone PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
-# A consumer project builds against a fresh `cmake --install` of this tree. One compiler process:
-# it runs beside the other tests.
+# A consumer project builds against a fresh `cmake --install` of this tree, and runs. Its
+# main.cpp includes vpc/vpc.hpp first and is compiled as C++20 with the project's warnings
+# (errors too with VPC_WARNINGS_AS_ERRORS): this is also the check that the umbrella header
+# compiles alone as C++20, formerly an object of its own compiled the same way (40 s saved).
+# One compiler process: it runs beside the other tests; COST makes ctest start it first.
+set(_vpc_consumer_flags)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(_vpc_consumer_flags ${VPC_WARNING_FLAGS})
+  if(VPC_WARNINGS_AS_ERRORS)
+    list(APPEND _vpc_consumer_flags -Werror)
+  endif()
+endif()
+string(JOIN " " _vpc_consumer_flags ${_vpc_consumer_flags})
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
-                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -P
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${_vpc_consumer_flags}" -P
                  ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 900 COST 1000)

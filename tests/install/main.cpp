@@ -1,8 +1,12 @@
 // Uses the installed headers through the umbrella header and checks one projection.
+//
+// vpc/vpc.hpp comes first, before any other header: compiled as C++20 with the project's
+// warnings (tests/CMakeLists.txt), this file is also the check that the umbrella header compiles
+// alone as C++20.
+#include <vpc/vpc.hpp>
+// Then the standard headers this file uses.
 #include <cmath>
 #include <cstdio>
-
-#include <vpc/vpc.hpp>
 
 int main() {
   vpc::Vec2 s;
