@@ -7,11 +7,20 @@ option(VPC_BUILD_BENCHMARKS "Build vpc_bench (Google Benchmark)" ${PROJECT_IS_TO
 option(VPC_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets" OFF)
 option(VPC_SANITIZE "Build the project's own targets with ASan+UBSan" OFF)
 option(VPC_BUILD_FUZZERS "Build the libFuzzer targets (clang only; scripts/fuzz.sh)" OFF)
+# Unity builds of the test executables and of vpc_bench (tests/CMakeLists.txt says why and what
+# it asks of the test files).
+option(VPC_UNITY_BUILD "One translation unit each for vpc_tests, vpc_tests_alloc, vpc_bench" ON)
 
 if(PROJECT_IS_TOP_LEVEL)
   set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
   if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  # ccache, when installed, for rebuilds (a fresh clone gains nothing: nothing is cached yet). A
+  # launcher given on the command line (-DCMAKE_CXX_COMPILER_LAUNCHER=...) wins.
+  find_program(VPC_CCACHE ccache)
+  if(VPC_CCACHE AND NOT DEFINED CMAKE_CXX_COMPILER_LAUNCHER)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${VPC_CCACHE})
   endif()
 endif()
 
@@ -31,11 +40,12 @@ target_include_directories(vpc INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}
 target_link_libraries(vpc INTERFACE Eigen3::Eigen NLopt::nlopt urdfdom::urdfdom_model fcl)
 
 # Warnings and sanitizers for the project's own targets only: never exported to consumers.
+# VPC_WARNING_FLAGS: GCC's and clang's set (the install test compiles its consumer with them too).
+set(VPC_WARNING_FLAGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wnon-virtual-dtor)
 add_library(vpc_warnings INTERFACE)
 target_compile_options(
-  vpc_warnings
-  INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion
-            -Wnon-virtual-dtor> $<$<BOOL:${VPC_WARNINGS_AS_ERRORS}>:-Werror>)
+  vpc_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:${VPC_WARNING_FLAGS}>
+                         $<$<BOOL:${VPC_WARNINGS_AS_ERRORS}>:-Werror>)
 if(VPC_SANITIZE)
   target_compile_options(vpc_warnings INTERFACE -fsanitize=address,undefined
                                                 -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
