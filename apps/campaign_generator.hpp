@@ -22,9 +22,6 @@
 
 namespace vpc::campaign {
 
-using app::paper_controller_options;
-using app::paper_vpc_options;
-
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr int kArms = 2;  ///< arm 0 = right arm (the paper's arm 1), arm 1 = left arm.
 
@@ -157,6 +154,6 @@ Scenario generate_scenario(const Robot& robot,
                            std::uint64_t seed,
                            int index,
                            const GeneratorOptions& g = {},
-                           const VpcOptions& vpc = paper_vpc_options());
+                           const VpcOptions& vpc = VpcOptions{});
 
 }  // namespace vpc::campaign

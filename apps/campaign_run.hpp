@@ -35,8 +35,8 @@ struct RunOptions {
   double stall_window = 1.0;         ///< failure analysis: the error of the last window (s) ...
   double stall_progress = 0.8;       ///< ... fell below this fraction: "still converging".
   double active_margin = 0.01;       ///< a constraint within this (m, rad) of its bound is active.
-  VpcOptions vpc = paper_vpc_options();
-  ControllerOptions controller = paper_controller_options();
+  VpcOptions vpc;                    ///< the library's defaults
+  ControllerOptions controller = app::campaign_controller_options();  ///< 1 s deadline
 };
 
 /// Every StepStatus (or CommandSource) the library names: the values 0, 1, ... up to the first

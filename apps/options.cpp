@@ -20,6 +20,7 @@ const std::vector<std::string>& controller_keys() {
   static const std::vector<std::string> keys = {"model",
                                                 "depth",
                                                 "horizon",
+                                                "control_horizon",
                                                 "dt",
                                                 "velocity_bound_first",
                                                 "velocity_bound_later",
@@ -30,7 +31,9 @@ const std::vector<std::string>& controller_keys() {
                                                 "link_radius",
                                                 "input_weight",
                                                 "input_rate_weight",
-                                                "constraints"};
+                                                "constraints",
+                                                "kind",
+                                                "ibvs_gain"};
   return keys;
 }
 
@@ -50,21 +53,24 @@ const std::vector<std::string>& solver_keys() {
                                                 "xtol_abs",
                                                 "constraint_tolerance",
                                                 "feasibility_tolerance",
+                                                "cold_start",
                                                 "warm_start",
-                                                "warm_start_unshifted",
                                                 "precondition",
                                                 "precondition_regularization",
                                                 "precondition_damping",
                                                 "screening",
                                                 "screening_margin",
                                                 "screening_box",
-                                                "separate_arms"};
+                                                "arms",
+                                                "target_motion",
+                                                "target_motion_gain"};
   return keys;
 }
 
 const std::vector<std::string>& simulation_keys() {
-  static const std::vector<std::string> keys = {"duration", "convergence_tolerance",
-                                                "stop_when_converged", "feature_noise_std", "seed"};
+  static const std::vector<std::string> keys = {
+      "duration", "convergence_tolerance", "stop_when_converged",
+      "dwell_s",  "feature_noise_std",     "seed"};
   return keys;
 }
 
@@ -89,6 +95,16 @@ VpcOptions read_controller(const detail::Reader& r, const YAML::Node& n, VpcOpti
     c.horizon = static_cast<int>(
         r.integer(n["horizon"], child_path(p, "horizon"), 1, kMaxHorizon,
                   "the controller's matrices grow as horizon squared; the paper uses 5"));
+  }
+  if (n["control_horizon"].IsDefined()) {
+    c.control_horizon = static_cast<int>(
+        r.integer(n["control_horizon"], child_path(p, "control_horizon"), 0, c.horizon,
+                  "the free inputs are at most the horizon (" + std::to_string(c.horizon) +
+                      "); 0 frees every input"));
+  } else if (c.control_horizon > c.horizon) {
+    r.fail(child_path(p, "horizon"), n["horizon"],
+           "horizon = " + std::to_string(c.horizon) + " is below control_horizon = " +
+               std::to_string(c.control_horizon) + "; set controller.control_horizon <= horizon");
   }
   c.dt = r.number_or(n, p, "dt", c.dt, is_positive, "> 0 s");
   c.velocity_bound_first =
@@ -134,12 +150,13 @@ ControllerOptions read_solver(const detail::Reader& r, const YAML::Node& n, Cont
   const std::string p = "solver";
   r.check_map(n, p, keys_of("solver"));
   SolverOptions& o = s.solver;
+  SolverStrategy& st = s.strategy;
   if (n["algorithm"].IsDefined()) {
     const std::string a =
         r.choice(n["algorithm"], child_path(p, "algorithm"), {"slsqp", "mma", "ccsaq"});
     o.algorithm = a == "slsqp" ? NLOPT_LD_SLSQP : a == "mma" ? NLOPT_LD_MMA : NLOPT_LD_CCSAQ;
   }
-  o.max_time_s = r.number_or(n, p, "max_time_s", o.max_time_s, is_positive, "> 0 s");
+  s.max_time_s = r.number_or(n, p, "max_time_s", s.max_time_s, is_positive, "> 0 s");
   if (n["max_evaluations"].IsDefined()) {
     o.max_evaluations = static_cast<int>(
         r.integer(n["max_evaluations"], child_path(p, "max_evaluations"), 1, 100000000));
@@ -152,19 +169,98 @@ ControllerOptions read_solver(const detail::Reader& r, const YAML::Node& n, Cont
       r.number_or(n, p, "constraint_tolerance", o.constraint_tolerance, is_non_negative, ">= 0");
   s.feasibility_tolerance =
       r.number_or(n, p, "feasibility_tolerance", s.feasibility_tolerance, is_non_negative, ">= 0");
-  s.warm_start = r.boolean_or(n, p, "warm_start", s.warm_start);
-  s.warm_start_unshifted = r.boolean_or(n, p, "warm_start_unshifted", s.warm_start_unshifted);
-  s.precondition = r.boolean_or(n, p, "precondition", s.precondition);
-  s.precondition_regularization = r.number_or(n, p, "precondition_regularization",
-                                              s.precondition_regularization, is_positive, "> 0");
-  s.precondition_damping =
-      r.number_or(n, p, "precondition_damping", s.precondition_damping, is_non_negative, ">= 0");
-  s.screening = r.boolean_or(n, p, "screening", s.screening);
-  s.screening_margin =
-      r.number_or(n, p, "screening_margin", s.screening_margin, is_positive, "> 0");
-  s.screening_box = r.boolean_or(n, p, "screening_box", s.screening_box);
-  s.separate_arms = r.boolean_or(n, p, "separate_arms", s.separate_arms);
+  if (n["cold_start"].IsDefined()) {
+    st.cold_start =
+        r.choice(n["cold_start"], child_path(p, "cold_start"), {"resolved_rate", "zero"}) == "zero"
+            ? ColdStart::Zero
+            : ColdStart::ResolvedRate;
+  }
+  if (n["warm_start"].IsDefined()) {
+    const std::string w = r.choice(n["warm_start"], child_path(p, "warm_start"),
+                                   {"shifted_or_unshifted", "shifted", "none"});
+    st.warm_start = w == "none"      ? WarmStart::None
+                    : w == "shifted" ? WarmStart::Shifted
+                                     : WarmStart::ShiftedOrUnshifted;
+  }
+  // A lever switched off takes its options with it: giving one of them is an error, and the
+  // defaults of the levers that need it follow (docs/scenarios.md).
+  const auto lever = [&](const char* key, bool on, const std::vector<const char*>& options) {
+    const bool value = r.boolean_or(n, p, key, on);
+    for (const char* k : options) {
+      if (!value && n[k].IsDefined()) {
+        r.fail(child_path(p, k), n[k],
+               std::string(k) + " has no effect with solver." + key +
+                   " = false; remove it or turn " + key + " on");
+      }
+    }
+    return value;
+  };
+  if (lever("precondition", st.precondition.has_value(),
+            {"precondition_regularization", "precondition_damping"})) {
+    Preconditioning pc = st.precondition.value_or(Preconditioning{});
+    pc.regularization =
+        r.number_or(n, p, "precondition_regularization", pc.regularization, is_positive, "> 0");
+    pc.damping = r.number_or(n, p, "precondition_damping", pc.damping, is_non_negative, ">= 0");
+    st.precondition = pc;
+  } else {
+    st.precondition.reset();
+  }
+  if (lever("screening", st.screening.has_value(), {"screening_margin", "screening_box"})) {
+    Screening sc = st.screening.value_or(Screening{});
+    sc.margin = r.number_or(n, p, "screening_margin", sc.margin, is_positive, "> 0");
+    // The box rows are left out only from a warm start in preconditioned variables.
+    const bool box_possible = st.precondition && st.warm_start != WarmStart::None;
+    sc.box = r.boolean_or(n, p, "screening_box", sc.box && box_possible);
+    if (sc.box && !box_possible) {
+      r.fail(child_path(p, "screening_box"), n["screening_box"],
+             "screening_box = true has no effect without solver.precondition and a warm start "
+             "(solver.warm_start != none)");
+    }
+    st.screening = sc;
+  } else {
+    st.screening.reset();
+  }
+  const bool split_possible = st.precondition && st.screening;
+  if (n["arms"].IsDefined()) {
+    const bool apart =
+        r.choice(n["arms"], child_path(p, "arms"), {"while_apart", "never"}) == "while_apart";
+    if (apart && !split_possible) {
+      r.fail(child_path(p, "arms"), n["arms"],
+             "arms = while_apart needs solver.precondition and solver.screening; set arms: never");
+    }
+    st.arms = apart ? ArmSplit::WhileApart : ArmSplit::Never;
+  } else if (!split_possible) {
+    st.arms = ArmSplit::Never;
+  }
+  const bool moving = r.boolean_or(n, p, "target_motion", s.target_motion.has_value());
+  if (moving) {
+    TargetMotion tm = s.target_motion.value_or(TargetMotion{});
+    tm.gain = r.number_or(
+        n, p, "target_motion_gain", tm.gain, [](double v) { return v > 0.0 && v <= 1.0; },
+        "in (0, 1]");
+    s.target_motion = tm;
+  } else {
+    if (n["target_motion_gain"].IsDefined()) {
+      r.fail(child_path(p, "target_motion_gain"), n["target_motion_gain"],
+             "target_motion_gain has no effect with solver.target_motion = false");
+    }
+    s.target_motion.reset();
+  }
   return s;
+}
+
+void read_controller_kind(const detail::Reader& r, const YAML::Node& n, Scenario& sc) {
+  const std::string p = "controller";
+  if (n["kind"].IsDefined()) {
+    sc.kind = r.choice(n["kind"], child_path(p, "kind"), {"vpc", "ibvs"}) == "ibvs"
+                  ? ControllerKind::Ibvs
+                  : ControllerKind::Vpc;
+  }
+  if (n["ibvs_gain"].IsDefined() && sc.kind != ControllerKind::Ibvs) {
+    r.fail(child_path(p, "ibvs_gain"), n["ibvs_gain"],
+           "ibvs_gain has no effect with controller.kind = vpc; set kind: ibvs or remove it");
+  }
+  sc.ibvs.gain = r.number_or(n, p, "ibvs_gain", sc.ibvs.gain, is_positive, "> 0 (1/s)");
 }
 
 SimulationConfig read_simulation(const detail::Reader& r, const YAML::Node& n, SimulationConfig s) {
@@ -175,6 +271,7 @@ SimulationConfig read_simulation(const detail::Reader& r, const YAML::Node& n, S
                                              s.loop.convergence_tolerance, is_non_negative, ">= 0");
   s.loop.stop_when_converged =
       r.boolean_or(n, p, "stop_when_converged", s.loop.stop_when_converged);
+  s.loop.dwell_s = r.number_or(n, p, "dwell_s", s.loop.dwell_s, is_non_negative, ">= 0 s");
   s.feature_noise_std =
       r.number_or(n, p, "feature_noise_std", s.feature_noise_std, is_non_negative, ">= 0");
   if (n["seed"].IsDefined()) {
@@ -187,15 +284,19 @@ SimulationConfig read_simulation(const detail::Reader& r, const YAML::Node& n, S
 
 // --- JSON ----------------------------------------------------------------------------------------
 
-void write_controller(JsonWriter& w, const std::string& key, const VpcOptions& c) {
+void write_controller(JsonWriter& w, const std::string& key, const Scenario& sc) {
+  const VpcOptions& c = sc.controller;
   w.key(key);
   w.begin_object();
+  w.member("kind", sc.kind == ControllerKind::Ibvs ? "ibvs" : "vpc");
+  if (sc.kind == ControllerKind::Ibvs) w.member("ibvs_gain", sc.ibvs.gain);
   w.key("model");
   w.value(c.model == PredictionModel::Global       ? "global"
           : c.model == PredictionModel::LocalEuler ? "local_euler"
                                                    : "local_rk4");
   w.member("depth", c.depth == DepthPolicy::Real ? "real" : "desired");
   w.member("horizon", c.horizon);
+  w.member("control_horizon", c.control_horizon);
   w.member("dt", c.dt);
   w.member("velocity_bound_first", c.velocity_bound_first);
   w.member("velocity_bound_later", c.velocity_bound_later);
@@ -221,10 +322,11 @@ void write_controller(JsonWriter& w, const std::string& key, const VpcOptions& c
 
 void write_solver(JsonWriter& w, const std::string& key, const ControllerOptions& s) {
   const SolverOptions& o = s.solver;
+  const SolverStrategy& st = s.strategy;
   w.key(key);
   w.begin_object();
   w.member("algorithm", algorithm_name(o.algorithm));
-  w.member("max_time_s", o.max_time_s);
+  w.member("max_time_s", s.max_time_s);
   w.member("max_evaluations", o.max_evaluations);
   w.member("ftol_rel", o.ftol_rel);
   w.member("ftol_abs", o.ftol_abs);
@@ -232,15 +334,23 @@ void write_solver(JsonWriter& w, const std::string& key, const ControllerOptions
   w.member("xtol_abs", o.xtol_abs);
   w.member("constraint_tolerance", o.constraint_tolerance);
   w.member("feasibility_tolerance", s.feasibility_tolerance);
-  w.member("warm_start", s.warm_start);
-  w.member("warm_start_unshifted", s.warm_start_unshifted);
-  w.member("precondition", s.precondition);
-  w.member("precondition_regularization", s.precondition_regularization);
-  w.member("precondition_damping", s.precondition_damping);
-  w.member("screening", s.screening);
-  w.member("screening_margin", s.screening_margin);
-  w.member("screening_box", s.screening_box);
-  w.member("separate_arms", s.separate_arms);
+  w.member("cold_start", st.cold_start == ColdStart::Zero ? "zero" : "resolved_rate");
+  w.member("warm_start", st.warm_start == WarmStart::None      ? "none"
+                         : st.warm_start == WarmStart::Shifted ? "shifted"
+                                                               : "shifted_or_unshifted");
+  w.member("precondition", st.precondition.has_value());
+  if (st.precondition) {
+    w.member("precondition_regularization", st.precondition->regularization);
+    w.member("precondition_damping", st.precondition->damping);
+  }
+  w.member("screening", st.screening.has_value());
+  if (st.screening) {
+    w.member("screening_margin", st.screening->margin);
+    w.member("screening_box", st.screening->box);
+  }
+  w.member("arms", st.arms == ArmSplit::WhileApart ? "while_apart" : "never");
+  w.member("target_motion", s.target_motion.has_value());
+  if (s.target_motion) w.member("target_motion_gain", s.target_motion->gain);
   w.end_object();
 }
 
@@ -250,6 +360,7 @@ void write_simulation(JsonWriter& w, const std::string& key, const SimulationCon
   w.member("duration", s.loop.duration);
   w.member("convergence_tolerance", s.loop.convergence_tolerance);
   w.member("stop_when_converged", s.loop.stop_when_converged);
+  w.member("dwell_s", s.loop.dwell_s);
   w.member("feature_noise_std", s.feature_noise_std);
   w.member("seed", s.seed);
   w.end_object();
@@ -268,20 +379,11 @@ std::string algorithm_name(nlopt_algorithm a) {
   }
 }
 
-// --- The paper's settings ------------------------------------------------------------------------
+// --- The campaign's settings ---------------------------------------------------------------------
 
-VpcOptions paper_vpc_options() {
-  VpcOptions o;
-  o.input_weight = 1e-7;
-  o.input_rate_weight = 1e-4;
-  return o;
-}
-
-ControllerOptions paper_controller_options() {
+ControllerOptions campaign_controller_options() {
   ControllerOptions c;
-  c.solver.max_evaluations = 60;
-  c.solver.max_time_s = 1.0;
-  c.screening = true;
+  c.max_time_s = 1.0;  // the evaluation cap ends every solve: runs repeat on any machine
   return c;
 }
 

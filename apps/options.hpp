@@ -39,6 +39,8 @@ VpcOptions read_controller(const detail::Reader& r, const YAML::Node& n, VpcOpti
 ControllerOptions read_solver(const detail::Reader& r,
                               const YAML::Node& n,
                               ControllerOptions defaults);
+/// `controller.kind` and `controller.ibvs_gain` of node `n` into sc.kind and sc.ibvs.
+void read_controller_kind(const detail::Reader& r, const YAML::Node& n, Scenario& sc);
 SimulationConfig read_simulation(const detail::Reader& r,
                                  const YAML::Node& n,
                                  SimulationConfig defaults);
@@ -46,7 +48,7 @@ SimulationConfig read_simulation(const detail::Reader& r,
 
 /// @name The option sections of scenario.json: the member `key` and its object, every key
 /// @{
-void write_controller(JsonWriter& w, const std::string& key, const VpcOptions& c);
+void write_controller(JsonWriter& w, const std::string& key, const Scenario& sc);
 void write_solver(JsonWriter& w, const std::string& key, const ControllerOptions& s);
 void write_simulation(JsonWriter& w, const std::string& key, const SimulationConfig& s);
 /// @}
@@ -54,14 +56,9 @@ void write_simulation(JsonWriter& w, const std::string& key, const SimulationCon
 /// Name of the NLopt algorithm as written in the file ("slsqp", "mma", "ccsaq"), or its NLopt name.
 std::string algorithm_name(nlopt_algorithm a);
 
-/// The controller settings of the paper's scenarios (section 5; examples/scenarios/5.5-*.yaml):
-/// local RK4 model with z*, Np = 5, T_s = 50 ms, |dq| <= 0.2 / 5 rad/s, image bounds +-4,
-/// d_min = 0.1 m, every constraint group on, and the files' two added cost terms (lambda = 1e-7,
-/// input rate rho = 1e-4). vpc_campaign runs with them.
-VpcOptions paper_vpc_options();
-
-/// The solver settings of the paper's scenarios: an evaluation cap of 60 (the same run on any
-/// machine), a 1 s time budget per step and row screening. vpc_campaign runs with them.
-ControllerOptions paper_controller_options();
+/// The controller settings vpc_campaign runs with: the library's defaults, with a deadline of
+/// 1 s, so that the evaluation cap ends every solve and a campaign gives the same runs on any
+/// machine and with any number of threads.
+ControllerOptions campaign_controller_options();
 
 }  // namespace vpc::app

@@ -96,8 +96,8 @@ ScenarioTarget read_square(const Reader& r,
                            const YAML::Node& a,
                            const YAML::Node& t,
                            const std::string& ap,
+                           const std::string& p,
                            const ScenarioArm& arm) {
-  const std::string p = child_path(ap, "target");
   ScenarioTarget target;
   for (const char* k : {"s_star", "z_star"}) {
     if (t[k].IsDefined()) {
@@ -139,9 +139,8 @@ ScenarioTarget read_square(const Reader& r,
 /// or seen at q_star.
 ScenarioTarget read_points(const Reader& r,
                            const YAML::Node& t,
-                           const std::string& ap,
+                           const std::string& p,
                            const ScenarioArm& arm) {
-  const std::string p = child_path(ap, "target");
   ScenarioTarget target;
   target.kind = TargetKind::Points;
   const std::string pp = child_path(p, "points");
@@ -279,23 +278,83 @@ std::vector<std::optional<VecX>> read_joint_vectors(const Reader& r,
   return out;
 }
 
-ArmTarget read_target(const Reader& r,
-                      const YAML::Node& a,
-                      std::size_t i,
-                      const VpcOptions& c,
-                      const ScenarioArm& arm) {
-  const std::string ap = index_path("arms", i);
-  const std::string p = child_path(ap, "target");
-  const YAML::Node t = r.required(a, ap, "target");
-  r.check_map(t, p, keys_of("arms[].target"));
+namespace {
+
+/// One target node `t` at path `p` of arms[i] (`a`, at path `ap`), square or points.
+ScenarioTarget read_one_target(const Reader& r,
+                               const YAML::Node& a,
+                               const YAML::Node& t,
+                               const std::string& ap,
+                               const std::string& p,
+                               const ScenarioArm& arm) {
   const bool has_square = t["square"].IsDefined(), has_points = t["points"].IsDefined();
   if (has_square == has_points) {
     r.fail(p, t,
            has_square ? "give either 'square' or 'points', not both"
                       : "missing key; expected 'square' or 'points'");
   }
+  return has_square ? read_square(r, a, t, ap, p, arm) : read_points(r, t, p, arm);
+}
+
+}  // namespace
+
+ArmTarget read_target(const Reader& r,
+                      const YAML::Node& a,
+                      std::size_t i,
+                      const VpcOptions& c,
+                      const ScenarioArm& arm,
+                      JointConvention convention) {
+  const std::string ap = index_path("arms", i);
   ArmTarget out;
-  out.target = has_square ? read_square(r, a, t, ap, arm) : read_points(r, t, ap, arm);
+  YAML::Node t;
+  std::string p;
+  if (a["targets"].IsDefined()) {  // pick after pick: the first target, then the next ones
+    const std::string tp = child_path(ap, "targets");
+    const YAML::Node ts = a["targets"];
+    if (a["target"].IsDefined()) r.fail(tp, ts, "give either 'target' or 'targets', not both");
+    if (!ts.IsSequence() || ts.size() == 0 || ts.size() > kMaxTargets) {
+      r.fail(tp, ts,
+             "expected a list of 1 .. " + std::to_string(kMaxTargets) + " targets, taken in order");
+    }
+    for (std::size_t j = 0; j < ts.size(); ++j) {
+      const std::string jp = index_path(tp, j);
+      r.check_map(ts[j], jp, keys_of("arms[].targets[]"));
+      ScenarioArm goal = arm;  // the target's own q_star, if it has one
+      if (ts[j]["q_star"].IsDefined()) {
+        const std::string qp = child_path(jp, "q_star");
+        goal.q_star = read_joints(r, ts[j]["q_star"], qp, arm.model->dof(), convention);
+        check_limits(r, ts[j]["q_star"], qp, 0, *arm.model, *goal.q_star, convention);
+      }
+      ScenarioTarget target = read_one_target(r, a, ts[j], ap, jp, goal);
+      if (j == 0) {
+        out.target = std::move(target);
+        t = ts[j];
+        p = jp;
+      } else {
+        // The controller takes a later target mid-run (set_target): check it here, with its path.
+        if (target.points.size() != out.target.points.size()) {
+          r.fail(jp, ts[j],
+                 std::to_string(target.points.size()) + " points; expected " +
+                     std::to_string(out.target.points.size()) + ", as many as the first target");
+        }
+        for (Index k = 0; k < target.s_star.size(); ++k) {
+          const double d = target.s_star(k);
+          if (d < c.image_min(k % 2) || d > c.image_max(k % 2)) {
+            r.fail(jp, ts[j],
+                   "desired feature " + std::to_string(k) + " = " + format_exact(d) +
+                       " is outside the image bounds [" + format_exact(c.image_min(k % 2)) + ", " +
+                       format_exact(c.image_max(k % 2)) + "]");
+          }
+        }
+        out.next.push_back(std::move(target));
+      }
+    }
+  } else {
+    p = child_path(ap, "target");
+    t = r.required(a, ap, "target");
+    r.check_map(t, p, keys_of("arms[].target"));
+    out.target = read_one_target(r, a, t, ap, p, arm);
+  }
   const ScenarioTarget& target = out.target;
   // What the camera sees at q_init: every point must be in front of it.
   const Projection at_init = project_points(*arm.model, arm.q_init, target.points);

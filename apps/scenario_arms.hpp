@@ -39,18 +39,21 @@ std::vector<std::optional<VecX>> read_joint_vectors(const Reader& r,
 
 /// An arm's resolved target and what its camera sees at q_init.
 struct ArmTarget {
-  ScenarioTarget target;
+  ScenarioTarget target;              ///< the first target.
+  std::vector<ScenarioTarget> next;   ///< `targets`: the ones after it, in order.
   VecX s_init;                        ///< features at q_init (2N).
   VecX z_init;                        ///< depths at q_init (N).
   std::vector<std::string> warnings;  ///< points outside the image bounds.
 };
 
-/// Reads the target of arms[i] (`a`) of `arm` (whose joint vectors are read), with warnings for
-/// points outside the image bounds `c`.
+/// Reads the target of arms[i] (`a`) of `arm` (whose joint vectors are read), or its list of
+/// `targets` (each square at its own q_star, if it gives one), with warnings for points outside
+/// the image bounds `c`.
 ArmTarget read_target(const Reader& r,
                       const YAML::Node& a,
                       std::size_t i,
                       const VpcOptions& c,
-                      const ScenarioArm& arm);
+                      const ScenarioArm& arm,
+                      JointConvention convention);
 
 }  // namespace vpc::app::detail

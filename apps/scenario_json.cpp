@@ -55,22 +55,29 @@ std::string to_json(const Scenario& sc) {
         w.null();
       }
     }
+    const auto write_target = [&w](const ScenarioTarget& t) {
+      w.begin_object();
+      w.member("kind", t.kind == TargetKind::Square ? "square" : "points");
+      if (t.kind == TargetKind::Square) {
+        w.member("side", t.side);
+        w.member("depth", t.depth);
+      }
+      w.key("points");
+      w.begin_array();
+      for (const Vec3& p : t.points) w.numbers(p);
+      w.end_array();
+      w.key("s_star");
+      w.numbers(t.s_star);
+      w.key("z_star");
+      w.numbers(t.z_star);
+      w.end_object();
+    };
     w.key("target");
-    w.begin_object();
-    w.member("kind", a.target.kind == TargetKind::Square ? "square" : "points");
-    if (a.target.kind == TargetKind::Square) {
-      w.member("side", a.target.side);
-      w.member("depth", a.target.depth);
-    }
-    w.key("points");
+    write_target(a.target);
+    w.key("next_targets");
     w.begin_array();
-    for (const Vec3& p : a.target.points) w.numbers(p);
+    for (const ScenarioTarget& t : a.next_targets) write_target(t);
     w.end_array();
-    w.key("s_star");
-    w.numbers(a.target.s_star);
-    w.key("z_star");
-    w.numbers(a.target.z_star);
-    w.end_object();
     w.key("s_init");
     w.numbers(a.s_init);
     w.key("z_init");
@@ -99,7 +106,8 @@ std::string to_json(const Scenario& sc) {
   }
   w.end_array();
 
-  write_controller(w, "controller", sc.controller);
+  w.member("preset", sc.preset);
+  write_controller(w, "controller", sc);
   write_solver(w, "solver", sc.solver);
   write_simulation(w, "simulation", sc.simulation);
 

@@ -138,8 +138,15 @@ Scenario resolve(const Reader& r, const YAML::Node& top, Scenario sc) {
             ? JointConvention::Pr2Paper
             : JointConvention::Urdf;
   }
+  if (top["preset"].IsDefined()) {
+    sc.preset = r.choice(top["preset"], "preset", {"paper_exact"});
+    const VpcConfiguration paper = paper_exact();
+    sc.controller = paper.problem;
+    sc.solver = paper.controller;
+  }
   if (top["controller"].IsDefined()) {
     sc.controller = read_controller(r, top["controller"], sc.controller);
+    read_controller_kind(r, top["controller"], sc);
   }
   if (top["solver"].IsDefined()) sc.solver = read_solver(r, top["solver"], sc.solver);
   if (top["simulation"].IsDefined()) {
@@ -186,8 +193,9 @@ Scenario resolve(const Reader& r, const YAML::Node& top, Scenario sc) {
   const std::vector<std::optional<VecX>> q_star = read_joint_vectors(r, top, arms, "q_star", sc);
   for (std::size_t i = 0; i < arms.size(); ++i) sc.arms[i].q_star = q_star[i];
   for (std::size_t i = 0; i < arms.size(); ++i) {
-    ArmTarget t = read_target(r, arms[i], i, sc.controller, sc.arms[i]);
+    ArmTarget t = read_target(r, arms[i], i, sc.controller, sc.arms[i], sc.joint_convention);
     sc.arms[i].target = std::move(t.target);
+    sc.arms[i].next_targets = std::move(t.next);
     sc.arms[i].s_init = std::move(t.s_init);
     sc.arms[i].z_init = std::move(t.z_init);
     sc.warnings.insert(sc.warnings.end(), t.warnings.begin(), t.warnings.end());

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <vpc/control/ibvs_controller.hpp>
 #include <vpc/control/vpc_controller.hpp>
 #include <vpc/control/vpc_problem.hpp>
 #include <vpc/core/types.hpp>
@@ -35,6 +36,12 @@ struct SimulationConfig {
                                    ///< stop_when_converged.
   double feature_noise_std = 0.0;  ///< std of Gaussian noise added to measured features, >= 0.
   std::uint64_t seed = 1;          ///< seed of the noise generator.
+};
+
+/// Which controller a scenario runs (`controller.kind`).
+enum class ControllerKind {
+  Vpc,   ///< vpc::VpcController, the paper's.
+  Ibvs,  ///< vpc::IbvsController, the classical baseline (no constraint handled).
 };
 
 /// How a target was given.
@@ -62,6 +69,8 @@ struct ScenarioArm {
   VecX q_init;                                    ///< initial joints, URDF convention.
   std::optional<VecX> q_star;                     ///< desired joints, URDF convention, if given.
   ScenarioTarget target;                          ///< target and desired features.
+  std::vector<ScenarioTarget> next_targets;       ///< `targets`: the ones after it (pick after
+                                                  ///< pick), taken once it held the one before.
   VecX s_init;  ///< features of the target at q_init (2N, normalised).
   VecX z_init;  ///< depths of the target points at q_init (N, metres, > 0).
 };
@@ -76,9 +85,12 @@ struct Scenario {
   JointConvention joint_convention = JointConvention::Urdf;  ///< how joint vectors were written.
   std::vector<ScenarioArm> arms;                             ///< at least one.
   std::vector<Obstacle> obstacles;                           ///< static obstacles in F_b.
-  VpcOptions controller;               ///< `controller`: the options of the VPC problem.
-  ControllerOptions solver;            ///< `solver`: NLopt and controller options.
-  SimulationConfig simulation;         ///< `simulation`: closed-loop options, noise.
+  std::string preset;  ///< `preset`: "" (the library's defaults) or "paper_exact".
+  ControllerKind kind = ControllerKind::Vpc;  ///< `controller.kind`.
+  IbvsOptions ibvs;                           ///< `controller.ibvs_gain` (kind ibvs).
+  VpcOptions controller;                      ///< `controller`: the options of the VPC problem.
+  ControllerOptions solver;                   ///< `solver`: NLopt and controller options.
+  SimulationConfig simulation;                ///< `simulation`: closed-loop options, noise.
   bool model_comparison = false;       ///< §5.1: also compare the prediction models along the run.
   std::vector<std::string> overrides;  ///< the `key.path=value` overrides that were applied.
   std::vector<std::string> warnings;   ///< non-fatal remarks (e.g. a feature outside the image).
@@ -108,6 +120,7 @@ inline constexpr double kMaxPeriods = 100000;         ///< periods of a run, dur
 inline constexpr std::size_t kMaxArms = 8;            ///< entries of `arms`.
 inline constexpr std::size_t kMaxTargetPoints = 100;  ///< points of one target.
 inline constexpr std::size_t kMaxObstacles = 100;     ///< entries of `obstacles`.
+inline constexpr std::size_t kMaxTargets = 100;       ///< entries of one arm's `targets`.
 /// Dense matrices of the controller, estimated by controller_size(): 1 GiB.
 inline constexpr double kMaxControllerBytes = 1024.0 * 1024.0 * 1024.0;
 /// @}

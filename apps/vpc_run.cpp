@@ -15,6 +15,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -109,7 +110,10 @@ class ModelComparison {
   void record(const vpc::LoopRecord& rec) {
     if (rec.plan.size() == 0) return;
     const vpc::Index n = model_.dof();
-    const vpc::VecX dq = rec.plan.head(n * o_.horizon);
+    // The applied inputs of arm 1's free ones (move blocking: the last free one is held).
+    const vpc::MoveBlocking blocking(o_.horizon, vpc::detail::free_inputs(o_));
+    vpc::VecX dq(n * o_.horizon);
+    blocking.expand(rec.plan.head(n * blocking.control_horizon()), n, dq);
     vpc::VecX q = rec.q[0];
     for (int j = 0; j < o_.horizon; ++j) q += o_.dt * dq.segment(j * n, n);
     vpc::forward_kinematics(model_, q, data_);
@@ -150,6 +154,7 @@ std::string log_header(const std::vector<vpc::ArmModel<double>>& models, vpc::In
   for (vpc::Index i = 0; i < nq; ++i) h << ",dq" << i;
   for (vpc::Index i = 0; i < ns; ++i) h << ",s" << i;
   h << ",cost,d_arms,d_obstacle,solve_ms,status,source,evaluations,feature_error";
+  for (std::size_t a = 0; a < models.size(); ++a) h << ",target" << a;
   for (std::size_t a = 0; a < models.size(); ++a) {
     for (vpc::Index k = 0; k <= models[a].dof(); ++k) {
       for (const char* c : {"x", "y", "z"}) h << ",arm" << a << "_p" << k << "_" << c;
@@ -177,6 +182,7 @@ std::string log_line(const vpc::LoopRecord& r, const std::vector<vpc::ArmModel<d
       << (last ? "" : num(1e3 * r.solve_time_s)) << "," << (last ? "end" : vpc::to_string(r.status))
       << "," << (last ? "" : vpc::to_string(r.source)) << "," << r.evaluations << ","
       << num(r.feature_error);
+  for (const int target : r.target) log << "," << target;
   for (std::size_t a = 0; a < models.size(); ++a) {
     vpc::ArmData<double> d(models[a]);
     vpc::forward_kinematics(models[a], r.q[a], d);
@@ -197,6 +203,7 @@ struct Totals {
   std::vector<double> solve_ms;       ///< per controller step.
   long evaluations = 0;
   std::map<std::string, int> status_counts;
+  double max_image_excess = 0.0;  ///< largest measured feature beyond the image bounds.
 };
 
 /// vpc_run's words for the first ground-truth violation.
@@ -240,12 +247,13 @@ std::string summary_json(const vpc::app::Scenario& sc,
                          const vpc::ClosedLoopResult& result,
                          const std::vector<double>& camera_error,
                          const Totals& totals,
-                         const vpc::VpcController& controller) {
+                         const std::optional<vpc::StrategyCounters>& counters) {
   using Layout = vpc::app::JsonWriter::Layout;
   const GoalOffsets goal = goal_offsets(sc, result.records.back());
   vpc::app::JsonWriter w(vpc::app::JsonWriter::Numbers::TenDigits);
   w.begin_object();
   w.member("scenario", sc.name);
+  w.member("controller", sc.kind == vpc::app::ControllerKind::Ibvs ? "ibvs" : "vpc");
   w.member("converged", result.converged);
   w.member("time_to_converge_s", result.time_to_converge);
   w.key("final_feature_error");
@@ -258,6 +266,7 @@ std::string summary_json(const vpc::app::Scenario& sc,
   w.member("min_d_obstacle", totals.truth.min_d_obstacle);
   w.member("max_abs_dq", totals.truth.max_abs_dq);
   w.member("min_joint_limit_margin", totals.truth.min_joint_margin);
+  w.member("max_image_excess", totals.max_image_excess);
   w.member("ground_truth_violations", totals.truth.violations.total_per_arm());
   w.member("steps", totals.solve_ms.size());
   w.key("solve_ms");
@@ -266,20 +275,52 @@ std::string summary_json(const vpc::app::Scenario& sc,
   w.member("p95", percentile(totals.solve_ms, 0.95));
   w.member("max", percentile(totals.solve_ms, 1.0));
   w.end_object();
+  // Steps that ended after the deadline solver.max_time_s, and after it plus 1 ms.
+  const double deadline_ms = 1e3 * sc.solver.max_time_s;
+  long overruns = 0, beyond_1ms = 0;
+  for (const double ms : totals.solve_ms) {
+    overruns += ms > deadline_ms ? 1 : 0;
+    beyond_1ms += ms > deadline_ms + 1.0 ? 1 : 0;
+  }
+  w.member("deadline_ms", deadline_ms);
+  w.member("deadline_overruns", overruns);
+  w.member("deadline_overruns_beyond_1ms", beyond_1ms);
   w.key("solver_counters");
   w.begin_object(Layout::Inline);
   w.member("evaluations", totals.evaluations);
-  w.member("unshifted_starts", controller.unshifted_starts());
-  w.member("box_screened_solves", controller.box_screened_solves());
-  w.member("screening_resolves", controller.screening_resolves());
-  w.member("separated_solves", controller.separated_solves());
-  w.member("separated_fallbacks", controller.separated_fallbacks());
-  w.member("coupled_holds", controller.coupled_holds());
+  if (counters) {
+    w.member("resolved_rate_starts", counters->resolved_rate_starts);
+    w.member("unshifted_starts", counters->unshifted_starts);
+    w.member("box_screened_solves", counters->box_screened_solves);
+    w.member("screening_resolves", counters->screening_resolves);
+    w.member("separated_solves", counters->separated_solves);
+    w.member("separated_fallbacks", counters->separated_fallbacks);
+    w.member("coupled_holds", counters->coupled_holds);
+  }
   w.end_object();
   w.key("status_counts");
   w.begin_object(Layout::Inline);
   for (const auto& [k, v] : totals.status_counts) w.member(k, v);
   w.end_object();
+  // Pick after pick: when each arm first held each of its targets, and the pace.
+  long reached = 0, targets = 0;
+  double last_reach = 0.0;
+  w.key("reach_times_s");
+  w.begin_array();
+  for (const std::vector<double>& arm : result.reach_times) {
+    w.numbers(arm);
+    for (const double t : arm) {
+      ++targets;
+      if (std::isnan(t)) continue;
+      ++reached;
+      last_reach = std::max(last_reach, t);
+    }
+  }
+  w.end_array();
+  w.member("targets_reached", reached);
+  w.member("targets", targets);
+  w.member("targets_per_minute", last_reach > 0.0 ? 60.0 * static_cast<double>(reached) / last_reach
+                                                  : std::numeric_limits<double>::quiet_NaN());
   w.end_object();
   return w.str();
 }
@@ -313,7 +354,6 @@ int run(const Args& args) {
     ns += arm.target.s_star.size();
   }
   const vpc::VpcOptions& o = sc.controller;
-  vpc::VpcController controller(tasks, sc.obstacles, o, sc.solver);
   vpc::SimulatorOptions so;
   so.feature_noise_std = sc.simulation.feature_noise_std;
   so.seed = static_cast<unsigned>(sc.simulation.seed);  // 0 ... 2^32 - 1, checked by the reader
@@ -324,7 +364,8 @@ int run(const Args& args) {
   std::ofstream log(out / "log.csv");
   log << log_header(models, ns);
   std::unique_ptr<ModelComparison> comparison;
-  if (sc.model_comparison) {
+  // The comparison predicts along VPC's plan: IBVS has none (its record holds one input).
+  if (sc.model_comparison && sc.kind == vpc::app::ControllerKind::Vpc) {
     comparison = std::make_unique<ModelComparison>(models[0], sc.arms[0], o,
                                                    (out / "model_errors.csv").string());
   }
@@ -341,6 +382,12 @@ int run(const Args& args) {
     log << log_line(r, models);
     const vpc::app::TrueState truth = ground_truth.measure(sim);
     totals.truth.add(truth, ground_truth.check_state(truth));
+    for (const vpc::VecX& s : r.s) {
+      for (vpc::Index i = 0; i < s.size(); ++i) {
+        totals.max_image_excess = std::max(
+            {totals.max_image_excess, s(i) - o.image_max(i % 2), o.image_min(i % 2) - s(i)});
+      }
+    }
     if (last) return;
     totals.truth.add(ground_truth.check_command(r.dq, r.t));
     totals.solve_ms.push_back(1e3 * r.solve_time_s);
@@ -358,19 +405,45 @@ int run(const Args& args) {
       std::fflush(stdout);
     }
   };
-  const vpc::ClosedLoopResult result =
-      vpc::run_closed_loop(controller, sim, sc.simulation.loop, on_step);
+  std::vector<std::vector<vpc::SequenceTarget>> sequences;
+  for (const vpc::app::ScenarioArm& arm : sc.arms) {
+    sequences.emplace_back();
+    for (const vpc::app::ScenarioTarget& t : arm.next_targets) {
+      sequences.back().push_back({{t.points, {}}, t.s_star, t.z_star});
+    }
+  }
+  vpc::ClosedLoopResult result;
+  std::optional<vpc::StrategyCounters> counters;
+  if (sc.kind == vpc::app::ControllerKind::Ibvs) {
+    vpc::IbvsController controller(tasks, o, sc.ibvs);
+    // IBVS has no distance rows: the records' distances are those VPC would bound.
+    std::vector<const vpc::ArmModel<double>*> arms;
+    for (const auto& m : models) arms.push_back(&m);
+    vpc::DistanceSetOptions d;
+    d.inter_arm = o.arm_distances;
+    d.obstacles = o.obstacle_distances;
+    d.link_radius = o.link_radius;
+    const vpc::DistanceSet truth(arms, sc.obstacles, d);
+    result = vpc::run_closed_loop(controller, sim, truth, sc.simulation.loop, on_step, sequences);
+  } else {
+    vpc::VpcController controller(tasks, sc.obstacles, o, sc.solver);
+    result = vpc::run_closed_loop(controller, sim, sc.simulation.loop, on_step, sequences);
+    counters = controller.counters();
+  }
   log.close();
   comparison.reset();  // closes model_errors.csv before the figures read it
 
   std::vector<double> camera_error;
   const vpc::LoopRecord& last = result.records.back();
   for (std::size_t a = 0; a < sc.arms.size(); ++a) {
-    camera_error.push_back((last.s[a] - tasks[a].s_star).cwiseAbs().maxCoeff());
+    const int j = last.target.empty() ? 0 : last.target[a];  // the arm's target at the end
+    const vpc::VecX& s_star =
+        j == 0 ? tasks[a].s_star : sc.arms[a].next_targets[std::size_t(j - 1)].s_star;
+    camera_error.push_back((last.s[a] - s_star).cwiseAbs().maxCoeff());
   }
   {
     std::ofstream f(out / "summary.json");
-    f << summary_json(sc, result, camera_error, totals, controller);
+    f << summary_json(sc, result, camera_error, totals, counters);
   }
   const vpc::app::GroundTruthRecord& truth = totals.truth;
   if (!args.quiet) {

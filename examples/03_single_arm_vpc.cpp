@@ -21,11 +21,9 @@ int main(int argc, char** argv) {
   vpc::forward_kinematics(arm, q_star, goal);
   const vpc::SquareTarget target = vpc::square_target(goal.base_T_tip, 1.0, 0.1);
 
-  vpc::VpcOptions options;  // the paper's: Np = 5, T_s = 50 ms, 0.2 then 5 rad/s, image +-4
-  vpc::ControllerOptions solver;
-  solver.solver.max_evaluations = 60;  // a budget in evaluations: the same run on any machine
-  solver.solver.max_time_s = 1.0;
-  vpc::VpcController controller({{arm, target.s_star, target.z_star}}, {}, options, solver);
+  // The defaults: the paper's Np = 5, T_s = 50 ms, 0.2 then 5 rad/s, image +-4, and the
+  // library's fast, convergent strategy; each step ends within 20 ms.
+  vpc::VpcController controller({{arm, target.s_star, target.z_star}}, {});
   vpc::Simulator sim({arm}, {{target.base_points, {}}});
   sim.reset({vpc::VecX::Zero(7)});
 

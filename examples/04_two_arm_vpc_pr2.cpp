@@ -34,10 +34,7 @@ int main(int argc, char** argv) {
   const std::vector<vpc::Obstacle> obstacles = {
       vpc::Obstacle::sphere(vpc::Vec3(0.55, -0.3, 0.2), 0.0, "branch")};
 
-  vpc::ControllerOptions solver;
-  solver.solver.max_evaluations = 60;  // a budget in evaluations: the same run on any machine
-  solver.solver.max_time_s = 1.0;
-  vpc::VpcController controller(tasks, obstacles, vpc::VpcOptions{}, solver);
+  vpc::VpcController controller(tasks, obstacles);  // the defaults: the paper's figures
   vpc::Simulator sim(arms, targets);
   sim.reset({vpc::VecX::Zero(7), vpc::VecX::Zero(7)});
   vpc::ClosedLoopOptions loop;

@@ -36,22 +36,13 @@ q_star: [-pi/8, pi/2, 0, 0, 0, 0, 0,    0, pi/2, 0, 0, 0, 0, 0]
 
 obstacles: []
 
-controller:
-  model: global             # section 5.1: the global model ...
-  depth: real               # ... with the real depth
-  horizon: 5                # Np
-  dt: 0.05                  # T_s = 50 ms
-  velocity_bound_first: 0.2 # kappa = [-0.2 0.2] on the first prediction step
-  velocity_bound_later: 5   # kappa = [-5 5] on the later ones
-  image_min: [-4, -4]       # S_min
-  image_max: [4, 4]         # S_max
-  d_min: 0.1                # D_min, metres
-  terminal_tolerance: 0.5   # delta_tc (not given by the paper)
-  constraints: {joint_limits: true, image_bounds: true, arm_distances: true,
-                obstacle_distances: true, terminal: true}
-
-# an evaluation cap, not wall time, bounds each solve, so that a run gives the same result on any machine; the step times are measured and reported
-solver: {algorithm: slsqp, max_time_s: 1.0, max_evaluations: 60}
+# Section 5.1 compares the prediction models on the paper's literal problem (its cost alone,
+# every row given to the solver), controlled with the global model and the real depth. Its steps
+# take 20-70 ms: a deadline of 1 s lets every solve end at the evaluation cap (60), so that the
+# comparison is the same on any machine.
+preset: paper_exact
+controller: {model: global, depth: real}
+solver: {max_time_s: 1.0}
 
 # About 2 s at |dq| <= 0.2 rad/s (right pan moves pi/8 = 0.39 rad): 10 s leaves room.
 simulation: {duration: 10, convergence_tolerance: 1e-4, stop_when_converged: true}

@@ -33,35 +33,12 @@ q_star: [pi/16, 3*pi/8, 0, pi/4, 0, pi/8, 0,    -pi/16, pi/2, pi/4, pi/8, 0, 0, 
 
 obstacles: []
 
-controller:
-  model: local_rk4          # sections 5.2-5.5: local model integrated by Runge-Kutta ...
-  depth: desired            # ... with the desired depth z*
-  horizon: 5                # Np
-  dt: 0.05                  # T_s = 50 ms
-  velocity_bound_first: 0.2 # kappa = [-0.2 0.2] on the first prediction step
-  velocity_bound_later: 5   # kappa = [-5 5] on the later ones
-  image_min: [-4, -4]       # S_min
-  image_max: [4, 4]         # S_max
-  d_min: 0.1                # D_min, metres
-  terminal_tolerance: 0.5   # delta_tc (not given by the paper)
-  # lambda of lambda |x|^2 added to eq. (11): not in the paper. Eq. (11) is flat along whole
-  # directions (the arms' redundancy, the later inputs), so its minimiser is not unique and a solve
-  # truncated at the evaluation cap wanders there; 1e-7 makes it unique and small enough that the loops still converge to
-  # 1e-4 (docs/benchmarks.md, "Levers"). 0 gives the paper's cost.
-  input_weight: 1e-7
-  # rho of rho sum_j |u_j - u_{j-1}|^2 added to eq. (11): not in the paper either. It ties the
-  # later inputs (bounded only by 5 rad/s) to the first, so a solve converges in a few iterations
-  # instead of wandering to the cap, and it vanishes on a constant plan, so the goal is unchanged
-  # (docs/benchmarks.md, "Levers").
-  input_rate_weight: 1e-4
-  constraints: {joint_limits: true, image_bounds: true, arm_distances: true,
-                obstacle_distances: true, terminal: true}
-
-# an evaluation cap, not wall time, bounds each solve, so that a run gives the same result on any machine; the step times are measured and reported
-# screening: SLSQP gets the rows near active and one guard row (an upper bound) for the others.
-# With screening, the arms are solved one by one while no arm-arm row is near active
-# (solver.separate_arms, on by default; docs/scenarios.md).
-solver: {algorithm: slsqp, max_time_s: 1.0, max_evaluations: 60, screening: true}
+# Controller: the library's defaults, which are the paper's section 5 figures (Np = 5, T_s = 50 ms,
+# |dq| <= 0.2 rad/s on the first input and 5 rad/s on the later ones, image bounds +-4, D_min =
+# 0.1 m, the local RK4 model with the desired depth z*; delta_tc = 0.5, which the paper does not
+# give) with the library's fast, convergent strategy and a 20 ms deadline per step
+# (docs/design.md). A scenario sets only what differs; `preset: paper_exact` gives the paper's
+# literal problem (its cost alone, every row given to the solver).
 
 # About 4 s at |dq| <= 0.2 rad/s (largest joint move pi/4 = 0.785 rad): 15 s leaves room.
 simulation: {duration: 15, convergence_tolerance: 1e-4, stop_when_converged: true}

@@ -5,8 +5,15 @@
 #include <vpc/camera/interaction_matrix.hpp>
 #include <vpc/camera/pinhole_camera.hpp>
 #include <vpc/constraints/collision.hpp>
+#include <vpc/control/constraint_rows.hpp>
+#include <vpc/control/controller_options.hpp>
+#include <vpc/control/ibvs_controller.hpp>
+#include <vpc/control/move_blocking.hpp>
 #include <vpc/control/nlopt_solver.hpp>
+#include <vpc/control/resolved_rate.hpp>
+#include <vpc/control/step_result.hpp>
 #include <vpc/control/vpc_controller.hpp>
+#include <vpc/control/vpc_options.hpp>
 #include <vpc/control/vpc_problem.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>

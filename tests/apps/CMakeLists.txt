@@ -122,7 +122,7 @@ if(TARGET vpc_run)
                ${_out}/model_errors.csv ${_out}/features_arm0.png ${_out}/joints.png
                ${_out}/distances.png ${_out}/arms_3d.png ${_out}/model_errors.png)
   # summary.json counts what the solver did: in the first 0.5 s of section 5.2 the arms are
-  # apart, and every solve is done arm by arm (ControllerOptions::separate_arms).
+  # apart, and every solve is done arm by arm (SolverStrategy::arms = ArmSplit::WhileApart).
   set(_out52 ${CMAKE_CURRENT_BINARY_DIR}/run-5.2)
   vpc_run_test(counts_separated_solves 1
                "${PROJECT_SOURCE_DIR}/examples/scenarios/5.2-collision-free.yaml;--out;${_out52};--set;simulation.duration=0.5;--quiet"

@@ -25,19 +25,22 @@ namespace {
 namespace vc = vpc::campaign;
 namespace app = vpc::app;
 
-// The campaign runs the controller of the paper's files: the same added cost terms, evaluation
-// cap, time budget and screening as section 5.5's file.
+// The campaign runs the controller of the paper's files, the library's defaults as section 5.5's
+// file takes them, with a deadline of 1 s so that the evaluation cap ends every solve and the runs
+// repeat on any machine.
 TEST(CampaignSettings, AreThoseOfThePaperFiles) {
   const vpc::app::Scenario sc =
       vpc::app::load_scenario(std::string(VPC_SCENARIOS_DIR) + "/5.5-auto-external-collision.yaml");
-  const vpc::VpcOptions o = vc::paper_vpc_options();
-  const vpc::ControllerOptions c = vc::paper_controller_options();
+  const vpc::VpcOptions o = vpc::VpcOptions{};
+  const vpc::ControllerOptions c = app::campaign_controller_options();
   EXPECT_DOUBLE_EQ(o.input_weight, sc.controller.input_weight);
   EXPECT_DOUBLE_EQ(o.input_rate_weight, sc.controller.input_rate_weight);
   EXPECT_EQ(o.horizon, sc.controller.horizon);
   EXPECT_EQ(c.solver.max_evaluations, sc.solver.solver.max_evaluations);
-  EXPECT_DOUBLE_EQ(c.solver.max_time_s, sc.solver.solver.max_time_s);
-  EXPECT_EQ(c.screening, sc.solver.screening);
+  EXPECT_DOUBLE_EQ(c.max_time_s, 1.0);
+  EXPECT_DOUBLE_EQ(sc.solver.max_time_s, vpc::ControllerOptions().max_time_s);
+  EXPECT_EQ(c.strategy.screening.has_value(), sc.solver.strategy.screening.has_value());
+  EXPECT_EQ(c.strategy.arms, sc.solver.strategy.arms);
 }
 using vpc::Index;
 using vpc::Vec2;
@@ -102,7 +105,7 @@ TEST(CampaignGenerator, RandomStreamIsPlatformIndependent) {
 // ground-truth distance set (not the generator's own geometry), and every parameter is in range.
 TEST(CampaignGenerator, StartsAndGoalsSatisfyTheConstraints) {
   const vc::GeneratorOptions g;
-  const vpc::VpcOptions o = vc::paper_vpc_options();
+  const vpc::VpcOptions o = vpc::VpcOptions{};
   const double clear = o.d_min + g.margin - 1e-9;
   int moving = 0, obstacles = 0, targets = 0;
   for (std::uint64_t seed : {1u, 2u}) {
@@ -184,7 +187,7 @@ TEST(CampaignGenerator, StartsAndGoalsSatisfyTheConstraints) {
 // --- Ground truth --------------------------------------------------------------------------------
 
 TEST(CampaignGroundTruth, CountsEveryKindOfViolation) {
-  const vpc::VpcOptions o = vc::paper_vpc_options();
+  const vpc::VpcOptions o = vpc::VpcOptions{};
   const VecX q0 = VecX::Zero(7), q1 = VecX::Zero(7);
   {
     // Safe: the paper's q_init, a far obstacle, a command at the bound.
@@ -250,7 +253,7 @@ TEST(CampaignGroundTruth, CountsEveryKindOfViolation) {
 // A command counts once for vpc_campaign (total) and once per arm beyond the bound for vpc_run
 // (total_per_arm); a command that is not finite is beyond any bound.
 TEST(CampaignGroundTruth, CountsCommandsAndArms) {
-  const vpc::VpcOptions o = vc::paper_vpc_options();
+  const vpc::VpcOptions o = vpc::VpcOptions{};
   const app::GroundTruth gt(robot().arms, {}, o);
   const app::CommandCheck both =
       gt.check_command({VecX::Constant(7, 0.3), VecX::Constant(7, -0.25)}, 2.5);

@@ -93,15 +93,18 @@ TEST(Scenario, PaperFilesHaveThePapersValues) {
     EXPECT_DOUBLE_EQ(c.d_min, 0.1);
     EXPECT_TRUE(c.joint_limits && c.image_bounds && c.arm_distances && c.obstacle_distances &&
                 c.terminal);
-    // Sections 5.2-5.5 add 1e-7 |x|^2 and the input rate 1e-4 sum |u_j - u_j-1|^2 to eq. (11) and
-    // screen rows (the file says why); 5.1 keeps the paper's cost and every row.
-    EXPECT_DOUBLE_EQ(c.input_weight, f == 0 ? 0.0 : 1e-7);
-    EXPECT_DOUBLE_EQ(c.input_rate_weight, f == 0 ? 0.0 : 1e-4);
-    EXPECT_EQ(sc.solver.screening, f != 0);
+    // Sections 5.2-5.5 take the library's defaults (with their two small cost terms, row
+    // screening and a 20 ms deadline); 5.1 the paper's literal problem, with a 1 s deadline so
+    // that the evaluation cap ends its solves.
+    const vpc::VpcOptions lib;
+    EXPECT_EQ(sc.preset, f == 0 ? "paper_exact" : "");
+    EXPECT_DOUBLE_EQ(c.input_weight, f == 0 ? 0.0 : lib.input_weight);
+    EXPECT_DOUBLE_EQ(c.input_rate_weight, f == 0 ? 0.0 : lib.input_rate_weight);
+    EXPECT_EQ(c.control_horizon, lib.control_horizon);
+    EXPECT_EQ(sc.solver.strategy.screening.has_value(), f != 0);
     EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, durations[f]);
-    // An evaluation cap, not wall time, bounds each solve.
     EXPECT_EQ(sc.solver.solver.algorithm, NLOPT_LD_SLSQP);
-    EXPECT_DOUBLE_EQ(sc.solver.solver.max_time_s, 1.0);
+    EXPECT_DOUBLE_EQ(sc.solver.max_time_s, f == 0 ? 1.0 : vpc::ControllerOptions().max_time_s);
     EXPECT_EQ(sc.solver.solver.max_evaluations, 60);
     if (f == 0) {
       EXPECT_EQ(c.model, vpc::PredictionModel::Global);
@@ -303,15 +306,20 @@ TEST_F(ScenarioFiles, BaseFileLoads) {
   EXPECT_EQ(sc.arms.size(), 2u);
   // Unset sections keep the library's defaults.
   const vpc::ControllerOptions lib_solver;
+  const vpc::SolverStrategy& st = sc.solver.strategy;
+  EXPECT_EQ(sc.kind, vpc::app::ControllerKind::Vpc);
   EXPECT_EQ(sc.solver.solver.algorithm, lib_solver.solver.algorithm);
-  EXPECT_DOUBLE_EQ(sc.solver.solver.max_time_s, lib_solver.solver.max_time_s);
+  EXPECT_DOUBLE_EQ(sc.solver.max_time_s, lib_solver.max_time_s);
   EXPECT_EQ(sc.solver.solver.max_evaluations, lib_solver.solver.max_evaluations);
-  EXPECT_EQ(sc.solver.precondition, lib_solver.precondition);
-  EXPECT_EQ(sc.solver.warm_start_unshifted, lib_solver.warm_start_unshifted);
-  EXPECT_EQ(sc.solver.screening_box, lib_solver.screening_box);
-  EXPECT_EQ(sc.solver.separate_arms, lib_solver.separate_arms);
-  EXPECT_DOUBLE_EQ(sc.solver.precondition_regularization, lib_solver.precondition_regularization);
-  EXPECT_DOUBLE_EQ(sc.solver.precondition_damping, lib_solver.precondition_damping);
+  EXPECT_EQ(st.cold_start, lib_solver.strategy.cold_start);
+  EXPECT_EQ(st.warm_start, lib_solver.strategy.warm_start);
+  ASSERT_TRUE(st.precondition && st.screening);
+  EXPECT_EQ(st.screening->box, lib_solver.strategy.screening->box);
+  EXPECT_EQ(st.arms, lib_solver.strategy.arms);
+  EXPECT_DOUBLE_EQ(st.precondition->regularization,
+                   lib_solver.strategy.precondition->regularization);
+  EXPECT_DOUBLE_EQ(st.precondition->damping, lib_solver.strategy.precondition->damping);
+  EXPECT_FALSE(sc.solver.target_motion.has_value());
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, vpc::VpcOptions().input_weight);
   EXPECT_DOUBLE_EQ(sc.controller.input_rate_weight, vpc::VpcOptions().input_rate_weight);
   const vpc::ClosedLoopOptions lib_loop;
@@ -323,39 +331,43 @@ TEST_F(ScenarioFiles, BaseFileLoads) {
 
 // Every key of the controller, solver and simulation sections lands in the library's structs.
 TEST_F(ScenarioFiles, EveryOptionIsRead) {
-  const Scenario sc = load_scenario(write(edited("  duration: 2",
-                                                 "  duration: 2\n"
-                                                 "  convergence_tolerance: 1e-3\n"
-                                                 "  stop_when_converged: false\n"
-                                                 "  feature_noise_std: 0.001\n"
-                                                 "  seed: 42\n"
-                                                 "solver:\n"
-                                                 "  algorithm: mma\n"
-                                                 "  max_time_s: 2\n"
-                                                 "  max_evaluations: 30\n"
-                                                 "  ftol_rel: 1e-5\n"
-                                                 "  ftol_abs: 1e-12\n"
-                                                 "  xtol_rel: 1e-4\n"
-                                                 "  xtol_abs: 1e-8\n"
-                                                 "  constraint_tolerance: 1e-7\n"
-                                                 "  feasibility_tolerance: 1e-5\n"
-                                                 "  warm_start: false\n"
-                                                 "  warm_start_unshifted: false\n"
-                                                 "  precondition: false\n"
-                                                 "  precondition_regularization: 1e-3\n"
-                                                 "  precondition_damping: 0.5\n"
-                                                 "  screening: true\n"
-                                                 "  screening_margin: 0.25\n"
-                                                 "  screening_box: false\n"
-                                                 "  separate_arms: false\n")),
-                                    {"controller.input_weight=0.01", "controller.link_radius=0.02",
-                                     "controller.input_rate_weight=0.003"});
+  const Scenario sc =
+      load_scenario(write(edited("  duration: 2",
+                                 "  duration: 2\n"
+                                 "  convergence_tolerance: 1e-3\n"
+                                 "  stop_when_converged: false\n"
+                                 "  feature_noise_std: 0.001\n"
+                                 "  seed: 42\n"
+                                 "solver:\n"
+                                 "  algorithm: mma\n"
+                                 "  max_time_s: 2\n"
+                                 "  max_evaluations: 30\n"
+                                 "  ftol_rel: 1e-5\n"
+                                 "  ftol_abs: 1e-12\n"
+                                 "  xtol_rel: 1e-4\n"
+                                 "  xtol_abs: 1e-8\n"
+                                 "  constraint_tolerance: 1e-7\n"
+                                 "  feasibility_tolerance: 1e-5\n"
+                                 "  cold_start: zero\n"
+                                 "  warm_start: shifted\n"
+                                 "  precondition: true\n"
+                                 "  precondition_regularization: 1e-3\n"
+                                 "  precondition_damping: 0.5\n"
+                                 "  screening: true\n"
+                                 "  screening_margin: 0.25\n"
+                                 "  screening_box: false\n"
+                                 "  arms: never\n"
+                                 "  target_motion: true\n"
+                                 "  target_motion_gain: 0.3\n")),
+                    {"controller.input_weight=0.01", "controller.link_radius=0.02",
+                     "controller.input_rate_weight=0.003", "controller.control_horizon=2"});
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, 0.01);
   EXPECT_DOUBLE_EQ(sc.controller.input_rate_weight, 0.003);
   EXPECT_DOUBLE_EQ(sc.controller.link_radius, 0.02);
+  EXPECT_EQ(sc.controller.control_horizon, 2);
   const vpc::ControllerOptions& s = sc.solver;
   EXPECT_EQ(s.solver.algorithm, NLOPT_LD_MMA);
-  EXPECT_DOUBLE_EQ(s.solver.max_time_s, 2.0);
+  EXPECT_DOUBLE_EQ(s.max_time_s, 2.0);
   EXPECT_EQ(s.solver.max_evaluations, 30);
   EXPECT_DOUBLE_EQ(s.solver.ftol_rel, 1e-5);
   EXPECT_DOUBLE_EQ(s.solver.ftol_abs, 1e-12);
@@ -363,15 +375,15 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
   EXPECT_DOUBLE_EQ(s.solver.xtol_abs, 1e-8);
   EXPECT_DOUBLE_EQ(s.solver.constraint_tolerance, 1e-7);
   EXPECT_DOUBLE_EQ(s.feasibility_tolerance, 1e-5);
-  EXPECT_FALSE(s.warm_start);
-  EXPECT_FALSE(s.warm_start_unshifted);
-  EXPECT_FALSE(s.precondition);
-  EXPECT_DOUBLE_EQ(s.precondition_regularization, 1e-3);
-  EXPECT_DOUBLE_EQ(s.precondition_damping, 0.5);
-  EXPECT_TRUE(s.screening);
-  EXPECT_DOUBLE_EQ(s.screening_margin, 0.25);
-  EXPECT_FALSE(s.screening_box);
-  EXPECT_FALSE(s.separate_arms);
+  EXPECT_EQ(s.strategy.cold_start, vpc::ColdStart::Zero);
+  EXPECT_EQ(s.strategy.warm_start, vpc::WarmStart::Shifted);
+  ASSERT_TRUE(s.strategy.precondition && s.strategy.screening && s.target_motion);
+  EXPECT_DOUBLE_EQ(s.strategy.precondition->regularization, 1e-3);
+  EXPECT_DOUBLE_EQ(s.strategy.precondition->damping, 0.5);
+  EXPECT_DOUBLE_EQ(s.strategy.screening->margin, 0.25);
+  EXPECT_FALSE(s.strategy.screening->box);
+  EXPECT_EQ(s.strategy.arms, vpc::ArmSplit::Never);
+  EXPECT_DOUBLE_EQ(s.target_motion->gain, 0.3);
   EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, 2.0);
   EXPECT_DOUBLE_EQ(sc.simulation.loop.convergence_tolerance, 1e-3);
   EXPECT_FALSE(sc.simulation.loop.stop_when_converged);
@@ -380,12 +392,38 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
   const std::string json = vpc::app::to_json(sc);
   for (const char* key :
        {"\"input_weight\": 0.01", "\"algorithm\": \"mma\"", "\"xtol_abs\": 1e-08",
-        "\"precondition\": false", "\"precondition_regularization\": 0.001",
-        "\"precondition_damping\": 0.5", "\"warm_start\": false", "\"warm_start_unshifted\": false",
-        "\"screening_box\": false", "\"separate_arms\": false", "\"stop_when_converged\": false",
-        "\"seed\": 42"}) {
+        "\"precondition\": true", "\"precondition_regularization\": 0.001",
+        "\"precondition_damping\": 0.5", "\"warm_start\": \"shifted\"", "\"cold_start\": \"zero\"",
+        "\"screening_box\": false", "\"arms\": \"never\"", "\"stop_when_converged\": false",
+        "\"target_motion_gain\": 0.3", "\"control_horizon\": 2", "\"seed\": 42"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   }
+}
+
+// Switching a lever off turns off the defaults that need it; a preset is the library's; the IBVS
+// baseline is a controller kind with its gain.
+TEST_F(ScenarioFiles, LeversPresetAndKindResolveToTheLibrarysOptions) {
+  Scenario sc = load_scenario(write(base_yaml() + "solver: {precondition: false}\n"));
+  EXPECT_FALSE(sc.solver.strategy.precondition.has_value());
+  EXPECT_EQ(sc.solver.strategy.arms, vpc::ArmSplit::Never);
+  ASSERT_TRUE(sc.solver.strategy.screening.has_value());
+  EXPECT_FALSE(sc.solver.strategy.screening->box);
+  EXPECT_NO_THROW(vpc::detail::validate(sc.solver));
+  sc = load_scenario(write(base_yaml() + "solver: {screening: false}\n"));
+  EXPECT_EQ(sc.solver.strategy.arms, vpc::ArmSplit::Never);
+  EXPECT_NO_THROW(vpc::detail::validate(sc.solver));
+  sc = load_scenario(write(base_yaml() + "preset: paper_exact\n"));
+  const vpc::VpcConfiguration paper = vpc::paper_exact();
+  EXPECT_EQ(sc.preset, "paper_exact");
+  EXPECT_EQ(sc.controller.input_weight, paper.problem.input_weight);
+  EXPECT_EQ(sc.controller.input_rate_weight, paper.problem.input_rate_weight);
+  EXPECT_FALSE(sc.solver.strategy.screening.has_value());
+  sc = load_scenario(write(base_yaml() + "preset: paper_exact\nsolver: {screening: true}\n"));
+  EXPECT_TRUE(sc.solver.strategy.screening.has_value());  // the file's keys go over the preset
+  sc = load_scenario(write(edited("  dt: 0.05\n", "  dt: 0.05\n  kind: ibvs\n  ibvs_gain: 2.5\n")));
+  EXPECT_EQ(sc.kind, vpc::app::ControllerKind::Ibvs);
+  EXPECT_DOUBLE_EQ(sc.ibvs.gain, 2.5);
+  EXPECT_NE(vpc::app::to_json(sc).find("\"kind\": \"ibvs\""), std::string::npos);
 }
 
 // A file that is not YAML reports file:line:col.
@@ -486,6 +524,29 @@ TEST_F(ScenarioFiles, OutOfRangeValuesAreNamed) {
                "solver.precondition_damping", "expected >= 0");
   expect_error(base_yaml() + "solver: {xtol_abs: -1}\n", "solver.xtol_abs", "expected >= 0");
   expect_error(base_yaml() + "solver: {max_time_s: 0}\n", "solver.max_time_s", "expected > 0");
+  // A lever switched off takes its options with it; a lever that needs another is refused
+  // without it; controller.kind and preset take one of their names.
+  expect_error(base_yaml() + "solver: {screening: false, screening_margin: 0.3}\n",
+               "solver.screening_margin",
+               "screening_margin has no effect with solver.screening = false");
+  expect_error(base_yaml() + "solver: {precondition: false, precondition_damping: 0.1}\n",
+               "solver.precondition_damping", "has no effect with solver.precondition = false");
+  expect_error(base_yaml() + "solver: {precondition: false, arms: while_apart}\n", "solver.arms",
+               "needs solver.precondition and solver.screening");
+  expect_error(base_yaml() + "solver: {warm_start: none, screening_box: true}\n",
+               "solver.screening_box", "has no effect without solver.precondition and a warm");
+  expect_error(base_yaml() + "solver: {target_motion_gain: 0.3}\n", "solver.target_motion_gain",
+               "has no effect with solver.target_motion = false");
+  expect_error(base_yaml() + "solver: {target_motion: true, target_motion_gain: 1.5}\n",
+               "solver.target_motion_gain", "in (0, 1]");
+  expect_error(base_yaml() + "solver: {warm_start: unshifted}\n", "solver.warm_start",
+               "shifted_or_unshifted");
+  expect_error(edited("  dt: 0.05\n", "  dt: 0.05\n  ibvs_gain: 2\n"), "controller.ibvs_gain",
+               "has no effect with controller.kind = vpc");
+  expect_error(edited("  dt: 0.05\n", "  dt: 0.05\n  kind: pid\n"), "controller.kind", "ibvs");
+  expect_error(edited("  dt: 0.05\n", "  dt: 0.05\n  control_horizon: 6\n"),
+               "controller.control_horizon", "at most the horizon (5)");
+  expect_error(base_yaml() + "preset: paper\n", "preset", "paper_exact");
   expect_error(base_yaml() + "solver: {precondition: 2}\n", "solver.precondition",
                "expected true or false");
   expect_error(base_yaml() + "solver: {precondtion: true}\n", "solver.precondtion",
@@ -596,7 +657,7 @@ TEST_F(ScenarioFiles, OverridesApplyAndBadKeysAreReported) {
   EXPECT_TRUE(sc.arms[0].target.z_star.isApprox(VecX::Constant(4, 0.8)));
   EXPECT_DOUBLE_EQ(sc.arms[1].target.depth, 1.0);
   EXPECT_EQ(sc.arms[1].name, "port");
-  EXPECT_DOUBLE_EQ(sc.solver.solver.max_time_s, 0.5);
+  EXPECT_DOUBLE_EQ(sc.solver.max_time_s, 0.5);
   EXPECT_EQ(sc.controller.image_max, Vec2(3, 2));
   EXPECT_EQ(sc.overrides.size(), 7u);
 
@@ -942,7 +1003,7 @@ TEST(Scenario, JsonIsValidAndComplete) {
                           "\"image_min\": [-4, -4]",
                           "\"solver\"",
                           "\"algorithm\": \"slsqp\"",
-                          "\"max_time_s\": 1",
+                          "\"max_time_s\": 0.02",
                           "\"max_evaluations\": 60",
                           "\"precondition\": true",
                           "\"input_weight\": 1e-07",

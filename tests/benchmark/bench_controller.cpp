@@ -4,8 +4,6 @@
 //
 //   BM_ControllerStep/<scenario>                  warm-started as in the loop (analytic gradients)
 //   BM_ControllerStepCold/<scenario>              the same steps without a warm start
-//   BM_ControllerStepFiniteDifference/<scenario>  the warm steps with gradients by central finite
-//                                                 differences of the same code (naive baseline)
 //   BM_ControllerStepHorizon/<scenario>/Np:<n>    the warm steps with a horizon of 5, 10, 20
 //   BM_ControllerStepAlgorithm/<scenario>/<alg>   the warm steps solved by LD_SLSQP, LD_MMA and
 //                                                 LD_CCSAQ (the NLopt algorithms that accept
@@ -64,11 +62,6 @@ constexpr ScenarioFile kScenarios[] = {
     {"5.5", "5.5-auto-external-collision.yaml"},
 };
 constexpr std::size_t kScenarioCount = sizeof(kScenarios) / sizeof(kScenarios[0]);
-
-// The finite-difference baseline runs without the scenario's wall-time budget (this value
-// instead), so that it stops on the same evaluation cap and tolerances as the analytic steps and
-// the ratio measures the cost of its gradients, not the budget.
-constexpr double kUnboundedTimeS = 600.0;
 
 int replayed_states() { return vpc::bench::env_int("VPC_BENCH_STATES", 16); }
 double recorded_seconds() { return vpc::bench::env_double("VPC_BENCH_RECORD_SECONDS", 4.0); }
@@ -263,8 +256,7 @@ struct Tally {
 struct Variant {
   std::string name;  // the benchmark's
   std::size_t scenario = 0;
-  bool cold = false;  // reset() before every step
-  vpc::GradientMode gradients = vpc::GradientMode::Analytic;
+  bool cold = false;                         // reset() before every step
   int horizon = 0;                           // 0: the scenario's Np
   std::optional<nlopt_algorithm> algorithm;  // none: the scenario's
   std::optional<bool> precondition;          // none: the scenario's
@@ -279,14 +271,18 @@ void bm_controller_step(benchmark::State& state, const Variant& v) {
     vpc::VpcOptions options = rec.scenario.controller;
     if (v.horizon > 0) options.horizon = v.horizon;
     vpc::ControllerOptions copt = rec.scenario.solver;
-    copt.gradients = v.gradients;
+    vpc::SolverStrategy& st = copt.strategy;
     if (v.algorithm) copt.solver.algorithm = *v.algorithm;
-    if (v.precondition) copt.precondition = *v.precondition;
-    if (v.screening) copt.screening = *v.screening;
-    if (v.separate_arms) copt.separate_arms = *v.separate_arms;
-    if (v.gradients == vpc::GradientMode::CentralDifference) {
-      copt.solver.max_time_s = std::max(copt.solver.max_time_s, kUnboundedTimeS);
+    if (v.precondition && !*v.precondition) {  // the problem's own variables, the box as bounds
+      st.precondition.reset();
+      st.arms = vpc::ArmSplit::Never;
+      if (st.screening) st.screening->box = false;
     }
+    if (v.screening && !*v.screening) {
+      st.screening.reset();
+      st.arms = vpc::ArmSplit::Never;
+    }
+    if (v.separate_arms && !*v.separate_arms) st.arms = vpc::ArmSplit::Never;
     vpc::VpcController controller(rec.tasks, rec.scenario.obstacles, options, copt);
     const WarmStarts& warm = warm_starts(v.scenario, options.horizon);
     std::vector<std::vector<vpc::ArmMeasurement>> measurements;
@@ -348,7 +344,7 @@ const bool kRegistered = [] {
     v.cold = true;
     add(std::string("BM_ControllerStepCold/") + kScenarios[s].tag, v);
   }
-  // Without row screening (ControllerOptions::screening): the same warm steps, SLSQP given every
+  // Without row screening (SolverStrategy::screening): the same warm steps, SLSQP given every
   // row.
   for (std::size_t s = 0; s < kScenarioCount; ++s) {
     Variant v;
@@ -356,19 +352,12 @@ const bool kRegistered = [] {
     v.screening = false;
     add(std::string("BM_ControllerStepUnscreened/") + kScenarios[s].tag, v);
   }
-  // Without the arms solved one by one (ControllerOptions::separate_arms): every solve on the
-  // whole problem.
+  // Without the arms solved one by one (SolverStrategy::arms): every solve on the whole problem.
   for (std::size_t s = 0; s < kScenarioCount; ++s) {
     Variant v;
     v.scenario = s;
     v.separate_arms = false;
     add(std::string("BM_ControllerStepCoupled/") + kScenarios[s].tag, v);
-  }
-  for (std::size_t s = 0; s < kScenarioCount; ++s) {
-    Variant v;
-    v.scenario = s;
-    v.gradients = vpc::GradientMode::CentralDifference;
-    add(std::string("BM_ControllerStepFiniteDifference/") + kScenarios[s].tag, v);
   }
   // Horizon scaling on the scenario without obstacle (5.2) and the one with every constraint
   // group active (5.5).

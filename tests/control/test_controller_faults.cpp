@@ -52,26 +52,25 @@ struct TwoArms {
   }
 };
 
-vpc::ControllerOptions capped(int evaluations) {
+// The default strategy with an evaluation cap and a deadline no step comes near, so that a step
+// takes the same path on any machine.
+vpc::ControllerOptions screened_options(int evaluations) {
   vpc::ControllerOptions co;
-  co.solver.max_time_s = 30.0;
+  co.max_time_s = 30.0;
   co.solver.max_evaluations = evaluations;
   return co;
 }
 
-// The cost of the §5.2-5.5 files: the paper's, with the input-rate term.
-vpc::VpcOptions rate_options() {
-  vpc::VpcOptions o;
-  o.input_rate_weight = 1e-4;
-  return o;
-}
-
-// capped(evaluations) with the guarded row screening of the §5.2-5.5 files.
-vpc::ControllerOptions screened_options(int evaluations) {
-  vpc::ControllerOptions co = capped(evaluations);
-  co.screening = true;
+// screened_options(evaluations) with every row given to the solver and the arms solved together.
+vpc::ControllerOptions capped(int evaluations) {
+  vpc::ControllerOptions co = screened_options(evaluations);
+  co.strategy.screening.reset();
+  co.strategy.arms = vpc::ArmSplit::Never;
   return co;
 }
+
+// The cost of the §5.2-5.5 files: the defaults, with the input terms.
+vpc::VpcOptions rate_options() { return vpc::VpcOptions{}; }
 
 // The command is safe: within the first-step bound and, if it comes from a plan, re-checked
 // feasible by the controller (max_violation within tolerance) or zero.
@@ -105,7 +104,7 @@ TEST(ControllerFaults, TinyTimeBudgetGivesTimeBudgetHitAndASafeCommand) {
   TwoArms s;
   vpc::VpcOptions o;
   vpc::ControllerOptions co = capped(100000);
-  co.solver.max_time_s = 1e-6;
+  co.max_time_s = 1e-6;
   vpc::VpcController controller(s.tasks, {}, o, co);
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
@@ -274,17 +273,41 @@ TEST(ControllerFaults, BadOptionsThrowNamingTheField) {
   bad.velocity_bound_first = std::numeric_limits<double>::infinity();
   expect_throw(bad, co, "velocity_bound_first = inf");
   vpc::ControllerOptions bad_co = co;
-  bad_co.screening_margin = 0.0;
-  expect_throw(o, bad_co, "screening_margin = 0");
+  bad_co.strategy.screening->margin = 0.0;
+  expect_throw(o, bad_co, "strategy.screening.margin = 0");
   bad_co = co;
-  bad_co.precondition_damping = -0.5;
-  expect_throw(o, bad_co, "precondition_damping = -0.5; expected a finite value >= 0");
+  bad_co.strategy.precondition->damping = -0.5;
+  expect_throw(o, bad_co, "strategy.precondition.damping = -0.5; expected a finite value >= 0");
   bad_co = co;
-  bad_co.precondition_damping = std::numeric_limits<double>::quiet_NaN();
-  expect_throw(o, bad_co, "precondition_damping = nan");
+  bad_co.strategy.precondition->damping = std::numeric_limits<double>::quiet_NaN();
+  expect_throw(o, bad_co, "strategy.precondition.damping = nan");
+  bad_co = co;
+  bad_co.strategy.precondition->regularization = 0.0;
+  expect_throw(o, bad_co, "strategy.precondition.regularization = 0");
   bad_co = co;
   bad_co.solver.max_evaluations = 0;
-  expect_throw(o, bad_co, "max_evaluations = 0");
+  expect_throw(o, bad_co, "solver.max_evaluations = 0");
+  bad_co = co;
+  bad_co.max_time_s = 0.0;
+  expect_throw(o, bad_co, "max_time_s = 0; expected a finite deadline > 0 s");
+  bad_co = co;
+  bad_co.feasibility_tolerance = -1e-6;
+  expect_throw(o, bad_co, "feasibility_tolerance = -1e-06");
+  // Combinations in which one lever has no effect, or cannot work, are refused too.
+  bad_co = co;
+  bad_co.strategy.screening.reset();
+  expect_throw(o, bad_co, "strategy.arms = WhileApart needs strategy.precondition and");
+  bad_co = co;
+  bad_co.strategy.precondition.reset();
+  expect_throw(o, bad_co, "strategy.screening.box = true has no effect without");
+  bad_co = co;
+  bad_co.strategy.warm_start = vpc::WarmStart::None;
+  expect_throw(o, bad_co, "has no effect with strategy.warm_start = None");
+  bad_co.strategy.screening->box = false;
+  EXPECT_NO_THROW(vpc::VpcController(s.tasks, {}, o, bad_co));
+  bad = o;
+  bad.control_horizon = 7;
+  expect_throw(bad, co, "control_horizon = 7; expected 1 .. horizon (5)");
   // An unreachable target: desired features outside the image bounds.
   std::vector<vpc::ArmTask> tasks = s.tasks;
   tasks[0].s_star(0) = 5.0;
@@ -310,11 +333,9 @@ TEST(ControllerScreening, FeasibleAsGoodAndResolvesWhenADroppedRowIsViolated) {
   // The paper's point obstacle near the right arm's path (sections 5.4/5.5).
   const std::vector<vpc::Obstacle> obstacles = {
       vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
-  vpc::ControllerOptions all = capped(60), screened = capped(60), tiny = capped(60);
-  all.screening = false;
-  screened.screening = true;
-  tiny.screening = true;
-  tiny.screening_margin = 1e-9;
+  vpc::ControllerOptions all = capped(60), screened = screened_options(60),
+                         tiny = screened_options(60);
+  tiny.strategy.screening->margin = 1e-9;
   vpc::VpcController c_all(s.tasks, obstacles, o, all), c_scr(s.tasks, obstacles, o, screened),
       c_tiny(s.tasks, obstacles, o, tiny);
   vpc::Simulator sim(s.models, s.targets);
@@ -336,7 +357,7 @@ TEST(ControllerScreening, FeasibleAsGoodAndResolvesWhenADroppedRowIsViolated) {
     c_tiny.set_warm_start(a.plan);
   }
   EXPECT_LE(cost_scr, 1.1 * cost_all);
-  EXPECT_EQ(c_all.screening_resolves(), 0);
+  EXPECT_EQ(c_all.counters().screening_resolves, 0);
 }
 
 // A point obstacle where the plan of a cold step without obstacles takes the camera at the end
@@ -358,7 +379,7 @@ TEST(ControllerScreening, GuardBindingAddsTheRowsNearActiveAndSolvesAgain) {
     vpc::VpcController free(tasks, {}, o, capped(60));
     const vpc::StepResult r = free.step(start, 0.0);
     ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
-    free.problem().evaluate(r.plan, false);
+    free.evaluate(r.plan);
     vpc::ArmData<double> data(m);
     vpc::forward_kinematics(m, vpc::VecX(free.problem().predicted_joints(0).tail(7)), data);
     end = data.base_T_tip.translation();
@@ -373,21 +394,18 @@ TEST(ControllerScreening, GuardBindingAddsTheRowsNearActiveAndSolvesAgain) {
   // Every distance row at the start is beyond the margin: behind the guard.
   const double margin = 0.5 * (d.minCoeff() - o.d_min) / o.d_min;
   ASSERT_GT(margin, 0.05) << "the obstacle is too close to the arm at the start";
-  vpc::ControllerOptions co = capped(60);
-  co.screening = true;
-  co.screening_margin = margin;
+  vpc::ControllerOptions co = screened_options(60);
+  co.strategy.screening->margin = margin;
   vpc::VpcController c(tasks, obstacles, o, co);
   const vpc::StepResult r = c.step(start, 0.0);
   ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
   EXPECT_LE(r.max_violation, 1e-6);
-  EXPECT_GT(c.screening_resolves(), 0) << "margin " << margin;
+  EXPECT_GT(c.counters().screening_resolves, 0) << "margin " << margin;
   // The applied plan keeps d_min at every step of the horizon, and comes near it.
-  c.problem().evaluate(r.plan, false);
+  const vpc::Evaluation& e = c.evaluate(r.plan);
   double closest = 1e9;
   for (vpc::Index row = 0; row < c.problem().rows(); ++row) {
-    if (c.problem().row(row).kind == vpc::RowKind::Distance) {
-      closest = std::min(closest, -c.problem().constraint_values()(row));
-    }
+    if (c.problem().row(row).kind == vpc::RowKind::Distance) closest = std::min(closest, -e.c(row));
   }
   EXPECT_GE(closest, -1e-6);
   EXPECT_LT(closest, 0.05);
@@ -405,7 +423,7 @@ TEST(ControllerScreening, BoxRowsLeftOutAndCrossedJoinAndTheStepSolvesAgain) {
   const auto m = s.measure(sim);
   for (const bool box : {true, false}) {
     vpc::ControllerOptions co = screened_options(60);
-    co.screening_box = box;
+    co.strategy.screening->box = box;
     vpc::VpcController c(s.tasks, {}, o, co);
     c.set_warm_start(vpc::VecX::Zero(c.problem().variables()));
     const vpc::StepResult r = c.step(m, 0.0);
@@ -417,9 +435,9 @@ TEST(ControllerScreening, BoxRowsLeftOutAndCrossedJoinAndTheStepSolvesAgain) {
       EXPECT_GE(r.plan(i), c.problem().lower_bounds()[k]) << i;
     }
     EXPECT_NEAR(r.command[0].cwiseAbs().maxCoeff(), o.velocity_bound_first, 1e-9);
-    EXPECT_EQ(c.box_screened_solves(), box ? 1 : 0);
+    EXPECT_EQ(c.counters().box_screened_solves, box ? 1 : 0);
     if (box) {
-      EXPECT_GT(c.screening_resolves(), 0);
+      EXPECT_GT(c.counters().screening_resolves, 0);
     }
   }
 }
@@ -433,7 +451,7 @@ TEST(ControllerScreening, BoxRowsLeftOutFarFromTheBoxChangeNothingButTheRows) {
   vpc::VecX last[2];
   for (const int box : {0, 1}) {
     vpc::ControllerOptions co = screened_options(60);
-    co.screening_box = box == 1;
+    co.strategy.screening->box = box == 1;
     vpc::VpcController c(s.tasks, {}, o, co);
     vpc::Simulator sim(s.models, s.targets);
     sim.reset(s.q0);
@@ -445,7 +463,7 @@ TEST(ControllerScreening, BoxRowsLeftOutFarFromTheBoxChangeNothingButTheRows) {
       last[box] = r.plan;
       sim.step(r.command, o.dt);
     }
-    screened[box] = c.box_screened_solves();
+    screened[box] = c.counters().box_screened_solves;
   }
   EXPECT_EQ(screened[0], 0);
   EXPECT_GT(screened[1], 20) << "of 200 steps";
@@ -498,7 +516,7 @@ TEST(ControllerFaults, BadMeasurementsNameTheFieldTheValueAndTheRange) {
 // vpc: no operator new, no Eigen heap allocation (EIGEN_RUNTIME_NO_MALLOC makes one throw inside
 // the callbacks, which would show as a callback error). NLopt's C core allocates its own work
 // arrays with malloc, which this counter does not see (docs/benchmarks.md).
-// Far from each other, the arms are solved one by one on their own rows (separate_arms): the
+// Far from each other, the arms are solved one by one on their own rows (ArmSplit::WhileApart): the
 // cost is a sum of the arms' shares and no row couples them, so the joined point solves the
 // whole problem. Steps of section 5.2 from the same states and warm starts: every one separated,
 // feasible, and its cost that of the coupled solve.
@@ -507,7 +525,7 @@ TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
   const vpc::VpcOptions o = rate_options();
   vpc::ControllerOptions together = screened_options(60);
   const vpc::ControllerOptions apart = screened_options(60);
-  together.separate_arms = false;
+  together.strategy.arms = vpc::ArmSplit::Never;
   vpc::VpcController c_together(s.tasks, {}, o, together), c_apart(s.tasks, {}, o, apart);
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
@@ -527,9 +545,9 @@ TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
     sim.step(a.command, o.dt);
     c_apart.set_warm_start(a.plan);
   }
-  EXPECT_EQ(c_together.separated_solves(), 0);
-  EXPECT_GE(c_apart.separated_solves(), steps);
-  EXPECT_EQ(c_apart.separated_fallbacks(), 0);
+  EXPECT_EQ(c_together.counters().separated_solves, 0);
+  EXPECT_GE(c_apart.counters().separated_solves, steps);
+  EXPECT_EQ(c_apart.counters().separated_fallbacks, 0);
   EXPECT_GT(both_solved, steps / 2);
 }
 
@@ -544,33 +562,33 @@ TEST(ControllerSeparated, ACouplingRowViolatedAtTheJoinedPointSendsTheStepToTheC
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   double closest = 1e9;
-  for (int k = 0; k < 30 && c.separated_fallbacks() == 0; ++k) {
+  for (int k = 0; k < 30 && c.counters().separated_fallbacks == 0; ++k) {
     const vpc::StepResult r = c.step(s.measure(sim), sim.time());
     ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
     expect_safe_command(r, o);
-    c.problem().evaluate(r.plan, false);
+    const vpc::Evaluation& e = c.evaluate(r.plan);
     for (vpc::Index row = 0; row < c.problem().rows(); ++row) {
       if (c.problem().row(row).kind == vpc::RowKind::Distance) {
-        closest = std::min(closest, -c.problem().constraint_values()(row));
+        closest = std::min(closest, -e.c(row));
       }
     }
     sim.step(r.command, o.dt);
   }
-  EXPECT_GT(c.separated_solves(), 0);
-  EXPECT_GT(c.separated_fallbacks(), 0) << "the arms' plans never came within d_min";
+  EXPECT_GT(c.counters().separated_solves, 0);
+  EXPECT_GT(c.counters().separated_fallbacks, 0) << "the arms' plans never came within d_min";
   EXPECT_GE(closest, -1e-6);
 }
 
 // Largest scaled value of the rows coupling two arms (arm-arm distances) at plan x.
 double coupling_max_scaled(vpc::VpcController& c, const vpc::VecX& x) {
-  vpc::VpcProblem& p = c.problem();
-  p.evaluate(x, false);
+  const vpc::VpcProblem& p = c.problem();
+  const vpc::Evaluation& e = c.evaluate(x);
   double worst = -std::numeric_limits<double>::infinity();
   for (vpc::Index r = 0; r < p.rows(); ++r) {
     const vpc::RowInfo& info = p.row(r);
     if (info.kind == vpc::RowKind::Distance &&
         p.distance_set().pair(info.index).kind == vpc::DistancePairKind::ArmArm) {
-      worst = std::max(worst, info.scale * p.constraint_values()(r));
+      worst = std::max(worst, info.scale * e.c(r));
     }
   }
   return worst;
@@ -595,20 +613,21 @@ TEST(ControllerSeparated, ACoupledSolutionNearACouplingRowHoldsTheNextStepCouple
   for (int k = 0; k < 24; ++k) {
     SCOPED_TRACE("step " + std::to_string(k));
     const auto m = s.measure(sim);
-    const long solves = c.separated_solves(), fallbacks = c.separated_fallbacks(),
-               holds = c.coupled_holds();
+    const long solves = c.counters().separated_solves, fallbacks = c.counters().separated_fallbacks,
+               holds = c.counters().coupled_holds;
     const vpc::StepResult r = c.step(m, sim.time());
     ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
     expect_safe_command(r, o);
-    const bool separated = c.separated_solves() > solves;
+    const bool separated = c.counters().separated_solves > solves;
     if (last.coupled) {
-      EXPECT_EQ(c.separated_solves(), solves);
-      EXPECT_EQ(c.separated_fallbacks(), fallbacks);
+      EXPECT_EQ(c.counters().separated_solves, solves);
+      EXPECT_EQ(c.counters().separated_fallbacks, fallbacks);
     } else {
-      EXPECT_EQ(c.coupled_holds(), holds);
+      EXPECT_EQ(c.counters().coupled_holds, holds);
     }
     const double near = coupling_max_scaled(c, r.plan);
-    EXPECT_EQ(r.coupled, !separated && near >= -co.screening_margin) << "largest " << near;
+    EXPECT_EQ(r.coupled, !separated && near >= -co.strategy.screening->margin)
+        << "largest " << near;
     flagged += r.coupled ? 1 : 0;
     if (k > 0) {
       replay.set_warm_start(last.plan, last.coupled);
@@ -627,7 +646,7 @@ TEST(ControllerSeparated, ACoupledSolutionNearACouplingRowHoldsTheNextStepCouple
     last = r;
   }
   EXPECT_GT(flagged, 0) << "no coupled solution came near a coupling row";
-  EXPECT_GT(c.coupled_holds(), 0);
+  EXPECT_GT(c.counters().coupled_holds, 0);
   EXPECT_GT(unflagged_differs, 0);
 }
 
@@ -670,39 +689,9 @@ TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
       sim.step(r.command, o.dt);
     }
     if (screened) {
-      EXPECT_GE(controller.separated_solves(), 6);
+      EXPECT_GE(controller.counters().separated_solves, 6);
     }
   }
-}
-
-// The naive baseline of the benchmarks: the same gradients by central differences of the same
-// code, within the truncation error of the differences.
-TEST(ControllerFiniteDifference, CentralDifferenceGradientsMatchTheAnalyticOnes) {
-  TwoArms s;
-  vpc::VpcOptions o;
-  const std::vector<vpc::Obstacle> obstacles = {
-      vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
-  vpc::VpcController c(s.tasks, obstacles, o, capped(30));
-  vpc::VpcProblem& p = c.problem();
-  vpc::Simulator sim(s.models, s.targets);
-  sim.reset(s.q0);
-  std::vector<vpc::VecX> q, f, z;
-  for (const auto& m : s.measure(sim)) {
-    q.push_back(m.q);
-    f.push_back(m.s);
-    z.push_back(m.z);
-  }
-  p.set_state(q, f, z, 0.0);
-  const vpc::VecX x = 0.1 * vpc::VecX::Random(p.variables());
-  p.evaluate(x, true);
-  const vpc::VecX g = p.cost_gradient();
-  const vpc::MatX J = p.constraint_jacobian();
-  p.set_gradient_mode(vpc::GradientMode::CentralDifference);
-  p.evaluate(x, true);
-  EXPECT_LE((p.cost_gradient() - g).cwiseAbs().maxCoeff(), 1e-6 * (1 + g.cwiseAbs().maxCoeff()));
-  EXPECT_LE((p.constraint_jacobian() - J).cwiseAbs().maxCoeff(),
-            1e-6 * (1 + J.cwiseAbs().maxCoeff()));
-  EXPECT_GT(g.norm(), 0.0);
 }
 
 }  // namespace

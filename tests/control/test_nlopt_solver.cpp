@@ -10,6 +10,8 @@
 
 namespace {
 
+constexpr double kBudget = 10.0;  // seconds: no run here comes near it
+
 // min (x0 - 1)^2 + (x1 - 2)^2  s.t.  x0 + x1 - 2 <= 0: optimum (0.5, 1.5).
 struct Quadratic {
   bool throw_in_objective = false;
@@ -33,7 +35,7 @@ TEST(NloptSolver, SolvesAConstrainedQuadratic) {
   vpc::NloptSolver solver(2, 1, vpc::SolverOptions{});
   Quadratic p;
   std::vector<double> x{0, 0};
-  const auto out = solver.solve(p, x, {-10, -10}, {10, 10});
+  const auto out = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
   EXPECT_EQ(out.status, vpc::SolverStatus::Converged) << out.nlopt_code;
   EXPECT_NEAR(x[0], 0.5, 1e-6);
   EXPECT_NEAR(x[1], 1.5, 1e-6);
@@ -45,7 +47,7 @@ TEST(NloptSolver, CallbackExceptionIsAStatus) {
   Quadratic p;
   p.throw_in_objective = true;
   std::vector<double> x{0, 0};
-  const auto out = solver.solve(p, x, {-10, -10}, {10, 10});
+  const auto out = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
   EXPECT_EQ(out.status, vpc::SolverStatus::CallbackError);
   EXPECT_EQ(out.message, "poisoned objective");
 }
@@ -55,7 +57,7 @@ TEST(NloptSolver, NonFiniteConstraintIsAStatus) {
   Quadratic p;
   p.nan_in_constraint = true;
   std::vector<double> x{0, 0};
-  const auto out = solver.solve(p, x, {-10, -10}, {10, 10});
+  const auto out = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
   EXPECT_EQ(out.status, vpc::SolverStatus::CallbackError);
   EXPECT_NE(out.message.find("non-finite"), std::string::npos) << out.message;
 }
@@ -66,10 +68,12 @@ TEST(NloptSolver, EvaluationCapAndReversedBounds) {
   vpc::NloptSolver solver(2, 1, o);
   Quadratic p;
   std::vector<double> x{0, 0};
-  EXPECT_EQ(solver.solve(p, x, {-10, -10}, {10, 10}).status, vpc::SolverStatus::MaxEvaluations);
+  EXPECT_EQ(solver.solve(p, x, {-10, -10}, {10, 10}, kBudget).status,
+            vpc::SolverStatus::MaxEvaluations);
   vpc::NloptSolver solver2(2, 1, vpc::SolverOptions{});
   std::vector<double> y{0, 0};
-  EXPECT_EQ(solver2.solve(p, y, {1, 1}, {-1, -1}).status, vpc::SolverStatus::InvalidArguments);
+  EXPECT_EQ(solver2.solve(p, y, {1, 1}, {-1, -1}, kBudget).status,
+            vpc::SolverStatus::InvalidArguments);
 }
 
 // A problem given by two functions, for the faults that need their own objective or constraints.
@@ -107,7 +111,7 @@ TEST(NloptSolver, UphillGradientEndsAtTheCapWithAFinitePoint) {
       },
       1);
   std::vector<double> x{0, 0};
-  const auto out = solver.solve(p, x, {-10, -10}, {10, 10});
+  const auto out = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
   EXPECT_EQ(out.status, vpc::SolverStatus::MaxEvaluations) << out.nlopt_code;
   EXPECT_EQ(out.evaluations, 50);
   EXPECT_TRUE(std::isfinite(x[0]) && std::isfinite(x[1]));
@@ -137,16 +141,26 @@ TEST(NloptSolver, IncompatibleConstraintsAreRoundoffLimited) {
       },
       2);
   std::vector<double> x{0, 0};
-  const auto out = solver.solve(p, x, {-10, -10}, {10, 10});
+  const auto out = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
   EXPECT_EQ(out.status, vpc::SolverStatus::RoundoffLimited) << out.nlopt_code;
   EXPECT_TRUE(std::isfinite(x[0]) && std::isfinite(x[1]));
 }
 
+// A run with no time left returns at once, its point untouched: the caller's deadline is past.
+TEST(NloptSolver, NoTimeLeftIsMaxTimeWithoutAnEvaluation) {
+  Quadratic p;
+  vpc::NloptSolver solver(2, 1, vpc::SolverOptions{});
+  std::vector<double> x = {3, 4};
+  for (const double budget : {0.0, -1.0}) {
+    const auto out = solver.solve(p, x, {-10, -10}, {10, 10}, budget);
+    EXPECT_EQ(out.status, vpc::SolverStatus::MaxTime);
+    EXPECT_EQ(out.evaluations, 0);
+    EXPECT_EQ(x, (std::vector<double>{3, 4}));
+  }
+}
+
 TEST(NloptSolver, BadOptionsThrowAtConstruction) {
   vpc::SolverOptions o;
-  o.max_time_s = 0;
-  EXPECT_THROW(vpc::NloptSolver(2, 1, o), vpc::InvalidArgument);
-  o = {};
   o.max_evaluations = 0;
   EXPECT_THROW(vpc::NloptSolver(2, 1, o), vpc::InvalidArgument);
   EXPECT_THROW(vpc::NloptSolver(0, 1, vpc::SolverOptions{}), vpc::InvalidArgument);

@@ -61,7 +61,7 @@ void expect_safe(const vpc::ClosedLoopResult& r, const vpc::VpcOptions& o, const
 // on the machine's speed (sanitizers, a loaded CI machine).
 vpc::ControllerOptions deterministic() {
   vpc::ControllerOptions co;
-  co.solver.max_time_s = 30.0;
+  co.max_time_s = 30.0;
   co.solver.max_evaluations = 60;
   return co;
 }
@@ -107,7 +107,8 @@ TEST(VpcController, UnshiftedWarmStartShortensTheApproachSolves) {
   o.input_rate_weight = 1e-4;
   const auto approach = [&](bool unshifted, long* starts) {
     vpc::ControllerOptions co = deterministic();
-    co.warm_start_unshifted = unshifted;
+    co.strategy.warm_start =
+        unshifted ? vpc::WarmStart::ShiftedOrUnshifted : vpc::WarmStart::Shifted;
     vpc::VpcController controller(s.tasks, {}, o, co);
     vpc::Simulator sim(s.models, s.targets);
     sim.reset(s.q0);
@@ -115,7 +116,7 @@ TEST(VpcController, UnshiftedWarmStartShortensTheApproachSolves) {
     lo.duration = 1.0;
     const vpc::ClosedLoopResult r = vpc::run_closed_loop(controller, sim, lo);
     expect_safe(r, o, s);
-    *starts = controller.unshifted_starts();
+    *starts = controller.counters().unshifted_starts;
     long evaluations = 0;
     for (const vpc::LoopRecord& rec : r.records) evaluations += rec.evaluations;
     return evaluations;
@@ -289,6 +290,223 @@ TEST(VpcController, ThreeArmsShareTheWorkspace) {
   const auto r = run(s, {}, o, 12.0);
   EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
   expect_safe(r, o, s);
+}
+
+// The cold start: the first step of each section 5.2-5.5 loop starts from the resolved-rate
+// command held over the horizon (both arms), which meets every row there; from it and from zero
+// the first step is feasible and safe. The evaluations of both are recorded (docs/benchmarks.md
+// compares them): far from the goal, SLSQP's iterations, not the start, set the cost.
+TEST(VpcController, TheFirstStepStartsFromTheResolvedRateCommand) {
+  struct Case {
+    const char* name;
+    vpc::VecX q_init, q_star;
+    bool obstacle;
+  };
+  const Case cases[] = {{"5.2", vpc::pr2_paper_q_init(), vpc::pr2_paper_q_star_5_2(), false},
+                        {"5.3", vpc::pr2_paper_q_init(), vpc::pr2_paper_q_star_5_3(), false},
+                        {"5.4", vpc::pr2_paper_q_init(), vpc::pr2_paper_q_star_5_4(), true},
+                        {"5.5", vpc::pr2_paper_q_init_5_5(), vpc::pr2_paper_q_star_5_5(), true}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    Scene s;
+    const vpc::VecX qi = vpc::paper_to_urdf(c.q_init), qs = vpc::paper_to_urdf(c.q_star);
+    add_arm(s, pr2_arm("r"), qi.head(7), qs.head(7));
+    add_arm(s, pr2_arm("l"), qi.tail(7), qs.tail(7));
+    std::vector<vpc::Obstacle> obstacles;
+    if (c.obstacle) obstacles.push_back(vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0));
+    for (const auto cold : {vpc::ColdStart::ResolvedRate, vpc::ColdStart::Zero}) {
+      const bool rate = cold == vpc::ColdStart::ResolvedRate;
+      vpc::ControllerOptions co = deterministic();
+      co.strategy.cold_start = cold;
+      vpc::VpcController controller(s.tasks, obstacles, vpc::VpcOptions{}, co);
+      vpc::Simulator sim(s.models, s.targets);
+      sim.reset(s.q0);
+      std::vector<vpc::ArmMeasurement> m;
+      for (vpc::Index a = 0; a < 2; ++a)
+        m.push_back({sim.q(a), sim.measure(a).s, sim.measure(a).z});
+      const vpc::StepResult r = controller.step(m, 0.0);
+      EXPECT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+      EXPECT_LE(r.max_violation, 1e-6);
+      for (const vpc::VecX& dq : r.command) EXPECT_LE(dq.cwiseAbs().maxCoeff(), 0.2 + 1e-12);
+      EXPECT_EQ(controller.counters().resolved_rate_starts, rate ? 2 : 0);
+      RecordProperty(std::string(c.name) + (rate ? "_resolved_rate" : "_zero"), r.evaluations);
+      // The start itself: an IBVS command, so the first input points the features at the goal.
+      if (rate) {
+        vpc::ResolvedRate rr(s.models[0], 4);
+        const vpc::VecX& dq =
+            rr.command(m[0].q, m[0].s, s.tasks[0].z_star, s.tasks[0].s_star, 4.0, 0.2);
+        EXPECT_NEAR(dq.cwiseAbs().maxCoeff(), 0.2, 1e-12);  // far away: cut to the bound
+      }
+    }
+  }
+}
+
+// Pick after pick: one controller, whose targets change between steps (set_target), reaches
+// fruit after fruit; the other arm keeps its warm start, and the step after each switch costs no
+// more evaluations than a cold step of a new controller from the same state.
+TEST(VpcController, LiveTargetsArePickedOneAfterAnotherWithoutRebuilding) {
+  Scene s = section_5_2();
+  const vpc::VecX q_star = pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0);
+  std::vector<vpc::SquareTarget> fruit;  // the right arm's sequence: three goals near q*
+  for (const double shift : {0.0, 0.15, -0.15}) {
+    vpc::VecX q = q_star;
+    q(0) += shift;
+    q(2) -= shift;
+    fruit.push_back(target_at(s.models[0], q));
+  }
+  const vpc::VpcOptions o;
+  vpc::VpcController controller(s.tasks, {}, o, deterministic());
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  std::size_t next = 1;
+  int reached = 1, switch_steps = 0;
+  double t_switch = 0.0;
+  for (int k = 0; k < 400 && next <= fruit.size(); ++k) {
+    std::vector<vpc::ArmMeasurement> m;
+    double error = 0.0;
+    for (vpc::Index a = 0; a < 2; ++a) {
+      const vpc::CameraMeasurement cm = sim.measure(a);
+      m.push_back({sim.q(a), cm.s, cm.z});
+      error = std::max(error, (cm.s - controller.problem().task(a).s_star).cwiseAbs().maxCoeff());
+    }
+    bool switched = false;
+    if (error <= 1e-3 && sim.time() > t_switch + 0.2) {
+      if (next == fruit.size()) break;
+      controller.set_target(0, fruit[next].s_star, fruit[next].z_star);
+      sim.set_target(0, {fruit[next].base_points, {}});
+      for (vpc::Index a = 0; a < 2; ++a) m[static_cast<std::size_t>(a)].s = sim.measure(a).s;
+      ++next;
+      ++reached;
+      switched = true;
+      t_switch = sim.time();
+    }
+    const vpc::StepResult r = controller.step(m, sim.time());
+    ASSERT_EQ(r.source, vpc::CommandSource::Solution) << "t = " << sim.time() << ": " << r.message;
+    EXPECT_LE(r.max_violation, 1e-6);
+    EXPECT_LE(r.command[0].cwiseAbs().maxCoeff(), o.velocity_bound_first + 1e-12);
+    if (switched) {
+      ++switch_steps;
+      std::vector<vpc::ArmTask> tasks = s.tasks;
+      tasks[0].s_star = fruit[next - 1].s_star;
+      tasks[0].z_star = fruit[next - 1].z_star;
+      vpc::VpcController cold(tasks, {}, o, deterministic());
+      const vpc::StepResult c = cold.step(m, sim.time());
+      EXPECT_LE(r.evaluations, c.evaluations) << "switch at t = " << sim.time();
+    }
+    sim.step(r.command, o.dt);
+  }
+  EXPECT_EQ(reached, 3);
+  EXPECT_EQ(switch_steps, 2);
+  EXPECT_GE(controller.counters().resolved_rate_starts, 2 + 2);  // the first step, each switch
+}
+
+// Live obstacles: a branch appears between two steps; the controller keeps its plan as the
+// warm start, and every row of the new obstacle holds from the next step on.
+TEST(VpcController, AnObstacleAddedBetweenStepsKeepsTheWarmStartAndIsAvoided) {
+  Scene s = section_5_2();
+  const vpc::VpcOptions o;
+  vpc::VpcController controller(s.tasks, {}, o, deterministic());
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  const vpc::Obstacle branch = vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "branch");
+  const vpc::DistanceSet set({&s.models[0], &s.models[1]}, {branch});
+  double closest = 1e9;
+  for (int k = 0; k < 100; ++k) {
+    if (k == 10) {
+      ASSERT_TRUE(controller.has_plan());
+      controller.set_obstacles({branch});
+      EXPECT_TRUE(controller.has_plan());
+    }
+    std::vector<vpc::ArmMeasurement> m;
+    for (vpc::Index a = 0; a < 2; ++a) m.push_back({sim.q(a), sim.measure(a).s, sim.measure(a).z});
+    const long unshifted = controller.counters().unshifted_starts;
+    const vpc::StepResult r = controller.step(m, sim.time());
+    ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+    if (k == 10) {
+      // A warm start: the plan was kept (the unshifted one or the shifted one started the step).
+      EXPECT_EQ(controller.counters().resolved_rate_starts, 2);
+      (void)unshifted;
+    }
+    sim.step(r.command, o.dt);
+    if (k >= 10) {
+      std::vector<const vpc::ArmData<double>*> data = {&sim.data(0), &sim.data(1)};
+      vpc::VecX d(set.size());
+      vpc::MatX J(set.size(), 14);
+      set.compute(data, sim.time(), d, J);
+      closest = std::min(closest, d.minCoeff());
+    }
+  }
+  EXPECT_GE(closest, o.d_min - 1e-6);
+  EXPECT_LT(closest, o.d_min + 0.05);  // the branch is on the right arm's path
+}
+
+// The paper's literal problem is one call away: its cost alone, every row, every input free.
+TEST(VpcController, ThePaperExactPresetSolvesTheLiteralProblem) {
+  Scene s = section_5_2();
+  vpc::VpcConfiguration paper = vpc::paper_exact();
+  EXPECT_EQ(paper.problem.input_weight, 0.0);
+  EXPECT_EQ(paper.problem.input_rate_weight, 0.0);
+  EXPECT_FALSE(paper.controller.strategy.screening.has_value());
+  paper.controller.max_time_s = 30.0;
+  vpc::VpcController controller(s.tasks, {}, paper);
+  EXPECT_EQ(controller.problem().variables(), 2 * 7 * 5);
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  vpc::ClosedLoopOptions lo;
+  lo.duration = 1.0;
+  const auto r = vpc::run_closed_loop(controller, sim, lo);
+  expect_safe(r, paper.problem, s);
+  EXPECT_LT(r.records.back().feature_error, 0.5 * r.records.front().feature_error);
+  EXPECT_EQ(controller.counters().separated_solves, 0);
+  EXPECT_EQ(controller.counters().box_screened_solves, 0);
+}
+
+// The closed loop's pick after pick: each arm takes the targets of its sequence in order, moving
+// on after it held one for the dwell time; the run converges only once every arm holds its last
+// target (not at the switch to it), and every reach time is recorded, in order.
+TEST(ClosedLoop, TargetSequencesArePickedInOrderAfterTheDwell) {
+  Scene s = section_5_2();
+  const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
+  std::vector<std::vector<vpc::SequenceTarget>> sequences(2);
+  for (int a = 0; a < 2; ++a) {
+    for (const double shift : {0.1, -0.1}) {
+      vpc::VecX q = pr2_urdf(q_star, a);
+      q(0) += shift;
+      const vpc::SquareTarget t = target_at(s.models[std::size_t(a)], q);
+      sequences[std::size_t(a)].push_back({{t.base_points, {}}, t.s_star, t.z_star});
+    }
+  }
+  vpc::VpcController controller(s.tasks, {}, vpc::VpcOptions{}, deterministic());
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  vpc::ClosedLoopOptions lo;
+  lo.duration = 30.0;
+  lo.convergence_tolerance = 1e-3;
+  lo.dwell_s = 0.3;
+  const vpc::ClosedLoopResult r = vpc::run_closed_loop(controller, sim, lo, {}, sequences);
+  ASSERT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
+  EXPECT_LE(r.final_feature_error, 1e-3);
+  ASSERT_EQ(r.reach_times.size(), 2u);
+  for (std::size_t a = 0; a < 2; ++a) {
+    ASSERT_EQ(r.reach_times[a].size(), 3u);
+    for (std::size_t j = 0; j < 3; ++j) EXPECT_TRUE(std::isfinite(r.reach_times[a][j])) << a << j;
+    // The next target is reached only after the dwell on the one before.
+    EXPECT_GE(r.reach_times[a][1], r.reach_times[a][0] + lo.dwell_s - 1e-9);
+    EXPECT_GE(r.reach_times[a][2], r.reach_times[a][1] + lo.dwell_s - 1e-9);
+  }
+  EXPECT_EQ(r.records.back().target, (std::vector<int>{2, 2}));
+  EXPECT_GE(r.time_to_converge, std::max(r.reach_times[0][2], r.reach_times[1][2]) - 1e-9);
+  // The target index only ever steps up by one, and every step of the run was safe.
+  for (std::size_t k = 1; k < r.records.size(); ++k) {
+    for (std::size_t a = 0; a < 2; ++a) {
+      const int d = r.records[k].target[a] - r.records[k - 1].target[a];
+      EXPECT_TRUE(d == 0 || d == 1) << "t = " << r.records[k].t;
+    }
+  }
+  expect_safe(r, vpc::VpcOptions{}, s);
+  EXPECT_THROW(vpc::run_closed_loop(controller, sim, lo, {},
+                                    std::vector<std::vector<vpc::SequenceTarget>>(3)),
+               vpc::InvalidArgument);
 }
 
 }  // namespace

@@ -68,49 +68,85 @@ TEST(VpcProblem, RowLayoutCountsEveryGroup) {
   EXPECT_DOUBLE_EQ(p.lower_bounds()[6], -0.2);
   EXPECT_DOUBLE_EQ(p.upper_bounds()[7], 5.0);
   EXPECT_DOUBLE_EQ(p.upper_bounds()[35], 0.2);  // arm 2, first step
+  // Two free inputs per arm: the variables shrink, the rows (over Np) do not.
+  vpc::VpcOptions b;
+  b.control_horizon = 2;
+  vpc::VpcProblem r(two_arm_tasks(), paper_obstacle(), b);
+  EXPECT_EQ(r.variables(), 2 * 7 * 2);
+  EXPECT_EQ(r.rows(), p.rows());
+  EXPECT_DOUBLE_EQ(r.upper_bounds()[6], 0.2);
+  EXPECT_DOUBLE_EQ(r.upper_bounds()[7], 5.0);
+  EXPECT_DOUBLE_EQ(r.upper_bounds()[14], 0.2);  // arm 2, first input
 }
 
 TEST(VpcProblem, GradientsMatchFiniteDifferences) {
   vpc::test::Random rng;
-  for (const auto model : {vpc::PredictionModel::LocalRK4, vpc::PredictionModel::LocalEuler,
-                           vpc::PredictionModel::Global}) {
-    for (const auto depth : {vpc::DepthPolicy::Desired, vpc::DepthPolicy::Real}) {
-      vpc::VpcOptions o;
-      o.model = model;
-      o.depth = depth;
-      o.terminal_tolerance = 0.05;
-      o.input_weight = depth == vpc::DepthPolicy::Real ? 1e-3 : 0.0;
-      o.input_rate_weight = depth == vpc::DepthPolicy::Real ? 0.3 : 0.0;
-      vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
-      for (int trial = 0; trial < 3; ++trial) {
-        set_state(p, rng);
-        const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
-        std::vector<double> grad(static_cast<std::size_t>(p.variables()));
-        p.objective(x.data(), grad.data());
-        const Eigen::MatrixXd g_num = vpc::test::numerical_jacobian(
-            [&p](const Eigen::VectorXd& v) {
-              return Eigen::VectorXd::Constant(1, p.objective(v.data(), nullptr));
-            },
-            x, 1e-7);
-        EXPECT_MATRIX_NEAR_REL(Eigen::Map<vpc::VecX>(grad.data(), p.variables()).transpose(), g_num,
-                               1e-6);
-        const auto m = static_cast<std::size_t>(p.rows());
-        std::vector<double> c(m), J(m * static_cast<std::size_t>(p.variables()));
-        p.constraints(x.data(), c.data(), J.data());
-        const Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(
-            J.data(), p.rows(), p.variables());
-        const Eigen::MatrixXd J_num = vpc::test::numerical_jacobian(
-            [&p, m](const Eigen::VectorXd& v) {
-              Eigen::VectorXd out(static_cast<Eigen::Index>(m));
-              p.constraints(v.data(), out.data(), nullptr);
-              return out;
-            },
-            x, 1e-7);
-        EXPECT_MATRIX_NEAR_REL(Jm, J_num, 1e-6)
-            << vpc::to_string(model) << "/" << vpc::to_string(depth);
+  for (const int nc : {0, 2}) {
+    for (const auto model : {vpc::PredictionModel::LocalRK4, vpc::PredictionModel::LocalEuler,
+                             vpc::PredictionModel::Global}) {
+      for (const auto depth : {vpc::DepthPolicy::Desired, vpc::DepthPolicy::Real}) {
+        vpc::VpcOptions o;
+        o.control_horizon = nc;
+        o.model = model;
+        o.depth = depth;
+        o.terminal_tolerance = 0.05;
+        o.input_weight = depth == vpc::DepthPolicy::Real ? 1e-3 : 0.0;
+        o.input_rate_weight = depth == vpc::DepthPolicy::Real ? 0.3 : 0.0;
+        vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
+        for (int trial = 0; trial < 2; ++trial) {
+          set_state(p, rng);
+          const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
+          const vpc::VecX g = p.evaluate(x, true).cost_gradient;
+          const vpc::MatX J = p.evaluate(x, true).J;
+          const Eigen::MatrixXd g_num = vpc::test::numerical_jacobian(
+              [&p](const Eigen::VectorXd& v) {
+                return Eigen::VectorXd::Constant(1, p.evaluate(v, false).cost);
+              },
+              x, 1e-7);
+          EXPECT_MATRIX_NEAR_REL(g.transpose(), g_num, 1e-6);
+          const Eigen::MatrixXd J_num = vpc::test::numerical_jacobian(
+              [&p](const Eigen::VectorXd& v) { return vpc::VecX(p.evaluate(v, false).c); }, x,
+              1e-7);
+          EXPECT_MATRIX_NEAR_REL(J, J_num, 1e-6)
+              << vpc::to_string(model) << "/" << vpc::to_string(depth) << " Nc " << nc;
+        }
       }
     }
   }
+}
+
+// With Nc free inputs, the problem is the unblocked one at the applied inputs: input j applies
+// free input min(j, Nc - 1); the cost's input terms aside, the values are the same, and the
+// gradients are the unblocked ones with the columns of each free input summed.
+TEST(VpcProblem, MoveBlockingIsTheUnblockedProblemAtTheAppliedInputs) {
+  vpc::test::Random rng, same;
+  vpc::VpcOptions full, blocked;
+  full.input_weight = full.input_rate_weight = 0.0;
+  blocked = full;
+  blocked.control_horizon = 2;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), blocked);
+  vpc::VpcProblem q(two_arm_tasks(), paper_obstacle(), full);
+  set_state(p, rng);
+  set_state(q, same);
+  const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
+  const vpc::MoveBlocking& mb = p.blocking();
+  vpc::VecX applied(q.variables());
+  for (vpc::Index a = 0; a < 2; ++a) {
+    mb.expand(x.segment(p.x_offset(a), p.arm_variables(a)), 7,
+              applied.segment(q.x_offset(a), q.arm_variables(a)));
+  }
+  EXPECT_EQ(applied.segment(7 * 2, 7), x.segment(7, 7));  // input 2 of arm 1 repeats input 1
+  EXPECT_EQ(applied.segment(q.x_offset(1) + 7 * 4, 7), x.segment(p.x_offset(1) + 7, 7));
+  const vpc::Evaluation ep = p.evaluate(x, true);
+  const vpc::Evaluation eq = q.evaluate(applied, true);
+  EXPECT_NEAR(ep.cost, eq.cost, 1e-12 * eq.cost);
+  EXPECT_MATRIX_NEAR(ep.c, eq.c, 1e-12);
+  vpc::MatX J_free(q.rows(), p.variables());
+  for (vpc::Index a = 0; a < 2; ++a) {
+    mb.compress_columns(eq.J.middleCols(q.x_offset(a), q.arm_variables(a)), 7,
+                        J_free.middleCols(p.x_offset(a), p.arm_variables(a)));
+  }
+  EXPECT_MATRIX_NEAR(ep.J, J_free, 1e-12);
 }
 
 // The cost is the sum of the arms' shares; arm a's share depends on arm a's inputs only, and its
@@ -123,20 +159,18 @@ TEST(VpcProblem, ArmSharesSumToTheCostAndDependOnTheirArmOnly) {
   vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
   set_state(p, rng);
   const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
-  p.evaluate(x, false);
-  EXPECT_NEAR(p.arm_cost(0) + p.arm_cost(1), p.cost(), 1e-12 * p.cost());
-  EXPECT_GT(p.arm_cost(0), 0.0);
-  EXPECT_GT(p.arm_cost(1), 0.0);
-  const vpc::Index nb = p.task(1).model.dof() * o.horizon, off = p.x_offset(1);
+  const vpc::Evaluation& e = p.evaluate(x, false);
+  EXPECT_NEAR(e.arm_cost(0) + e.arm_cost(1), e.cost, 1e-12 * e.cost);
+  EXPECT_GT(e.arm_cost(0), 0.0);
+  EXPECT_GT(e.arm_cost(1), 0.0);
+  const vpc::Index nb = p.arm_variables(1), off = p.x_offset(1);
   for (vpc::Index a = 0; a < 2; ++a) {
     const vpc::Index other = 1 - a;
-    p.evaluate(x, false);
-    const double share = p.arm_cost(a);
+    const double share = p.evaluate(x, false).arm_cost(a);
     vpc::VecX y = x;
     y.segment(p.x_offset(other), nb) = rng.vector(nb, -0.15, 0.15);
-    p.evaluate(y, false);
-    EXPECT_EQ(p.arm_cost(a), share) << "arm " << a;
-    EXPECT_NE(p.arm_cost(other), 0.0);
+    EXPECT_EQ(p.evaluate(y, false).arm_cost(a), share) << "arm " << a;
+    EXPECT_NE(p.evaluate(y, false).arm_cost(other), 0.0);
   }
   std::vector<double> grad(static_cast<std::size_t>(nb));
   p.arm_objective(1, x.data(), grad.data());
@@ -148,40 +182,7 @@ TEST(VpcProblem, ArmSharesSumToTheCostAndDependOnTheirArmOnly) {
       },
       vpc::VecX(x.segment(off, nb)), 1e-7);
   EXPECT_MATRIX_NEAR_REL(Eigen::Map<vpc::VecX>(grad.data(), nb).transpose(), g_num, 1e-6);
-  EXPECT_THROW(p.arm_cost(2), vpc::InvalidArgument);
-}
-
-// Central differences over a range of columns match the analytic gradients there and leave the
-// other columns zero; a range outside the variables is refused, naming it.
-TEST(VpcProblem, CentralDifferencesOverSomeColumnsMatchTheAnalyticOnesThere) {
-  vpc::test::Random rng;
-  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), {});
-  set_state(p, rng);
-  const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
-  p.evaluate(x, true);
-  const vpc::VecX g = p.cost_gradient();
-  const vpc::MatX J = p.constraint_jacobian();
-  p.set_gradient_mode(vpc::GradientMode::CentralDifference);
-  const vpc::Index off = p.x_offset(1), nb = p.variables() - off;
-  p.set_difference_columns(off, nb);
-  p.evaluate(x, true);
-  EXPECT_LE((p.cost_gradient().tail(nb) - g.tail(nb)).cwiseAbs().maxCoeff(),
-            1e-6 * (1 + g.cwiseAbs().maxCoeff()));
-  EXPECT_LE((p.constraint_jacobian().rightCols(nb) - J.rightCols(nb)).cwiseAbs().maxCoeff(),
-            1e-6 * (1 + J.cwiseAbs().maxCoeff()));
-  EXPECT_EQ(p.cost_gradient().head(off).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_EQ(p.constraint_jacobian().leftCols(off).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_GT(g.head(off).cwiseAbs().maxCoeff(), 0.0);
-  p.set_difference_columns(0, p.variables());
-  p.evaluate(x, true);
-  EXPECT_LE((p.cost_gradient() - g).cwiseAbs().maxCoeff(), 1e-6 * (1 + g.cwiseAbs().maxCoeff()));
-  try {
-    p.set_difference_columns(off, nb + 1);
-    ADD_FAILURE() << "a range beyond the variables was accepted";
-  } catch (const vpc::InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("set_difference_columns"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("0 .. 70"), std::string::npos) << e.what();
-  }
+  EXPECT_THROW(p.arm_objective(2, x.data(), nullptr), vpc::InvalidArgument);
 }
 
 // A line search revisits points: the cache must follow x, never return a stale prediction.
@@ -247,13 +248,13 @@ double difference_from_fresh(vpc::VpcProblem& p,
                              bool gradients) {
   vpc::VpcProblem fresh(two_arm_tasks(), paper_obstacle(), p.options());
   fresh.set_state(q, s, z, 0.0);
-  p.evaluate(x, gradients);
-  fresh.evaluate(x, gradients);
-  double d = std::abs(p.cost() - fresh.cost());
-  d = std::max(d, (p.constraint_values() - fresh.constraint_values()).cwiseAbs().maxCoeff());
+  const vpc::Evaluation& e = p.evaluate(x, gradients);
+  const vpc::Evaluation& f = fresh.evaluate(x, gradients);
+  double d = std::abs(e.cost - f.cost);
+  d = std::max(d, (e.c - f.c).cwiseAbs().maxCoeff());
   if (gradients) {
-    d = std::max(d, (p.cost_gradient() - fresh.cost_gradient()).cwiseAbs().maxCoeff());
-    d = std::max(d, (p.constraint_jacobian() - fresh.constraint_jacobian()).cwiseAbs().maxCoeff());
+    d = std::max(d, (e.cost_gradient - f.cost_gradient).cwiseAbs().maxCoeff());
+    d = std::max(d, (e.J - f.J).cwiseAbs().maxCoeff());
   }
   return d;
 }
@@ -276,7 +277,7 @@ TEST(VpcProblem, AnArmsPredictionIsReusedOnlyAtItsOwnInputsAndState) {
     z.push_back(p.task(a).z_star);
   }
   p.set_state(q, s, z, 0.0);
-  const vpc::Index nb = p.task(0).model.dof() * o.horizon;
+  const vpc::Index nb = p.arm_variables(0);
   const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
   EXPECT_EQ(difference_from_fresh(p, q, s, z, x, true), 0.0);
   vpc::VecX y = x;  // arm 2 moves, arm 1 is reused
@@ -288,12 +289,12 @@ TEST(VpcProblem, AnArmsPredictionIsReusedOnlyAtItsOwnInputsAndState) {
   EXPECT_EQ(difference_from_fresh(p, q, s, z, w, true), 0.0);
   EXPECT_EQ(difference_from_fresh(p, q, s, z, x, true), 0.0);  // back to the first point
   // A new state with the same inputs: nothing is reused.
-  const double before = p.cost();
+  const double before = p.evaluate(x, false).cost;
   q[1](1) += 0.05;
   s[0] *= 1.01;
   p.set_state(q, s, z, 0.0);
   EXPECT_EQ(difference_from_fresh(p, q, s, z, x, true), 0.0);
-  EXPECT_NE(p.cost(), before);
+  EXPECT_NE(p.evaluate(x, false).cost, before);
   // A non-finite input throws, again at the same point, and leaves no stale prediction.
   vpc::VecX bad = x;
   bad(2) = std::numeric_limits<double>::quiet_NaN();
@@ -314,15 +315,15 @@ TEST(VpcProblem, UndefinedPredictionIsPenalisedAndInfeasible) {
   // Swing every joint of arm 1 at the later-step bound: the camera turns by radians.
   vpc::VecX x = vpc::VecX::Zero(p.variables());
   x.segment(7, 28).setConstant(5.0);
-  ASSERT_FALSE(p.evaluate(x, false)) << "expected a target point behind the camera";
+  ASSERT_FALSE(p.evaluate(x, false).valid) << "expected a target point behind the camera";
   const double f = p.objective(x.data(), nullptr);
   EXPECT_GT(f, 1e7);
   EXPECT_TRUE(std::isfinite(f));
-  vpc::Index worst = 0;
-  EXPECT_TRUE(std::isinf(p.max_violation(x, true, &worst)));
-  EXPECT_EQ(worst, vpc::VpcProblem::kPredictionRow);
+  const vpc::Violation v = p.max_violation(x, true);
+  EXPECT_TRUE(std::isinf(v.value));
+  EXPECT_EQ(v.row, vpc::Violation::kPrediction);
   // At zero input the same problem is well defined.
-  EXPECT_TRUE(p.evaluate(vpc::VecX::Zero(p.variables()), false));
+  EXPECT_TRUE(p.evaluate(vpc::VecX::Zero(p.variables()), false).valid);
   EXPECT_LT(p.objective(vpc::VecX::Zero(p.variables()).eval().data(), nullptr), 1e7);
 }
 
@@ -357,6 +358,11 @@ TEST(VpcProblem, BadOptionsThrowNamingTheField) {
   o = {};
   o.velocity_bound_first = 0;
   expect_field(o, "velocity_bound_first");
+  o = {};
+  o.control_horizon = 6;
+  expect_field(o, "control_horizon = 6; expected 1 .. horizon (5), or 0");
+  o.control_horizon = -1;
+  expect_field(o, "control_horizon = -1");
   EXPECT_THROW(vpc::VpcProblem({}, {}, vpc::VpcOptions{}), vpc::InvalidArgument);
   auto tasks = two_arm_tasks();
   tasks[1].z_star.resize(3);
@@ -384,6 +390,57 @@ TEST(VpcProblem, IndicesOutOfRangeThrowNamingTheRange) {
   expect_message([&] { (void)p.q_offset(5); }, "(the problem has 2 arms)");
   expect_message([&] { (void)p.row(p.rows()); }, "row " + std::to_string(p.rows()));
   expect_message([&] { (void)p.row_label(-1); }, "VpcProblem::row");
+}
+
+// A live target: set_target() changes the goal the cost and the terminal rows measure, keeps the
+// sizes, and refuses a target of another size, outside the image or with a bad depth.
+TEST(VpcProblem, SetTargetReplacesTheGoalAndRefusesABadOne) {
+  vpc::test::Random rng;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), vpc::VpcOptions{});
+  set_state(p, rng);
+  const vpc::VecX x = rng.vector(p.variables(), -0.1, 0.1);
+  const double share0 = p.evaluate(x, false).arm_cost(0);
+  const double share1 = p.evaluate(x, false).arm_cost(1);
+  const vpc::VecX s_star = p.task(1).s_star + vpc::VecX::Constant(8, 0.2);
+  const vpc::VecX z_star = p.task(1).z_star * 1.2;
+  p.set_target(1, s_star, z_star);
+  EXPECT_EQ(p.task(1).s_star, s_star);
+  EXPECT_EQ(p.task(1).z_star, z_star);
+  EXPECT_EQ(p.evaluate(x, false).arm_cost(0), share0);  // arm 1's goal is untouched
+  EXPECT_NE(p.evaluate(x, false).arm_cost(1), share1);
+  auto expect_message = [&](const vpc::VecX& s, const vpc::VecX& z, const std::string& text) {
+    try {
+      p.set_target(1, s, z);
+      ADD_FAILURE() << "accepted; expected: " << text;
+    } catch (const vpc::InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  expect_message(vpc::VecX::Zero(6), vpc::VecX::Ones(3), "expected size 8, got 6");
+  expect_message(vpc::VecX::Constant(8, 5.0), z_star, "outside the image bounds");
+  expect_message(s_star, -z_star, "z_star: expected finite depths > 0 m");
+  EXPECT_THROW(p.set_target(2, s_star, z_star), vpc::InvalidArgument);
+  EXPECT_EQ(p.task(1).s_star, s_star);  // a refused target leaves the last one
+}
+
+// Live obstacles: set_obstacles() rebuilds the distance rows for any number of obstacles, and
+// the new rows' gradients match finite differences.
+TEST(VpcProblem, SetObstaclesRebuildsTheDistanceRows) {
+  vpc::test::Random rng;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), vpc::VpcOptions{});
+  const vpc::Index with_one = p.rows();
+  p.set_obstacles({});
+  EXPECT_EQ(p.rows(), with_one - 2 * 4 * 5);  // 2 arms x 4 links x 5 steps
+  p.set_obstacles({vpc::Obstacle::sphere(vpc::Vec3(0.6, -0.3, 0.1), 0.05, "a"),
+                   vpc::Obstacle::sphere(vpc::Vec3(0.6, 0.3, 0.1), 0.05, "b")});
+  EXPECT_EQ(p.rows(), with_one + 2 * 4 * 5);
+  EXPECT_EQ(p.row_label(p.rows() - 3).find("distance"), 0u) << p.row_label(p.rows() - 3);
+  set_state(p, rng);
+  const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
+  const vpc::MatX J = p.evaluate(x, true).J;
+  const Eigen::MatrixXd J_num = vpc::test::numerical_jacobian(
+      [&p](const Eigen::VectorXd& v) { return vpc::VecX(p.evaluate(v, false).c); }, x, 1e-7);
+  EXPECT_MATRIX_NEAR_REL(J, J_num, 1e-6);
 }
 
 }  // namespace

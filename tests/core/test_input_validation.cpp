@@ -630,9 +630,12 @@ TEST(RunClosedLoop, SimulatorOfOtherArmsThrows) {
                  "expected the same arms in the same order");
   vpc::Simulator planar({planar_arm()}, {vpc::SimulatedTarget{points_in_front(), {}}});
   double d_arms = 0.0, d_obstacle = 0.0;
-  EXPECT_INVALID(vpc::true_distances(controller.problem(), planar, &d_arms, &d_obstacle),
-                 "[vpc] true_distances: arms[0]: the simulator's arm has 2 joints and the "
-                 "controller's 7");
+  EXPECT_INVALID(
+      vpc::true_distances(controller.problem().distance_set(), planar, &d_arms, &d_obstacle),
+      "[vpc] DistanceSet::compute: joints of the arm data: expected size 7, got 2");
+  EXPECT_INVALID(
+      vpc::true_distances(controller.problem().distance_set(), two, &d_arms, &d_obstacle),
+      "[vpc] true_distances: the distance set has 1 arms and the simulator 2");
 }
 
 TEST(TrueDistances, NullOutputsThrow) {
@@ -640,7 +643,7 @@ TEST(TrueDistances, NullOutputsThrow) {
   vpc::VpcController controller(loop.tasks, {}, vpc::VpcOptions{});
   vpc::Simulator sim({right_arm()}, {vpc::SimulatedTarget{points_in_front(), {}}});
   double d = 0.0;
-  EXPECT_INVALID(vpc::true_distances(controller.problem(), sim, &d, nullptr),
+  EXPECT_INVALID(vpc::true_distances(controller.problem().distance_set(), sim, &d, nullptr),
                  "[vpc] true_distances: d_arms and d_obstacle must not be null");
 }
 

@@ -144,6 +144,29 @@ TEST(Simulator, MovingTargetFollowsItsMotion) {
   EXPECT_NEAR(m.z(0), c.z(), 1e-14);
 }
 
+// The next fruit: set_target() replaces one arm's target from the current time on, and refuses a
+// target with no point or a non-finite one, leaving the old one.
+TEST(Simulator, SetTargetReplacesOneArmsTarget) {
+  vpc::Simulator sim = two_arms();
+  const VecX s1 = sim.measure(1).s;
+  const auto r = pr2_arm("r");
+  std::vector<Vec3> next = points_in_front(r, kQr);
+  for (Vec3& p : next) p += Vec3(0.0, 0.05, 0.0);
+  const VecX before = sim.measure(0).s;
+  sim.set_target(0, {next, {}});
+  const vpc::CameraMeasurement m = sim.measure(0);
+  const Vec3 c = sim.data(0).base_T_tip.inverse() * next[0];
+  EXPECT_NEAR(m.s(0), c.x() / c.z(), 1e-14);
+  EXPECT_GT((m.s - before).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_MATRIX_NEAR(sim.measure(1).s, s1, 0.0);  // the other arm's target is untouched
+  EXPECT_THROW(sim.set_target(0, vpc::SimulatedTarget{}), vpc::InvalidArgument);
+  std::vector<Vec3> bad = next;
+  bad[1].x() = NAN;
+  EXPECT_THROW(sim.set_target(0, {bad, {}}), vpc::InvalidArgument);
+  EXPECT_THROW(sim.set_target(2, {next, {}}), vpc::InvalidArgument);
+  EXPECT_NEAR(sim.measure(0).s(0), c.x() / c.z(), 1e-14);
+}
+
 // A point behind the camera gives a non-Ok status and NaN features for that point only.
 TEST(Simulator, PointBehindCameraIsReported) {
   const auto r = pr2_arm("r");

@@ -58,12 +58,12 @@ inline const char* to_string(SolverStatus s) {
   return "unknown";
 }
 
-/// Options of the NLopt run. Tolerances are on the problem's own (scaled) quantities.
+/// Options of one NLopt run. Tolerances are on the problem's own (scaled) quantities; the time
+/// budget of a run is an argument of NloptSolver::solve().
 struct SolverOptions {
   nlopt_algorithm algorithm = NLOPT_LD_SLSQP;  ///< a gradient-based algorithm accepting inequality
                                                ///< constraints: LD_SLSQP, LD_MMA or LD_CCSAQ.
-  double max_time_s = 0.04;                    ///< time budget of one run, seconds (> 0).
-  int max_evaluations = 100;                   ///< cap on objective evaluations (> 0).
+  int max_evaluations = 60;                    ///< cap on objective evaluations of a run (> 0).
   double ftol_rel = 1e-6;                      ///< relative tolerance on f.
   double ftol_abs = 1e-14;                     ///< absolute tolerance on f.
   double xtol_rel = 1e-6;                      ///< relative tolerance on x.
@@ -94,9 +94,6 @@ class NloptSolver {
   /// @throws vpc::InvalidArgument for n = 0, or options out of range.
   NloptSolver(unsigned n, unsigned m, const SolverOptions& options) : n_(n), m_(m) {
     VPC_CHECK(n > 0, "NloptSolver", "number of variables: expected > 0, got 0");
-    VPC_CHECK(
-        options.max_time_s > 0 && std::isfinite(options.max_time_s), "NloptSolver",
-        "max_time_s = " + detail::to_text(options.max_time_s) + "; expected a finite value > 0");
     VPC_CHECK(options.max_evaluations > 0, "NloptSolver",
               "max_evaluations = " + std::to_string(options.max_evaluations) + "; expected > 0");
     opt_ = nlopt_create(options.algorithm, n);
@@ -116,20 +113,25 @@ class NloptSolver {
   unsigned rows() const { return m_; }
   const SolverOptions& options() const { return options_; }
 
-  /// Changes the time budget of the next runs (e.g. what is left of a control period).
-  void set_max_time(double seconds) { options_.max_time_s = seconds; }
-
-  /// @brief Runs the solver from x (overwritten with the returned point) within [lower, upper].
-  /// Never throws: every outcome is a status.
+  /// @brief Runs the solver from x (overwritten with the returned point) within [lower, upper],
+  /// for at most max_time_s seconds (> 0; NLopt checks it between evaluations, so a run ends at
+  /// most one iteration after it). Never throws: every outcome is a status; a time budget that
+  /// is not > 0 returns x unchanged with MaxTime and no evaluation.
   template <typename Problem>
   SolverOutcome solve(Problem& problem,
                       std::vector<double>& x,
                       const std::vector<double>& lower,
-                      const std::vector<double>& upper) {
+                      const std::vector<double>& upper,
+                      double max_time_s) {
     SolverOutcome out;
+    if (!(max_time_s > 0)) {
+      out.status = SolverStatus::MaxTime;
+      out.nlopt_code = NLOPT_MAXTIME_REACHED;
+      return out;
+    }
     Context<Problem> ctx{&problem, this, 0, {}};
     const auto start = std::chrono::steady_clock::now();
-    nlopt_result rc = configure(lower, upper);
+    nlopt_result rc = configure(lower, upper, max_time_s);
     if (rc > 0) rc = nlopt_set_min_objective(opt_, &Context<Problem>::objective, &ctx);
     const unsigned m = static_cast<unsigned>(problem.rows());
     if (rc > 0 && m > m_) rc = NLOPT_INVALID_ARGS;  // more rows than the solver was built for
@@ -202,14 +204,16 @@ class NloptSolver {
     }
   };
 
-  nlopt_result configure(const std::vector<double>& lower, const std::vector<double>& upper) {
+  nlopt_result configure(const std::vector<double>& lower,
+                         const std::vector<double>& upper,
+                         double max_time_s) {
     nlopt_result rc = NLOPT_SUCCESS;
     auto chain = [&rc](nlopt_result r) {
       if (rc > 0) rc = r;
     };
     chain(nlopt_set_lower_bounds(opt_, lower.data()));
     chain(nlopt_set_upper_bounds(opt_, upper.data()));
-    chain(nlopt_set_maxtime(opt_, options_.max_time_s));
+    chain(nlopt_set_maxtime(opt_, max_time_s));
     chain(nlopt_set_maxeval(opt_, options_.max_evaluations));
     chain(nlopt_set_ftol_rel(opt_, options_.ftol_rel));
     chain(nlopt_set_ftol_abs(opt_, options_.ftol_abs));

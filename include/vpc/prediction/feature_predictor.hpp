@@ -157,6 +157,10 @@ class FeaturePredictor {
   ///                    rad/s.
   /// @param[in] dt      sampling period T_s > 0, s.
   /// @param[in] with_sensitivities  also compute jacobian().
+  /// @param[in] drift   optional 2N image velocity of the target itself (a moving target), 1/s:
+  ///                    added to every point's feature velocity (local models) or, times the
+  ///                    time from k, to the re-projected features (global model). It does not
+  ///                    depend on dq, so the sensitivities keep their form. Null: static.
   /// @return Ok, or PointBehindCamera when a predicted point reached z <= 0 or could not be
   ///         projected (the outputs stay finite; that point is frozen from the failing step on).
   /// @throws vpc::InvalidArgument on a size mismatch, dt <= 0, a non-finite input, or a used depth
@@ -170,8 +174,13 @@ class FeaturePredictor {
                            const Eigen::Ref<const VectorX<Scalar>>& q0,
                            const Eigen::Ref<const VectorX<Scalar>>& dq,
                            Scalar dt,
-                           bool with_sensitivities) {
+                           bool with_sensitivities,
+                           const VectorX<Scalar>* drift = nullptr) {
     check_inputs(depth, s0, z0, z_star, q0, dq, dt);
+    VPC_CHECK(drift == nullptr || drift->size() == 2 * points_, "FeaturePredictor::predict",
+              "drift has " + std::to_string(drift == nullptr ? 0 : drift->size()) +
+                  " values; expected 2 per point (" + std::to_string(2 * points_) + ")");
+    drift_ = drift != nullptr ? drift->data() : nullptr;
     const auto& z_used = depth == DepthPolicy::Real ? z0 : z_star;
     if (with_sensitivities) {
       jacobian_.setZero();
@@ -289,6 +298,10 @@ class FeaturePredictor {
           continue;  // the jacobian rows stay zero
         }
         features_.template segment<2>(row) = s;
+        if (drift_ != nullptr) {  // the target's own image motion over (j + 1) periods
+          features_.template segment<2>(row) +=
+              (static_cast<Scalar>(j + 1) * dt) * Vec2(drift_[2 * p], drift_[2 * p + 1]);
+        }
         depths_(points_ * j + p) = cam_p.z();
         if (sens) {
           // A static point seen from a moving camera: d s/d q = L(s, z) J(q) (eq. 6-8), and
@@ -465,6 +478,10 @@ class FeaturePredictor {
       if (!rhs(y, T_[slot], real_depth, k, kSens ? &g_x : nullptr, kSens ? &g_T : nullptr)) {
         return false;
       }
+      if (drift_ != nullptr) {  // the target's own image motion, independent of the state
+        k.x() += drift_[2 * p];
+        k.y() += drift_[2 * p + 1];
+      }
       acc += kB[r] * k;
       if constexpr (kSens) {
         // Only the slots already reached are non-zero in w: 0 at r = 0, 0-1 at r = 1, 2, and 0-2.
@@ -541,8 +558,9 @@ class FeaturePredictor {
   Matrix6X<Scalar> J_, D_;
   MatrixX<Scalar> tw_q_u_;  // 18 x 2 dof: per slot [d(J u)/dq | d T/d dq]
 
-  Mat3X state_;        // (X, Y, z) per point
-  Mat3X base_points_;  // global model: back-projected points in F_b
+  const Scalar* drift_ = nullptr;  // the drift of the current predict() call, or null
+  Mat3X state_;                    // (X, Y, z) per point
+  Mat3X base_points_;              // global model: back-projected points in F_b
   std::vector<unsigned char> alive_;
   Mat3X sens_;               // d(X, Y, z)/d dq: point p in columns [p dof Np, (p+1) dof Np)
   Mat3X phi_x_;              // 3 x 3N: d x(k+m+1)/d x(k+m) per point

@@ -68,17 +68,7 @@ class Simulator {
               kWhere,
               "options.feature_noise_std = " + detail::to_text(options_.feature_noise_std) +
                   "; expected a finite standard deviation >= 0 (normalised units; 0 for none)");
-    for (std::size_t i = 0; i < targets_.size(); ++i) {
-      VPC_CHECK(!targets_[i].points.empty(), kWhere,
-                "targets[" + std::to_string(i) + "] has no point; expected at least one");
-      for (std::size_t k = 0; k < targets_[i].points.size(); ++k) {
-        const Vec3& p = targets_[i].points[k];
-        VPC_CHECK(p.allFinite(), kWhere,
-                  "targets[" + std::to_string(i) + "].points[" + std::to_string(k) +
-                      "] = " + detail::vector_text(p) +
-                      "; expected finite coordinates in metres (base frame)");
-      }
-    }
+    for (std::size_t i = 0; i < targets_.size(); ++i) check_target(kWhere, i, targets_[i]);
     q_.reserve(arms_.size());
     data_.reserve(arms_.size());
     for (const ArmModel<double>& arm : arms_) {
@@ -125,6 +115,15 @@ class Simulator {
       forward_kinematics(arms_[i], q_[i], data_[i]);
     }
     t_ += dt;
+  }
+
+  /// @brief Gives arm `arm` a new target (the next fruit), from the current time on.
+  /// @throws vpc::InvalidArgument if `arm` is out of range or the target has no point or a
+  /// non-finite one.
+  void set_target(Index arm, SimulatedTarget target) {
+    const std::size_t a = checked(arm, "Simulator::set_target");
+    check_target("Simulator::set_target", a, target);
+    targets_[a] = std::move(target);
   }
 
   /// Current time, s.
@@ -196,6 +195,18 @@ class Simulator {
               "arm " + std::to_string(arm) + " out of range; expected 0 .. " +
                   std::to_string(arms() - 1));
     return static_cast<std::size_t>(arm);
+  }
+
+  static void check_target(const char* where, std::size_t i, const SimulatedTarget& target) {
+    VPC_CHECK(!target.points.empty(), where,
+              "targets[" + std::to_string(i) + "] has no point; expected at least one");
+    for (std::size_t k = 0; k < target.points.size(); ++k) {
+      const Vec3& p = target.points[k];
+      VPC_CHECK(p.allFinite(), where,
+                "targets[" + std::to_string(i) + "].points[" + std::to_string(k) +
+                    "] = " + detail::vector_text(p) +
+                    "; expected finite coordinates in metres (base frame)");
+    }
   }
 
   void check_arm_vector(const char* where, const char* what, std::size_t i, const VecX& v) const {

@@ -1,0 +1,156 @@
+/// @file
+/// @brief The controller's options: the deadline of a step, then the solver strategy, each lever
+/// with the options only it has, and the preset of the paper's literal problem.
+///
+/// ControllerOptions{} with VpcOptions{} is the fast, convergent controller behind the project's
+/// section 5 results (docs/design.md says what each lever buys). vpc::paper_exact() gives the
+/// paper's problem as written: its cost alone, every row, no move blocking.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <vpc/control/nlopt_solver.hpp>
+#include <vpc/control/vpc_options.hpp>
+#include <vpc/core/error.hpp>
+
+namespace vpc {
+
+/// Where a step without a usable previous plan starts (the first step, a step after a failure,
+/// and, for that arm, the first step after set_target()).
+enum class ColdStart {
+  Zero,          ///< zero velocity over the horizon.
+  ResolvedRate,  ///< per arm, q_dot = -(1/(Np T_s)) (L J)^+ (s - s*) scaled into the first
+                 ///< input's bound, held over the horizon (control/resolved_rate.hpp); zero
+                 ///< where that start breaks a row.
+};
+
+/// Where a step with a previous feasible plan starts.
+enum class WarmStart {
+  None,                ///< every step starts cold.
+  Shifted,             ///< the previous plan shifted by one period.
+  ShiftedOrUnshifted,  ///< also the previous plan as it was, when it meets every row and costs
+                       ///< less: where the first input's bound is the tighter, a shifted plan's
+                       ///< new first input is cut to it while the arms catch up with the plan.
+};
+
+/// Solving in variables preconditioned by the Gauss-Newton Hessian of the cost at the start
+/// (detail/preconditioner.hpp); the box bounds then become rows.
+struct Preconditioning {
+  double regularization = 1e-5;  ///< mu / mean diagonal of that Hessian, > 0.
+  double damping = 0.02;  ///< kappa >= 0: each arm's block also gets kappa f_a times its mean
+                          ///< diagonal, f_a the arm's cost share (Levenberg-Marquardt); 0: none.
+};
+
+/// Giving the solver only the rows near active and one guard row, an upper bound of all the
+/// others (detail/working_set.hpp); every row is still re-checked.
+struct Screening {
+  double margin = 0.5;  ///< keep rows whose scaled value is >= -margin, > 0.
+  bool box = true;      ///< from a warm start and preconditioned, also leave out the box rows of
+                        ///< the first inputs while all are farther than the margin from their
+                        ///< bounds, and those of the later inputs likewise.
+};
+
+/// Whether the arms are solved one by one.
+enum class ArmSplit {
+  Never,       ///< every solve is one problem over every arm.
+  WhileApart,  ///< where no arm-arm row is near active, each arm alone on its own rows, the
+               ///< arm-arm rows checked at the joined point (the whole problem if one fails).
+               ///< Needs preconditioning and screening.
+};
+
+/// How the controller solves its problem: each lever, with the options only it has.
+struct SolverStrategy {
+  ColdStart cold_start = ColdStart::ResolvedRate;        ///< start without a plan.
+  WarmStart warm_start = WarmStart::ShiftedOrUnshifted;  ///< start from the previous plan.
+  std::optional<Preconditioning> precondition = Preconditioning{};  ///< nullopt: own variables.
+  std::optional<Screening> screening = Screening{};  ///< nullopt: the solver gets every row.
+  ArmSplit arms = ArmSplit::WhileApart;              ///< with two arms or more.
+};
+
+/// Estimating each target's own image motion (a swaying fruit) for the predictions: after each
+/// step the controller keeps the features its model predicts at the next period, and the next
+/// measurement's difference from them, per period, corrects the estimate d of the target's image
+/// velocity, which the predictions add to the features' velocity (VpcProblem::set_feature_drift).
+struct TargetMotion {
+  double gain = 0.5;  ///< alpha in (0, 1]: d += alpha (s - s_predicted) / T_s at each step.
+};
+
+/// Options of VpcController beyond the problem's.
+struct ControllerOptions {
+  double max_time_s = 0.02;  ///< deadline of one whole step (every solve, the re-check, the
+                             ///< fallback), seconds, > 0; a step ends within it plus about one
+                             ///< solver iteration.
+  double feasibility_tolerance = 1e-6;  ///< largest violation accepted at the re-check, natural
+                                        ///< units, >= 0.
+  std::optional<TargetMotion> target_motion;  ///< nullopt: the targets are taken as static.
+  SolverStrategy strategy;                    ///< the levers.
+  SolverOptions solver;  ///< NLopt algorithm, evaluation cap of each run, tolerances.
+};
+
+/// A whole configuration: the problem's options and the controller's.
+struct VpcConfiguration {
+  VpcOptions problem;
+  ControllerOptions controller;
+};
+
+/// @brief The paper's literal problem: its cost alone (no input terms), every row given to the
+/// solver, every input free. Slower and less convergent than the defaults
+/// (docs/benchmarks.md measures it); the strategy's other levers do not change the problem.
+inline VpcConfiguration paper_exact() {
+  VpcConfiguration c;
+  c.problem.control_horizon = 0;
+  c.problem.input_weight = 0.0;
+  c.problem.input_rate_weight = 0.0;
+  c.controller.strategy.screening.reset();
+  c.controller.strategy.arms = ArmSplit::Never;
+  return c;
+}
+
+namespace detail {
+
+/// @throws vpc::InvalidArgument naming the first option out of range, or a combination of
+/// levers of which one has no effect.
+inline void validate(const ControllerOptions& o) {
+  const char* w = "ControllerOptions";
+  VPC_CHECK(std::isfinite(o.max_time_s) && o.max_time_s > 0, w,
+            "max_time_s = " + to_text(o.max_time_s) +
+                "; expected a finite deadline > 0 s (0.02 by default)");
+  VPC_CHECK(std::isfinite(o.feasibility_tolerance) && o.feasibility_tolerance >= 0, w,
+            "feasibility_tolerance = " + to_text(o.feasibility_tolerance) +
+                "; expected a finite value >= 0 (natural units, 1e-6 by default)");
+  VPC_CHECK(o.solver.max_evaluations > 0, w,
+            "solver.max_evaluations = " + std::to_string(o.solver.max_evaluations) +
+                "; expected > 0 (60 by default)");
+  VPC_CHECK(!o.target_motion || (o.target_motion->gain > 0 && o.target_motion->gain <= 1), w,
+            "target_motion.gain = " + to_text(o.target_motion ? o.target_motion->gain : 0.0) +
+                "; expected a value in (0, 1] (0.5 by default)");
+  const SolverStrategy& s = o.strategy;
+  if (s.precondition) {
+    VPC_CHECK(std::isfinite(s.precondition->regularization) && s.precondition->regularization > 0,
+              w,
+              "strategy.precondition.regularization = " + to_text(s.precondition->regularization) +
+                  "; expected a finite value > 0 (1e-5 by default)");
+    VPC_CHECK(std::isfinite(s.precondition->damping) && s.precondition->damping >= 0, w,
+              "strategy.precondition.damping = " + to_text(s.precondition->damping) +
+                  "; expected a finite value >= 0 (0.02 by default, 0 for none)");
+  }
+  if (s.screening) {
+    VPC_CHECK(std::isfinite(s.screening->margin) && s.screening->margin > 0, w,
+              "strategy.screening.margin = " + to_text(s.screening->margin) +
+                  "; expected a finite value > 0 (scaled row units, 0.5 by default)");
+    VPC_CHECK(!s.screening->box || s.precondition, w,
+              "strategy.screening.box = true has no effect without strategy.precondition (the box "
+              "then goes to the solver as bounds, not rows); set it to false");
+    VPC_CHECK(!s.screening->box || s.warm_start != WarmStart::None, w,
+              "strategy.screening.box = true has no effect with strategy.warm_start = None (box "
+              "rows are left out only from a warm start); set it to false");
+  }
+  VPC_CHECK(s.arms == ArmSplit::Never || (s.precondition && s.screening), w,
+            "strategy.arms = WhileApart needs strategy.precondition and strategy.screening (each "
+            "arm's solve is its block of the preconditioner, on its own screened rows); set "
+            "strategy.arms = ArmSplit::Never");
+}
+
+}  // namespace detail
+}  // namespace vpc

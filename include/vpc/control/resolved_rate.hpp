@@ -1,0 +1,119 @@
+/// @file
+/// @brief The resolved-rate law of image-based visual servoing, q_dot = -gain (L J)^+ (s - s*),
+/// with the current interaction matrix L (eq. 7) and camera Jacobian J (eq. 5), scaled so that no
+/// joint exceeds a velocity bound. VpcController starts a cold solve from it (held over the
+/// horizon), and IbvsController applies it as the classical baseline.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/SVD>
+
+#include <vpc/camera/interaction_matrix.hpp>
+#include <vpc/core/error.hpp>
+#include <vpc/core/types.hpp>
+#include <vpc/kinematics/arm_kinematics.hpp>
+
+namespace vpc {
+
+/// @brief One arm's resolved-rate command. State: work space sized once for the model and the
+/// number of points, so command() does not allocate. The model must outlive the object.
+class ResolvedRate {
+ public:
+  /// @throws vpc::InvalidArgument if points < 1.
+  ResolvedRate(const ArmModel<double>& model, Index points)
+      : model_(model),
+        data_(model),
+        points_(points),
+        L_(2 * points, 6),
+        J_(6, model.dof()),
+        A_(2 * points, model.dof()),
+        svd_(2 * points, model.dof(), Eigen::ComputeThinU | Eigen::ComputeThinV),
+        e_(2 * points),
+        w_(std::min(2 * points, model.dof())),
+        dq_(VecX::Zero(model.dof())) {
+    VPC_CHECK(points >= 1, "ResolvedRate",
+              "points = " + std::to_string(points) + "; expected >= 1 target point");
+  }
+
+  /// @brief q_dot = -gain (L(s, z) J(q))^+ (s - s_star), the least-norm least-squares solution,
+  /// then scaled down uniformly (its direction kept) so that max_i |q_dot_i| <= bound.
+  /// @param[in] q       joints, dof.
+  /// @param[in] s       current features, 2N, normalised.
+  /// @param[in] z       depths used in L, N, each > 0 (measured, or z*).
+  /// @param[in] s_star  desired features, 2N.
+  /// @param[in] gain    lambda > 0, 1/s: the error decays as exp(-gain t) while unsaturated.
+  /// @param[in] bound   velocity bound > 0, rad/s.
+  /// @return the command, valid until the next call.
+  /// @throws vpc::InvalidArgument on a size mismatch, a non-finite value or a depth <= 0.
+  const VecX& command(const Eigen::Ref<const VecX>& q,
+                      const Eigen::Ref<const VecX>& s,
+                      const Eigen::Ref<const VecX>& z,
+                      const Eigen::Ref<const VecX>& s_star,
+                      double gain,
+                      double bound) {
+    VPC_CHECK_SIZE("ResolvedRate::command", "s_star (desired features)", 2 * points_,
+                   s_star.size());
+    linearize(q, s, z);
+    e_ = s - s_star;
+    return rate(e_, gain, bound);
+  }
+
+  /// @brief The image Jacobian A = L(s, z) J(q) (2N x dof) at a state, kept for rate().
+  /// @throws vpc::InvalidArgument on a size mismatch, a non-finite value or a depth <= 0.
+  const MatX& linearize(const Eigen::Ref<const VecX>& q,
+                        const Eigen::Ref<const VecX>& s,
+                        const Eigen::Ref<const VecX>& z) {
+    constexpr const char* kWhere = "ResolvedRate::linearize";
+    VPC_CHECK_SIZE(kWhere, "q (joints)", model_.dof(), q.size());
+    VPC_CHECK_FINITE(q, kWhere, "q (joints)", "finite joint values");
+    stacked_interaction_matrix<double>(s, z, L_);  // checks s, z
+    forward_kinematics(model_, q, data_);
+    camera_jacobian(model_, data_, J_);
+    A_.noalias() = L_ * J_;
+    svd_.compute(A_);
+    return A_;
+  }
+
+  /// @brief -gain A^+ e at the last linearize(), scaled down uniformly so that no joint exceeds
+  /// bound: the rate that removes the image error e (2N) in 1/gain seconds to first order.
+  /// @return the command, valid until the next call.
+  /// @throws vpc::InvalidArgument for a gain or bound that is not finite and > 0.
+  const VecX& rate(const Eigen::Ref<const VecX>& e, double gain, double bound) {
+    VPC_CHECK(std::isfinite(gain) && gain > 0 && std::isfinite(bound) && bound > 0,
+              "ResolvedRate::rate",
+              "gain = " + detail::to_text(gain) + ", bound = " + detail::to_text(bound) +
+                  "; expected finite values > 0");
+    // (L J)^+ e = V diag(1/sigma) U^T e over the singular values above a relative threshold
+    // (the redundant directions of a 7-joint arm and a 6-dof camera have none).
+    w_.noalias() = svd_.matrixU().transpose() * e;
+    const VecX& sigma = svd_.singularValues();
+    const double floor = kRelativeRankThreshold * (sigma.size() > 0 ? sigma(0) : 0.0);
+    for (Index i = 0; i < w_.size(); ++i) w_(i) = sigma(i) > floor ? w_(i) / sigma(i) : 0.0;
+    dq_.noalias() = svd_.matrixV() * w_;
+    dq_ *= -gain;
+    const double top = dq_.cwiseAbs().maxCoeff();
+    if (!std::isfinite(top)) {
+      dq_.setZero();  // a degenerate L J: no direction to follow
+    } else if (top > bound) {
+      dq_ *= bound / top;
+    }
+    return dq_;
+  }
+
+ private:
+  static constexpr double kRelativeRankThreshold = 1e-9;
+
+  const ArmModel<double>& model_;
+  ArmData<double> data_;
+  Index points_;
+  MatX L_;
+  Mat6X J_;
+  MatX A_;
+  Eigen::JacobiSVD<MatX> svd_;
+  VecX e_, w_;  // feature error, and U^T e scaled by the inverse singular values
+  VecX dq_;
+};
+
+}  // namespace vpc

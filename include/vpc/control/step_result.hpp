@@ -1,0 +1,97 @@
+/// @file
+/// @brief What one controller step takes and returns: the measurement of every arm, and the
+/// status, the command and what the solver did (ruckig style: the step never throws for an
+/// expected outcome, it returns a status and a safe command).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <vpc/control/nlopt_solver.hpp>
+#include <vpc/core/types.hpp>
+
+namespace vpc {
+
+/// Outcome of one controller step.
+enum class StepStatus {
+  Solved,              ///< a feasible optimum, terminal constraint (eq. 17) met.
+  TerminalInfeasible,  ///< feasible for every other constraint; the terminal one cannot be met
+                       ///< within the horizon (no convergence guarantee, the command is safe).
+  TimeBudgetHit,       ///< the deadline or the evaluation cap stopped the solver first; the
+                       ///< command is its feasible point or the fallback.
+  Infeasible,          ///< the solver's point violates a constraint other than the terminal one.
+  InvalidInput,        ///< the measurement has a wrong size or a non-finite value.
+  StateInfeasible,     ///< the measured state already violates a joint limit, an image bound or
+                       ///< d_min: the command is zero (no prediction can repair it safely).
+  SolverFailure,       ///< NLopt failed (roundoff, incompatible constraints, callback error, ...).
+};
+
+inline const char* to_string(StepStatus s) {
+  switch (s) {
+    case StepStatus::Solved:
+      return "solved";
+    case StepStatus::TerminalInfeasible:
+      return "terminal infeasible";
+    case StepStatus::TimeBudgetHit:
+      return "time budget hit";
+    case StepStatus::Infeasible:
+      return "infeasible";
+    case StepStatus::InvalidInput:
+      return "invalid input";
+    case StepStatus::StateInfeasible:
+      return "state infeasible";
+    case StepStatus::SolverFailure:
+      return "solver failure";
+  }
+  return "unknown";
+}
+
+/// Where the applied command comes from.
+enum class CommandSource {
+  Solution,      ///< the first input of this step's solution (re-checked feasible).
+  PreviousPlan,  ///< the next input of the last feasible plan, still feasible from this state.
+  Zero,          ///< zero joint velocity.
+};
+
+inline const char* to_string(CommandSource s) {
+  switch (s) {
+    case CommandSource::Solution:
+      return "solution";
+    case CommandSource::PreviousPlan:
+      return "previous plan";
+    case CommandSource::Zero:
+      return "zero";
+  }
+  return "unknown";
+}
+
+/// Measured state of one arm at time t_k.
+struct ArmMeasurement {
+  VecX q;  ///< joints (URDF convention), size dof.
+  VecX s;  ///< measured features (2N, normalised).
+  VecX z;  ///< depth estimates (N, metres); used only with DepthPolicy::Real.
+};
+
+/// Result of one controller step.
+struct StepResult {
+  StepStatus status = StepStatus::SolverFailure;  ///< what happened.
+  CommandSource source = CommandSource::Zero;     ///< where `command` comes from.
+  std::vector<VecX> command;        ///< joint velocities to apply now, one vector per arm.
+  VecX plan;                        ///< the free inputs the command was taken from (x layout).
+  double cost = 0.0;                ///< cost (eq. 11) of the solver's point.
+  double max_violation = 0.0;       ///< largest violation at the solver's point, re-checked by vpc
+                                    ///< (natural units; terminal rows excluded).
+  double terminal_violation = 0.0;  ///< violation of the terminal rows at the solver's point.
+  std::string worst_constraint;     ///< label of the most violated row, when the violation
+                                    ///< exceeds the feasibility tolerance.
+  int evaluations = 0;              ///< objective evaluations, all solves of this step.
+  bool coupled = false;  ///< the plan is a solution with a row coupling two arms within the
+                         ///< screening margin of active: the next step solves the whole problem
+                         ///< at once (ArmSplit::WhileApart).
+  double solve_time_s = 0.0;                           ///< wall time of the step.
+  SolverStatus solver_status = SolverStatus::Failure;  ///< the last NLopt run's status.
+  int nlopt_code = 0;                                  ///< its raw return code.
+  std::string message;                                 ///< explanation of a non-Solved status.
+};
+
+}  // namespace vpc

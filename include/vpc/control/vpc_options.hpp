@@ -1,0 +1,137 @@
+/// @file
+/// @brief The task of one control step: the arms and their targets (ArmTask) and the quantities
+/// of the optimal control problem of eq. (10)-(18) (VpcOptions), with their validation.
+///
+/// VpcOptions{} is the configuration behind the project's section 5.2-5.5 results: the paper's
+/// figures (Np = 5, T_s = 50 ms, 0.2 / 5 rad/s, image bounds +-4, d_min = 0.1 m, local RK4 with
+/// z*, every input free) plus two small terms of the cost that make the receding-horizon solves
+/// converge in a few iterations. The paper's literal problem is vpc::paper_exact()
+/// (control/controller_options.hpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <vpc/core/error.hpp>
+#include <vpc/core/types.hpp>
+#include <vpc/kinematics/arm_kinematics.hpp>
+#include <vpc/prediction/feature_predictor.hpp>
+
+namespace vpc {
+
+/// One controlled arm: its model, the target it must reach in its camera's image.
+struct ArmTask {
+  ArmModel<double> model;  ///< base link = the common F_b of every arm; tip = the camera frame.
+  VecX s_star;             ///< desired features S* (2N, normalised).
+  VecX z_star;             ///< desired depths z* of the N points (metres, > 0).
+};
+
+/// @brief The quantities of the problem of eq. (10)-(18): horizon, period, bounds, distances,
+/// cost weights, then the model and which constraint groups are on.
+struct VpcOptions {
+  int horizon = 5;          ///< Np >= 1: predicted states, over which cost and rows run.
+  int control_horizon = 0;  ///< Nc, 0 <= Nc <= Np: the free inputs; input j >= Nc repeats
+                            ///< input Nc - 1 (move blocking). 0: every input free (Nc = Np),
+                            ///< the paper's problem.
+  double dt = 0.05;         ///< T_s, seconds, > 0.
+  double velocity_bound_first = 0.2;  ///< |dq| bound on the first input, rad/s (eq. 13), > 0.
+  double velocity_bound_later = 5.0;  ///< |dq| bound on the later inputs, rad/s (eq. 13), > 0.
+  Vec2 image_min = Vec2(-4.0, -4.0);  ///< S_min (X, Y), normalised (eq. 15).
+  Vec2 image_max = Vec2(4.0, 4.0);    ///< S_max (X, Y), normalised (eq. 15).
+  double d_min = 0.1;                 ///< smallest allowed distance, metres, >= 0 (eq. 16).
+  double terminal_tolerance = 0.5;    ///< delta_tc: bound on |S(k+Np) - S*| per camera (eq. 17).
+  double input_weight = 1e-7;         ///< lambda of lambda |x|^2 added to eq. (11), >= 0: makes
+                                      ///< the minimiser unique along the arms' redundancy.
+  double input_rate_weight = 1e-4;    ///< rho of rho sum_{j>=1} |u_j - u_{j-1}|^2 per arm added
+                                      ///< to eq. (11), >= 0: ties the later inputs to the first;
+                                      ///< zero on a constant plan, so the goal is unchanged.
+  PredictionModel model = PredictionModel::LocalRK4;  ///< predictor (paper section 5: local RK4).
+  DepthPolicy depth = DepthPolicy::Desired;           ///< depth used by the predictor (z*).
+  bool joint_limits = true;                           ///< eq. (14) on every predicted state.
+  bool image_bounds = true;                           ///< eq. (15) on every predicted feature.
+  bool arm_distances = true;       ///< eq. (16) between every link pair of different arms.
+  bool obstacle_distances = true;  ///< eq. (16) between every link and every obstacle.
+  bool terminal = true;            ///< eq. (17) on the last predicted state.
+  double link_radius = 0.0;        ///< radius of every link capsule, metres (0: segments).
+};
+
+namespace detail {
+
+/// @throws vpc::InvalidArgument naming the first option out of its range.
+inline void validate(const VpcOptions& o) {
+  const char* w = "VpcOptions";
+  VPC_CHECK(o.horizon >= 1, w, "horizon = " + std::to_string(o.horizon) + "; expected >= 1");
+  VPC_CHECK(o.control_horizon >= 0 && o.control_horizon <= o.horizon, w,
+            "control_horizon = " + std::to_string(o.control_horizon) + "; expected 1 .. horizon (" +
+                std::to_string(o.horizon) + "), or 0 for every input free");
+  VPC_CHECK(std::isfinite(o.dt) && o.dt > 0, w,
+            "dt = " + to_text(o.dt) + "; expected a finite period > 0 s");
+  VPC_CHECK(std::isfinite(o.velocity_bound_first) && o.velocity_bound_first > 0, w,
+            "velocity_bound_first = " + to_text(o.velocity_bound_first) +
+                "; expected a finite value > 0 rad/s");
+  VPC_CHECK(std::isfinite(o.velocity_bound_later) && o.velocity_bound_later > 0, w,
+            "velocity_bound_later = " + to_text(o.velocity_bound_later) +
+                "; expected a finite value > 0 rad/s");
+  VPC_CHECK(o.image_min.allFinite() && o.image_max.allFinite() &&
+                (o.image_min.array() < o.image_max.array()).all(),
+            w, "image bounds: expected finite image_min < image_max in X and Y");
+  VPC_CHECK(std::isfinite(o.d_min) && o.d_min >= 0, w,
+            "d_min = " + to_text(o.d_min) + "; expected a finite value >= 0 m");
+  VPC_CHECK(
+      std::isfinite(o.terminal_tolerance) && o.terminal_tolerance >= 0, w,
+      "terminal_tolerance = " + to_text(o.terminal_tolerance) + "; expected a finite value >= 0");
+  VPC_CHECK(std::isfinite(o.input_weight) && o.input_weight >= 0, w,
+            "input_weight = " + to_text(o.input_weight) + "; expected a finite value >= 0");
+  VPC_CHECK(
+      std::isfinite(o.input_rate_weight) && o.input_rate_weight >= 0, w,
+      "input_rate_weight = " + to_text(o.input_rate_weight) + "; expected a finite value >= 0");
+  VPC_CHECK(std::isfinite(o.link_radius) && o.link_radius >= 0, w,
+            "link_radius = " + to_text(o.link_radius) + "; expected a finite value >= 0");
+}
+
+/// @brief Checks one arm's target against the options (arm is 0-based, for the message).
+/// @throws vpc::InvalidArgument for a target of the wrong size, not finite, outside the image
+/// bounds, or with a depth that is not > 0.
+inline void validate_target(
+    const char* where, Index arm, const VecX& s_star, const VecX& z_star, const VpcOptions& o) {
+  const std::string a = "arm " + std::to_string(arm + 1) + ": ";
+  VPC_CHECK(s_star.size() >= 2 && s_star.size() % 2 == 0, where,
+            a + "s_star has " + std::to_string(s_star.size()) +
+                " values; expected 2 per target point (X, Y), at least one point");
+  VPC_CHECK_SIZE(where, (a + "z_star (one depth per target point)").c_str(), s_star.size() / 2,
+                 z_star.size());
+  VPC_CHECK(s_star.allFinite(), where, a + "s_star is not finite");
+  if (o.image_bounds) {
+    for (Index f = 0; f < s_star.size(); ++f) {
+      VPC_CHECK(s_star(f) >= o.image_min(f % 2) && s_star(f) <= o.image_max(f % 2), where,
+                a + "s_star[" + std::to_string(f) + "] = " + to_text(s_star(f)) +
+                    " is outside the image bounds [" + to_text(o.image_min(f % 2)) + ", " +
+                    to_text(o.image_max(f % 2)) +
+                    "]: the target can never be reached; move the target or widen the bounds");
+    }
+  }
+  VPC_CHECK(z_star.allFinite() && (z_star.array() > 0).all(), where,
+            a + "z_star: expected finite depths > 0 m");
+}
+
+/// Nc of the options: control_horizon, or the horizon where it is 0.
+inline Index free_inputs(const VpcOptions& o) {
+  return o.control_horizon == 0 ? o.horizon : o.control_horizon;
+}
+
+/// @throws vpc::InvalidArgument for no arm, a bad target, or arms without a common base frame.
+inline void validate(const std::vector<ArmTask>& tasks, const VpcOptions& o) {
+  const char* w = "VpcProblem";
+  VPC_CHECK(!tasks.empty(), w, "no arm; expected at least one ArmTask");
+  for (std::size_t a = 0; a < tasks.size(); ++a) {
+    const ArmTask& t = tasks[a];
+    validate_target(w, static_cast<Index>(a), t.s_star, t.z_star, o);
+    VPC_CHECK(t.model.base_link() == tasks[0].model.base_link(), w,
+              "arm " + std::to_string(a + 1) + ": base link '" + t.model.base_link() +
+                  "' differs from arm 1's '" + tasks[0].model.base_link() +
+                  "'; expected one common base frame F_b");
+  }
+}
+
+}  // namespace detail
+}  // namespace vpc
