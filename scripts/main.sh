@@ -1,21 +1,36 @@
 #!/usr/bin/env bash
-# Sets up the machine, builds vpc (Release) and runs the main job: the paper's five scenarios
-# (section 5) into results/<scenario>/, then prints the results table.
+# Sets up the machine, builds vpc (Release) and runs the main job into results/<run>/:
+#   - the paper's five scenarios (section 5) with VPC;
+#   - the harvest: the same eight fruit picked by two arms, and by one arm alone;
+#   - the classical IBVS baseline on the same scenarios and the two-arm harvest;
+# then prints the result tables (scripts/results_table.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake --preset release
 cmake --build --preset release -j "$(nproc)" --target vpc_run
-# vpc_run exits 0 when the features converged, 1 when every constraint held but the image goal
-# was not reached (section 5.3: the constraints make it unreachable, see the README); anything
-# else (a ground-truth violation, a bad scenario, missing figures) fails the job.
+run=build/release/apps/vpc_run
 status=0
-for scenario in examples/scenarios/5.*.yaml; do
+# VPC: exit code 0 converged, 1 every constraint held but the goal was not reached; anything else
+# (a ground-truth violation, a bad scenario, missing figures) fails the job.
+for scenario in examples/scenarios/5.*.yaml examples/scenarios/harvest-*.yaml; do
   name=$(basename "$scenario" .yaml)
   echo "== $name"
   rc=0
-  build/release/apps/vpc_run "$scenario" --out "results/$name" || rc=$?
+  "$run" "$scenario" --out "results/$name" || rc=$?
   if [ "$rc" -gt 1 ]; then
+    echo "main: $name failed (vpc_run exit code $rc)" >&2
+    status=1
+  fi
+done
+# IBVS handles no constraint: a ground-truth violation (exit code 3) is its result, reported in
+# the table; a bad scenario (2) or missing figures (4) still fail the job.
+for scenario in examples/scenarios/5.*.yaml examples/scenarios/harvest-two-arms.yaml; do
+  name=$(basename "$scenario" .yaml)-ibvs
+  echo "== $name"
+  rc=0
+  "$run" "$scenario" --out "results/$name" --set controller.kind=ibvs --no-plots --quiet || rc=$?
+  if [ "$rc" -eq 2 ] || [ "$rc" -eq 4 ]; then
     echo "main: $name failed (vpc_run exit code $rc)" >&2
     status=1
   fi
