@@ -1,15 +1,20 @@
 #!/usr/bin/env bash
-# Builds vpc_bench (the release preset), runs it pinned to one core with 5 repetitions, writes the
-# Google Benchmark JSON to results/bench.json and prints its Markdown tables
-# (scripts/bench_table.py): median and spread of every benchmark, the finite-difference / analytic
-# ratio of each scenario, the horizon scaling and the NLopt algorithm comparison.
+# Builds vpc_bench (the release preset), runs it pinned to one core with 5 repetitions, keeps the
+# Google Benchmark JSON in results/bench.json, and writes docs/benchmarks.md and
+# docs/figures/step_scaling.png from that one run (scripts/bench_table.py): the machine and date,
+# the solver strategies and what each buys, the controller step per scenario, IPOPT on the same
+# problems, the scaling sweep (Np, Nc, arms) with its log-log figure, and every benchmark.
 #
-# Usage: bash scripts/bench.sh [filter]     filter: a --benchmark_filter regex, e.g. 'Controller'
+# Usage: bash scripts/bench.sh [filter]
+#   no argument: the whole run; rewrites docs/benchmarks.md and the figure.
+#   filter:      a --benchmark_filter regex, e.g. 'Scaling' or 'Ipopt|ControllerStep/': prints
+#                the tables of that part and leaves docs/ alone (VPC_BENCH_WRITE_DOCS=1 writes).
 # Environment:
 #   VPC_BENCH_BUILD_DIR    build in this folder (Release) instead of the release preset's
 #   VPC_BENCH_REPETITIONS  repetitions (default 5)
-#   VPC_BENCH_STATES, VPC_BENCH_RECORD_SECONDS, VPC_BENCH_VERBOSE: read by vpc_bench itself (see
-#                          tests/benchmark/bench_controller.cpp)
+#   VPC_BENCH_STATES, VPC_BENCH_RECORD_SECONDS, VPC_BENCH_VERBOSE, VPC_BENCH_SCALING_*: read by
+#                          vpc_bench itself (tests/benchmark/bench_controller.cpp,
+#                          bench_scaling.cpp)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 filter=${1:-}
@@ -22,7 +27,7 @@ if [[ -n "${VPC_BENCH_BUILD_DIR:-}" ]]; then
 else
   build=build/release
   cmake --preset release
-  cmake --build --preset release --target vpc_bench
+  cmake --build --preset release --target vpc_bench -j 2
 fi
 bench=$build/tests/benchmark/vpc_bench
 
@@ -34,6 +39,21 @@ if [[ -n "$filter" ]]; then args+=(--benchmark_filter="$filter"); fi
 
 mkdir -p results
 echo "bench.sh: ${pin[*]:-} $bench ${args[*]}" >&2
+start=$SECONDS
 # The console gets the JSON too (--benchmark_format); the file is what the tables read.
 "${pin[@]}" "$bench" "${args[@]}" >/dev/null
-python3 scripts/bench_table.py results/bench.json
+echo "bench.sh: vpc_bench ran $((SECONDS - start)) s" >&2
+# The figure needs matplotlib (Debian: python3-matplotlib): a python3 earlier in PATH (a pyenv, a
+# venv) may lack it where the system's has it.
+py=python3
+if ! python3 -c 'import matplotlib' 2>/dev/null && /usr/bin/python3 -c 'import matplotlib' 2>/dev/null
+then
+  py=/usr/bin/python3
+fi
+if [[ -z "$filter" || "${VPC_BENCH_WRITE_DOCS:-0}" == 1 ]]; then
+  mkdir -p docs/figures
+  "$py" scripts/bench_table.py results/bench.json --markdown docs/benchmarks.md \
+    --figure docs/figures/step_scaling.png
+else
+  "$py" scripts/bench_table.py results/bench.json
+fi

@@ -1,20 +1,18 @@
 #!/usr/bin/env python3
 """Markdown tables of a vpc_bench run (Google Benchmark JSON, e.g. results/bench.json).
 
-Usage: python3 scripts/bench_table.py results/bench.json
+Usage: python3 scripts/bench_table.py results/bench.json [--markdown docs/benchmarks.md
+                                                          --figure docs/figures/step_scaling.png]
 
-Prints, for the run in the file:
-  * every benchmark: median time per iteration and its spread over the repetitions (min - max and
-    the coefficient of variation), grouped by subject;
-  * the controller step per scenario: warm, cold and finite-difference steps, the ratios
-    finite-difference / analytic and cold / warm from the same run, with the evaluations per step;
-  * the horizon scaling (Np = 5, 10, 20) with the solver's outcome counters;
-  * the NLopt algorithm comparison (LD_SLSQP, LD_MMA, LD_CCSAQ) with the cost reached, the largest
-    constraint violation and the fraction of commands taken from the solution.
+Without --markdown, prints the tables; with it, writes the whole benchmarks page: the machine and
+date of the run, the solver strategies and what each buys in the run, the controller step per
+scenario (warm, cold, unscreened, coupled), IPOPT on the same problems with the ratio IPOPT / vpc,
+the scaling sweep (Np, Nc, arms) with a log-log figure of the step against the free variables and
+its fitted slope (--figure, matplotlib), the NLopt algorithm comparison and every benchmark.
 
 The run is best made with --benchmark_repetitions=N --benchmark_report_aggregates_only=true
 (scripts/bench.sh does): the median and the min/max aggregates of vpc_bench are then used. A run
-without repetitions gives one value per benchmark and no spread. Standard library only.
+without repetitions gives one value per benchmark and no spread.
 """
 
 import json
@@ -153,6 +151,7 @@ def table(header, rows):
 
 
 CONTROLLER_GROUP = "Controller: one full step (per step)"
+SCALING_GROUP = "Controller: the scaling sweep (per step)"
 GROUPS = [
     ("Camera: projection, interaction matrix, feature and depth velocities",
      {"BM_Project", "BM_InteractionMatrix", "BM_StackedInteractionMatrix",
@@ -169,6 +168,8 @@ GROUPS = [
 
 def group_of(name):
     f = name.split("/", 1)[0]
+    if f == "BM_ControllerStepScaling":
+        return SCALING_GROUP
     if f.startswith("BM_ControllerStep"):
         return CONTROLLER_GROUP
     for title, families in GROUPS:
@@ -179,7 +180,7 @@ def group_of(name):
 
 def all_table(results):
     out = []
-    titles = [t for t, _ in GROUPS] + [CONTROLLER_GROUP, "Other"]
+    titles = [t for t, _ in GROUPS] + [CONTROLLER_GROUP, SCALING_GROUP, "Other"]
     for title in titles:
         rows = []
         for r in results:
@@ -210,15 +211,14 @@ def by_scenario(results, prefix):
 def controller_table(results):
     warm = by_scenario(results, "BM_ControllerStep")
     cold = by_scenario(results, "BM_ControllerStepCold")
-    fd = by_scenario(results, "BM_ControllerStepFiniteDifference")
     scr = by_scenario(results, "BM_ControllerStepUnscreened")
     cpl = by_scenario(results, "BM_ControllerStepCoupled")
-    scenarios = sorted(set(warm) | set(cold) | set(fd))
+    scenarios = sorted(set(warm) | set(cold))
     if not scenarios:
         return ""
     rows = []
     for s in scenarios:
-        w, c, f, sc, cp = warm.get(s), cold.get(s), fd.get(s), scr.get(s), cpl.get(s)
+        w, c, sc, cp = warm.get(s), cold.get(s), scr.get(s), cpl.get(s)
 
         def cell(r):
             return "-" if r is None else f"{fmt_time(r.time(), r.unit)} ({spread(r)})"
@@ -227,20 +227,18 @@ def controller_table(results):
             return "-" if r is None else fmt_num(r.counter("evals"))
 
         rows.append([
-            s, cell(w), cell(c), cell(f),
-            fmt_ratio(f and f.seconds(), w and w.seconds()),
-            fmt_ratio(c and c.seconds(), w and w.seconds()),
+            s, cell(w), cell(c), fmt_ratio(c and c.seconds(), w and w.seconds()),
             cell(sc), fmt_ratio(sc and sc.seconds(), w and w.seconds()),
             cell(cp), fmt_ratio(cp and cp.seconds(), w and w.seconds()),
-            " / ".join(evals(r) for r in (w, c, f)),
+            " / ".join(evals(r) for r in (w, c)),
             fmt_fraction(w and w.counter("from_solution")),
+            fmt_num(w and w.counter("max_violation")),
             fmt_fraction(w and w.counter("replay_match")),
         ])
-    return table(["scenario", "warm (analytic)", "cold (analytic)", "warm, finite differences",
-                  "FD / analytic", "cold / warm", "warm, unscreened", "unscreened / warm",
-                  "warm, arms coupled", "coupled / warm",
-                  "evaluations warm / cold / FD",
-                  "command from solution (warm)", "replay = loop"], rows)
+    return table(["scenario", "warm", "cold", "cold / warm", "warm, unscreened",
+                  "unscreened / warm", "warm, arms coupled", "coupled / warm",
+                  "evaluations warm / cold", "command from solution (warm)", "max violation (warm)",
+                  "replay = loop"], rows)
 
 
 def outcome(r):
@@ -250,30 +248,6 @@ def outcome(r):
         if v:
             parts.append(f"{key.replace('_', ' ')} {100 * v:.0f} %")
     return ", ".join(parts) or "-"
-
-
-def horizon_table(results):
-    rows = []
-    base = {}
-    entries = []
-    for r in results:
-        m = re.match(r"BM_ControllerStepHorizon/([^/]+)/Np:(\d+)$", r.name)
-        if m:
-            entries.append((m.group(1), int(m.group(2)), r))
-            if int(m.group(2)) == 5:
-                base[m.group(1)] = r
-    if not entries:
-        return ""
-    for s, np_, r in sorted(entries, key=lambda e: (e[0], e[1])):
-        size = re.search(r"(\d+) variables, (\d+) rows", r.label or "")
-        b = base.get(s)
-        rows.append([
-            s, np_, size.group(1) if size else "-", size.group(2) if size else "-",
-            fmt_time(r.time(), r.unit), spread(r), fmt_ratio(r.seconds(), b and b.seconds()),
-            fmt_num(r.counter("evals")), outcome(r), fmt_fraction(r.counter("from_solution")),
-        ])
-    return table(["scenario", "Np", "variables", "rows", "median", "min – max", "/ Np = 5",
-                  "evaluations", "status", "command from solution"], rows)
 
 
 def algorithm_table(results):
@@ -333,31 +307,325 @@ def slsqp_rows_table(results):
                   "the 2n bound rows' share at that slope"], rows)
 
 
-def main(argv):
-    if len(argv) != 2:
-        print(__doc__.strip().splitlines()[2], file=sys.stderr)
-        return 2
+def scaling_entries(results):
+    """(arms, Np, Nc, result) of the scaling sweep, in order of arms, Np, Nc."""
+    out = []
+    for r in results:
+        m = re.match(r"BM_ControllerStepScaling/arms:(\d+)/Np:(\d+)/Nc:(\d+)$", r.name)
+        if m and not r.error:
+            out.append((int(m.group(1)), int(m.group(2)), int(m.group(3)), r))
+    return sorted(out, key=lambda e: (e[0], e[1], e[2]))
+
+
+def step_ms(r):
+    """The median step of a sweep entry: its median_ms counter (the median over every replayed
+    step of a repetition, median over the repetitions), else the benchmark's median time."""
+    v = r.counter("median_ms")
+    if v is not None and v > 0:
+        return v
+    t = r.seconds()
+    return None if t is None else 1e3 * t
+
+
+def fit_slope(points):
+    """Least-squares slope and intercept of log(time) against log(variables)."""
+    pts = [(math.log(x), math.log(y)) for x, y in points if x and y and x > 0 and y > 0]
+    if len(pts) < 2:
+        return None, None
+    mx = sum(p[0] for p in pts) / len(pts)
+    my = sum(p[1] for p in pts) / len(pts)
+    sxx = sum((p[0] - mx) ** 2 for p in pts)
+    if sxx == 0:
+        return None, None
+    slope = sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx
+    return slope, my - slope * mx
+
+
+def fmt_violation(v):
+    if v is None:
+        return "-"
+    return "0" if v <= 0 else fmt_num(v, 2)
+
+
+def scaling_table(results):
+    entries = scaling_entries(results)
+    if not entries:
+        return ""
+    rows = []
+    for arms, np_, nc, r in entries:
+        conv = r.counter("convergence_s")
+        conv_cell = (f"{conv:.2f} s" if conv is not None and conv >= 0 else
+                     f"not in {fmt_num(r.counter('recorded_s'))} s")
+        truth = max((r.counter(k) or 0.0) for k in
+                    ("truth_d_violation", "truth_joint_violation", "truth_image_violation"))
+        rows.append([
+            arms, np_, "Np" if nc == np_ else nc, fmt_num(r.counter("variables")),
+            fmt_num(r.counter("rows")), fmt_time(step_ms(r), "ms"), spread(r),
+            fmt_num(r.counter("evals")), outcome(r), fmt_fraction(r.counter("from_solution")),
+            conv_cell, fmt_time(r.counter("loop_median_ms"), "ms"), fmt_violation(truth),
+            fmt_violation(r.counter("loop_violation")),
+        ])
+    return table(["arms", "Np", "Nc", "variables", "rows", "median step", "mean step, min – max",
+                  "evaluations", "status", "command from solution", "loop converges at",
+                  "loop median step", "truth violation", "loop violation"], rows)
+
+
+def scaling_plot(results, path):
+    """Log-log plot of the median step against the free variables, one series per number of
+    arms, with the fitted line. Returns (slope, whether the figure was written)."""
+    entries = scaling_entries(results)
+    points = [(r.counter("variables"), step_ms(r)) for _, _, _, r in entries]
+    slope, intercept = fit_slope(points)
+    if not path or not entries:
+        return slope, False
     try:
-        context, results = load(argv[1])
-    except (OSError, ValueError) as e:
-        print(f"bench_table.py: {argv[1]}: {e}", file=sys.stderr)
-        return 1
-    reps = max((r.repetitions for r in results), default=1)
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("bench_table.py: matplotlib missing: no figure", file=sys.stderr)
+        return slope, False
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    markers = {1: "o", 2: "s", 3: "^"}
+    for arms in sorted({e[0] for e in entries}):
+        xs = [r.counter("variables") for a, _, _, r in entries if a == arms]
+        ys = [step_ms(r) for a, _, _, r in entries if a == arms]
+        ax.scatter(xs, ys, marker=markers.get(arms, "x"), label=f"{arms} arm(s)")
+    if slope is not None:
+        lo = min(p[0] for p in points)
+        hi = max(p[0] for p in points)
+        xs = [lo * (hi / lo) ** (k / 20) for k in range(21)]
+        ax.plot(xs, [math.exp(intercept) * x ** slope for x in xs], "k--",
+                label=f"fit: time ∝ variables^{slope:.2f}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("free variables (arms × joints × Nc)")
+    ax.set_ylabel("median controller step (ms)")
+    ax.set_title("VpcController::step() against the problem size")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return slope, True
+
+
+def ipopt_table(results):
+    vpc = by_scenario(results, "BM_ControllerStep")
+    ip = by_scenario(results, "BM_ControllerStepIpopt")
+    if not ip:
+        return ""
+    rows = []
+    for s in sorted(ip):
+        i, v = ip[s], vpc.get(s)
+        rows.append([
+            s, "-" if v is None else fmt_time(v.time(), v.unit),
+            fmt_time(i.time(), i.unit) if not i.error else f"**error: {i.error}**", spread(i),
+            fmt_ratio(i.seconds(), v and v.seconds()), fmt_num(i.counter("iterations")),
+            fmt_num(i.counter("evals")), " / ".join([fmt_num(v and v.counter("evals")),
+                                                     fmt_num(i.counter("evals"))]),
+            fmt_fraction(i.counter("solved")), fmt_violation(i.counter("max_violation")),
+            fmt_violation(v and v.counter("max_violation")),
+            fmt_num(i.counter("cost")), fmt_num(v and v.counter("cost")),
+        ])
+    return table(["scenario", "vpc step (median)", "IPOPT solve (median)", "IPOPT min – max",
+                  "IPOPT / vpc", "IPOPT iterations", "IPOPT evaluations",
+                  "evaluations vpc / IPOPT", "IPOPT converged", "IPOPT max violation",
+                  "vpc max violation", "IPOPT cost", "vpc cost"], rows)
+
+
+def ratio_range(pairs):
+    """'a–b×' over the scenarios of (numerator, denominator) results, with the scenarios."""
+    vals = []
+    for s, num, den in pairs:
+        if num is not None and den is not None and den.seconds() and num.seconds():
+            vals.append((s, num.seconds() / den.seconds()))
+    if not vals:
+        return None
+    lo, hi = min(v for _, v in vals), max(v for _, v in vals)
+    each = ", ".join(f"§{s} {v:.2f}×" for s, v in vals)
+    return f"{lo:.2f}–{hi:.2f}× ({each})" if len(vals) > 1 else f"{lo:.2f}× ({each})"
+
+
+def strategies(results):
+    """The levers of SolverStrategy and what each buys in this run."""
+    warm = by_scenario(results, "BM_ControllerStep")
+    out = []
+
+    def pair(prefix):
+        other = by_scenario(results, prefix)
+        return [(s, other.get(s), warm.get(s)) for s in sorted(other)]
+
+    r = ratio_range(pair("BM_ControllerStepCold"))
+    if r:
+        out.append("**Warm start** (`WarmStart::ShiftedOrUnshifted`, with the resolved-rate cold "
+                   "start where no plan is held): a step started cold at the same states takes "
+                   f"{r} the warm step.")
+    algo = {}
+    for x in results:
+        m = re.match(r"BM_ControllerStepAlgorithm/([^/]+)/([^/]+)(/precondition:0)?$", x.name)
+        if m and not x.error:
+            algo[(m.group(1), m.group(2), m.group(3) is None)] = x
+    pre = [(s, algo.get((s, "SLSQP", False)), algo.get((s, "SLSQP", True)))
+           for s in sorted({k[0] for k in algo})]
+    r = ratio_range(pre)
+    if r:
+        out.append("**Preconditioning** (`SolverStrategy::precondition`, the Gauss-Newton Hessian "
+                   "of the cost; it also enables box screening and the arm split): SLSQP in the "
+                   f"problem's own variables, without screening of the box or arm split, takes {r} "
+                   "the preconditioned step.")
+    r = ratio_range(pair("BM_ControllerStepUnscreened"))
+    if r:
+        out.append("**Row screening** (`SolverStrategy::screening`; without it the arm split is "
+                   f"off too): SLSQP given every row takes {r} the screened step.")
+    r = ratio_range(pair("BM_ControllerStepCoupled"))
+    if r:
+        out.append("**Arms solved apart** (`ArmSplit::WhileApart`): every solve on the whole "
+                   f"problem takes {r} the split step.")
+    sweep = {(a, n, c): x for a, n, c, x in scaling_entries(results)}
+    mb = []
+    for arms in (1, 2, 3):
+        full, blocked = sweep.get((arms, 20, 20)), sweep.get((arms, 20, 3))
+        if full and blocked and step_ms(full) and step_ms(blocked):
+            mb.append(f"{arms} arm(s) {step_ms(full) / step_ms(blocked):.1f}×")
+    if mb:
+        out.append("**Move blocking** (`VpcOptions::control_horizon`): at Np = 20, every input "
+                   "free (Nc = Np) takes " + ", ".join(mb) + " the time of Nc = 3 (scaling table).")
+    for alg in ("MMA", "CCSAQ"):
+        r = ratio_range([(s, algo.get((s, alg, True)), algo.get((s, "SLSQP", True)))
+                         for s in sorted({k[0] for k in algo})])
+        if r:
+            out.append(f"**Algorithm** LD_{alg} instead of LD_SLSQP (same strategy): {r} the "
+                       "SLSQP step (the algorithm table has their cost and violations).")
+    return "\n".join(f"- {line}" for line in out)
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            for line in f:
+                if line.lower().startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return None
+
+
+def machine_line(context, reps):
+    model = cpu_model() or "unknown CPU"
+    cores = context.get("num_cpus", "?")
+    mhz = context.get("mhz_per_cpu")
+    date = str(context.get("date", "?"))
     load_avg = context.get("load_avg")
-    print(f"### vpc_bench, {context.get('date', '?')}, {context.get('host_name', '?')}\n")
-    print(f"{context.get('num_cpus', '?')} CPUs at {context.get('mhz_per_cpu', '?')} MHz, "
-          f"load average {', '.join(f'{x:.2f}' for x in load_avg) if load_avg else '?'}; "
-          f"{reps} repetition(s); median over the repetitions, min – max of the repetitions, cv = "
-          f"stddev / mean. Controller steps: time of step() only, per step, each repetition "
-          f"replaying every recorded state once.\n")
+    load = f", load average {', '.join(f'{x:.2f}' for x in load_avg)}" if load_avg else ""
+    build = context.get("library_build_type", "?")
+    return (f"Machine: {model}, {cores} cores" + (f" at {mhz} MHz" if mhz else "") +
+            f"; run of {date}{load}; {reps} repetition(s); benchmark library built {build}.")
+
+
+PREAMBLE = """# Benchmarks
+
+Every figure on this page comes from one run of `vpc_bench` (Google Benchmark,
+`tests/benchmark/bench_*.cpp`), built in Release and written here by
+
+```sh
+bash scripts/bench.sh                  # the whole run; rewrites this page and the figure
+bash scripts/bench.sh 'Scaling'        # a filter: prints the tables, leaves this page alone
+```
+
+`bench.sh` runs `vpc_bench` pinned to core 0 (`taskset`) with `VPC_BENCH_REPETITIONS` (default 5)
+repetitions, keeps the JSON in `results/bench.json` and calls `scripts/bench_table.py`, which
+writes this page and `docs/figures/step_scaling.png`. Times are medians over the repetitions,
+with the min – max of the repetitions; a controller figure is the time of one step, each
+repetition replaying every recorded state once. On a shared machine, compare rows of the same run:
+the ratios of one table are the meaningful figures.
+
+## What is measured
+
+- **Kernels**: the projection and interaction matrix (eq. 1-3), forward kinematics and Jacobians,
+  the feature prediction over the horizon, the distances of eq. 16 with their gradients, and
+  NLopt's SLSQP alone on a synthetic problem.
+- **Controller step per scenario** (`BM_ControllerStep/<scenario>`): `VpcController::step()` at
+  16 states of the first 4 s of each paper loop (§5.2-5.5, `examples/scenarios`), warm-started
+  with the plan the loop had: the replay is the loop's own step (`replay = loop`). `Cold`: the same
+  states without a plan. `Unscreened`, `Coupled`, `Algorithm`: one lever of the strategy changed.
+- **Scaling sweep** (`BM_ControllerStepScaling/arms:<a>/Np:<n>/Nc:<c>`): the step against the
+  horizon Np, the free inputs Nc (move blocking) and the number of arms. Two arms: §5.2; one arm:
+  its right arm alone; three arms: the two PR2 arms and the 3-joint arm of
+  `models/third_arm.urdf` (the three-arm scene of the controller's tests). The step deadline is
+  lifted to 1 s so that the time is the solver's work (the cap of 60 evaluations per solve stays).
+  Each setting's own closed loop is recorded first (up to convergence, at most 15 s simulated and
+  30 s of wall time); 8 of its steps in the first 4 s are replayed. From that loop: when it
+  converges, its median step, the largest violation in the simulator's ground truth (distances
+  below d_min, joints outside their limits, features outside the image) and the largest violation
+  of an applied solution.
+- **IPOPT peer** (`BM_ControllerStepIpopt/<scenario>`): IPOPT 3 on the same `VpcProblem` at the
+  same states as `BM_ControllerStep`: every row as c(x) <= 0 (terminal rows included), the velocity
+  bounds as box bounds, exact gradients, a limited-memory Hessian, tol 1e-6 (acceptable 1e-4),
+  at most 100 iterations, no deadline, started from the controller's warm start (the previous plan
+  shifted by one input, made admissible). The ratio IPOPT / vpc is that of the medians.
+"""
+
+
+def markdown(context, results, figure_rel, slope):
+    reps = max((r.repetitions for r in results), default=1)
+    parts = [PREAMBLE, "## Results\n", machine_line(context, reps) + "\n"]
     sections = [
-        ("Controller step per scenario (FD / analytic, cold / warm: ratios of the medians)",
-         controller_table(results)),
-        ("Horizon scaling (warm steps, analytic gradients)", horizon_table(results)),
-        ("NLopt algorithms on the same warm steps (preconditioned: the scenario's setting; no: "
-         "the problem's own variables and box bounds)", algorithm_table(results)),
-        ("NLopt's SLSQP against its rows (synthetic problem, the same path at every row count)",
-         slsqp_rows_table(results)),
+        ("Solver strategies", strategies(results)),
+        ("Controller step per scenario (ratios of the medians)", controller_table(results)),
+        ("IPOPT on the same problems", ipopt_table(results)),
+        ("Scaling: Np, Nc and the number of arms", scaling_table(results)),
+    ]
+    for title, body in sections:
+        if body:
+            parts.append(f"### {title}\n\n{body}\n")
+            if title.startswith("Scaling") and figure_rel:
+                fit = (f"The fitted slope of log(step time) against log(variables) over the sweep "
+                       f"is **{slope:.2f}**." if slope is not None else "")
+                parts.append(f"![step time against free variables]({figure_rel})\n\n{fit}\n")
+    parts.append("### NLopt algorithms on the same warm steps (preconditioned: the scenario's "
+                 "setting; no: the problem's own variables and box bounds)\n\n" +
+                 (algorithm_table(results) or "-") + "\n")
+    rows = slsqp_rows_table(results)
+    if rows:
+        parts.append("### NLopt's SLSQP against its rows (synthetic problem)\n\n" + rows + "\n")
+    parts.append("### Every benchmark\n\n" + all_table(results) + "\n")
+    return "\n".join(parts)
+
+
+def main(argv):
+    import argparse
+    ap = argparse.ArgumentParser(description="Markdown tables of a vpc_bench JSON run.")
+    ap.add_argument("json")
+    ap.add_argument("--markdown", help="write the whole benchmarks page here (docs/benchmarks.md)")
+    ap.add_argument("--figure", help="write the scaling figure here (docs/figures/step_scaling.png)")
+    args = ap.parse_args(argv[1:])
+    try:
+        context, results = load(args.json)
+    except (OSError, ValueError) as e:
+        print(f"bench_table.py: {args.json}: {e}", file=sys.stderr)
+        return 1
+    slope, written = scaling_plot(results, args.figure)
+    if args.markdown:
+        import os
+        rel = None
+        if written:
+            rel = os.path.relpath(args.figure, os.path.dirname(os.path.abspath(args.markdown)))
+        with open(args.markdown, "w", encoding="utf-8") as f:
+            f.write(markdown(context, results, rel, slope))
+        print(f"bench_table.py: wrote {args.markdown}" + (f" and {args.figure}" if written else ""),
+              file=sys.stderr)
+        return 0
+    reps = max((r.repetitions for r in results), default=1)
+    print(machine_line(context, reps) + "\n")
+    sections = [
+        ("Solver strategies", strategies(results)),
+        ("Controller step per scenario", controller_table(results)),
+        ("IPOPT on the same problems", ipopt_table(results)),
+        ("Scaling" + (f" (fitted slope {slope:.2f})" if slope is not None else ""),
+         scaling_table(results)),
+        ("NLopt algorithms on the same warm steps", algorithm_table(results)),
+        ("NLopt's SLSQP against its rows", slsqp_rows_table(results)),
         ("Every benchmark", all_table(results)),
     ]
     for title, body in sections:
