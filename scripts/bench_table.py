@@ -430,7 +430,7 @@ def ipopt_table(results):
         ])
     return table(["scenario", "vpc step (median)", "IPOPT solve (median)", "IPOPT min – max",
                   "IPOPT / vpc", "IPOPT iterations", "IPOPT evaluations",
-                  "evaluations vpc / IPOPT", "IPOPT converged", "IPOPT max violation",
+                  "evaluations vpc / IPOPT", "IPOPT solved (or acceptable)", "IPOPT max violation",
                   "vpc max violation", "IPOPT cost", "vpc cost"], rows)
 
 

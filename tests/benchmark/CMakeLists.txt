@@ -44,12 +44,12 @@ if(_vpc_bench_sources)
   if(VPC_BUILD_TESTS)
     # Smoke run: every benchmark executes once, so a broken benchmark fails the suite. The
     # controller benchmarks replay 1 state of a 0.5 s recording instead of 16 of 4 s; the scaling
-    # sweep records 0.5 s of each setting's loop.
+    # sweep records 0.5 s of each setting's loop with a 50 ms step deadline.
     add_test(NAME vpc_bench_smoke COMMAND vpc_bench --benchmark_min_time=0.001
                                           --benchmark_format=json --benchmark_out=/dev/null)
     set_tests_properties(
       vpc_bench_smoke
       PROPERTIES TIMEOUT 600 ENVIRONMENT
-                 "VPC_BENCH_STATES=1;VPC_BENCH_RECORD_SECONDS=0.5;VPC_BENCH_SCALING_STATES=1;VPC_BENCH_SCALING_SECONDS=0.5")
+                 "VPC_BENCH_STATES=1;VPC_BENCH_RECORD_SECONDS=0.5;VPC_BENCH_SCALING_STATES=1;VPC_BENCH_SCALING_SECONDS=0.5;VPC_BENCH_SCALING_DEADLINE=0.05")
   endif()
 endif()

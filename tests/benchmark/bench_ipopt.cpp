@@ -7,7 +7,8 @@
 // The NLP given to IPOPT: min J(x) (VpcProblem::objective, exact gradient) s.t. every row
 // c(x) <= 0 (terminal rows included; exact, dense Jacobian) and the velocity bounds of eq. (13)
 // as box bounds; a limited-memory (L-BFGS) Hessian of the Lagrangian; tol 1e-6, acceptable_tol
-// 1e-4 after 5 acceptable iterations, constr_viol_tol 1e-6, at most 100 iterations, no deadline.
+// 1e-4 after 5 acceptable iterations, constr_viol_tol 1e-6, at most 100 iterations, monotone
+// barrier updates, no deadline; no options file is read.
 // The start is the controller's warm start at that state: the plan the loop had at the previous
 // step, shifted by one input (MoveBlocking::shift) and made admissible; zero where the loop had
 // no plan. Only IpoptApplication::OptimizeTNLP() is timed.
@@ -190,7 +191,10 @@ void bm_ipopt(benchmark::State& state, std::size_t scenario) {
     app->Options()->SetIntegerValue("acceptable_iter", 5);
     app->Options()->SetNumericValue("constr_viol_tol", 1e-6);
     app->Options()->SetIntegerValue("max_iter", 100);
-    if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    // Monotone barrier updates: in a trial on these problems, the adaptive strategy took 1.8x
+    // the time for the same 100 iterations (its quality function solves the KKT system more).
+    app->Options()->SetStringValue("mu_strategy", "monotone");
+    if (app->Initialize("") != Ipopt::Solve_Succeeded) {  // "": no ipopt.opt file read
       state.SkipWithError("IpoptApplication::Initialize failed");
       return;
     }
@@ -263,6 +267,7 @@ const bool kIpoptRegistered = [] {
         benchmark::RegisterBenchmark(name.c_str(), [s](benchmark::State& st) { bm_ipopt(st, s); }))
         ->UseManualTime()
         ->Iterations(vpc::bench::replayed_states())
+        ->Repetitions(1)  // a solve takes 1-4 s: one pass over the states
         ->Unit(benchmark::kMillisecond);
   }
   return true;

@@ -266,7 +266,7 @@ const bool kScalingRegistered = [] {
         const std::string name = "BM_ControllerStepScaling/arms:" + std::to_string(arms) +
                                  "/Np:" + std::to_string(np) + "/Nc:" + std::to_string(nc);
         // The big problems: fewer repetitions (each replays every state once).
-        const int variables = 7 * arms * nc;
+        const int variables = (arms < 3 ? 7 * arms : 17) * nc;  // 7 + 7 + 3 joints
         auto* b = vpc::bench::with_spread(benchmark::RegisterBenchmark(
             name.c_str(), [arms, np, nc](benchmark::State& st) { bm_scaling(st, arms, np, nc); }));
         b->UseManualTime()->Iterations(scaling_states())->Unit(benchmark::kMillisecond);
