@@ -4,7 +4,8 @@
 Usage: python3 scripts/bench_table.py results/bench.json [--markdown docs/benchmarks.md
                                                           --figure docs/figures/step_scaling.png]
 
-Without --markdown, prints the tables; with it, writes the whole benchmarks page: the machine and
+Without --markdown, prints the tables; with it, writes the whole benchmarks page (the page itself,
+the strategies list and the figure are scripts/bench_page.py): the machine and
 date of the run, the solver strategies and what each buys in the run, the controller step per
 scenario (warm, cold, unscreened, coupled), IPOPT on the same problems with the ratio IPOPT / vpc,
 the scaling sweep (Np, Nc, arms) with a log-log figure of the step against the free variables and
@@ -118,6 +119,10 @@ def fmt_num(value, digits=3):
     return f"{value:.{digits}g}"
 
 
+def fmt_int(value):
+    return "-" if value is None else f"{value:.0f}"
+
+
 def fmt_fraction(value):
     return "-" if value is None else f"{100 * value:.0f} %"
 
@@ -125,7 +130,8 @@ def fmt_fraction(value):
 def fmt_ratio(a, b):
     if a is None or b is None or b == 0:
         return "-"
-    return f"{a / b:.2f}"
+    r = a / b
+    return f"{r:.0f}" if r >= 100 else f"{r:.1f}" if r >= 10 else f"{r:.2f}"
 
 
 def spread(r):
@@ -327,20 +333,6 @@ def step_ms(r):
     return None if t is None else 1e3 * t
 
 
-def fit_slope(points):
-    """Least-squares slope and intercept of log(time) against log(variables)."""
-    pts = [(math.log(x), math.log(y)) for x, y in points if x and y and x > 0 and y > 0]
-    if len(pts) < 2:
-        return None, None
-    mx = sum(p[0] for p in pts) / len(pts)
-    my = sum(p[1] for p in pts) / len(pts)
-    sxx = sum((p[0] - mx) ** 2 for p in pts)
-    if sxx == 0:
-        return None, None
-    slope = sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx
-    return slope, my - slope * mx
-
-
 def fmt_violation(v):
     if v is None:
         return "-"
@@ -359,8 +351,8 @@ def scaling_table(results):
         truth = max((r.counter(k) or 0.0) for k in
                     ("truth_d_violation", "truth_joint_violation", "truth_image_violation"))
         rows.append([
-            arms, np_, "Np" if nc == np_ else nc, fmt_num(r.counter("variables")),
-            fmt_num(r.counter("rows")), fmt_time(step_ms(r), "ms"), spread(r),
+            arms, np_, "Np" if nc == np_ else nc, fmt_int(r.counter("variables")),
+            fmt_int(r.counter("rows")), fmt_time(step_ms(r), "ms"), spread(r),
             fmt_num(r.counter("evals")), outcome(r), fmt_fraction(r.counter("from_solution")),
             conv_cell, fmt_time(r.counter("loop_median_ms"), "ms"), fmt_violation(truth),
             fmt_violation(r.counter("loop_violation")),
@@ -368,46 +360,6 @@ def scaling_table(results):
     return table(["arms", "Np", "Nc", "variables", "rows", "median step", "mean step, min – max",
                   "evaluations", "status", "command from solution", "loop converges at",
                   "loop median step", "truth violation", "loop violation"], rows)
-
-
-def scaling_plot(results, path):
-    """Log-log plot of the median step against the free variables, one series per number of
-    arms, with the fitted line. Returns (slope, whether the figure was written)."""
-    entries = scaling_entries(results)
-    points = [(r.counter("variables"), step_ms(r)) for _, _, _, r in entries]
-    slope, intercept = fit_slope(points)
-    if not path or not entries:
-        return slope, False
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("bench_table.py: matplotlib missing: no figure", file=sys.stderr)
-        return slope, False
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    markers = {1: "o", 2: "s", 3: "^"}
-    for arms in sorted({e[0] for e in entries}):
-        xs = [r.counter("variables") for a, _, _, r in entries if a == arms]
-        ys = [step_ms(r) for a, _, _, r in entries if a == arms]
-        ax.scatter(xs, ys, marker=markers.get(arms, "x"), label=f"{arms} arm(s)")
-    if slope is not None:
-        lo = min(p[0] for p in points)
-        hi = max(p[0] for p in points)
-        xs = [lo * (hi / lo) ** (k / 20) for k in range(21)]
-        ax.plot(xs, [math.exp(intercept) * x ** slope for x in xs], "k--",
-                label=f"fit: time ∝ variables^{slope:.2f}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("free variables (arms × joints × Nc)")
-    ax.set_ylabel("median controller step (ms)")
-    ax.set_title("VpcController::step() against the problem size")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return slope, True
 
 
 def ipopt_table(results):
@@ -420,7 +372,7 @@ def ipopt_table(results):
         i, v = ip[s], vpc.get(s)
         rows.append([
             s, "-" if v is None else fmt_time(v.time(), v.unit),
-            fmt_time(i.time(), i.unit) if not i.error else f"**error: {i.error}**", spread(i),
+            fmt_time(i.time(), i.unit) if not i.error else f"**error: {i.error}**",
             fmt_ratio(i.seconds(), v and v.seconds()), fmt_num(i.counter("iterations")),
             fmt_num(i.counter("evals")), " / ".join([fmt_num(v and v.counter("evals")),
                                                      fmt_num(i.counter("evals"))]),
@@ -428,169 +380,10 @@ def ipopt_table(results):
             fmt_violation(v and v.counter("max_violation")),
             fmt_num(i.counter("cost")), fmt_num(v and v.counter("cost")),
         ])
-    return table(["scenario", "vpc step (median)", "IPOPT solve (median)", "IPOPT min – max",
+    return table(["scenario", "vpc step (median)", "IPOPT solve (mean of one pass)",
                   "IPOPT / vpc", "IPOPT iterations", "IPOPT evaluations",
                   "evaluations vpc / IPOPT", "IPOPT solved (or acceptable)", "IPOPT max violation",
                   "vpc max violation", "IPOPT cost", "vpc cost"], rows)
-
-
-def ratio_range(pairs):
-    """'a–b×' over the scenarios of (numerator, denominator) results, with the scenarios."""
-    vals = []
-    for s, num, den in pairs:
-        if num is not None and den is not None and den.seconds() and num.seconds():
-            vals.append((s, num.seconds() / den.seconds()))
-    if not vals:
-        return None
-    lo, hi = min(v for _, v in vals), max(v for _, v in vals)
-    each = ", ".join(f"§{s} {v:.2f}×" for s, v in vals)
-    return f"{lo:.2f}–{hi:.2f}× ({each})" if len(vals) > 1 else f"{lo:.2f}× ({each})"
-
-
-def strategies(results):
-    """The levers of SolverStrategy and what each buys in this run."""
-    warm = by_scenario(results, "BM_ControllerStep")
-    out = []
-
-    def pair(prefix):
-        other = by_scenario(results, prefix)
-        return [(s, other.get(s), warm.get(s)) for s in sorted(other)]
-
-    r = ratio_range(pair("BM_ControllerStepCold"))
-    if r:
-        out.append("**Warm start** (`WarmStart::ShiftedOrUnshifted`, with the resolved-rate cold "
-                   "start where no plan is held): a step started cold at the same states takes "
-                   f"{r} the warm step.")
-    algo = {}
-    for x in results:
-        m = re.match(r"BM_ControllerStepAlgorithm/([^/]+)/([^/]+)(/precondition:0)?$", x.name)
-        if m and not x.error:
-            algo[(m.group(1), m.group(2), m.group(3) is None)] = x
-    pre = [(s, algo.get((s, "SLSQP", False)), algo.get((s, "SLSQP", True)))
-           for s in sorted({k[0] for k in algo})]
-    r = ratio_range(pre)
-    if r:
-        out.append("**Preconditioning** (`SolverStrategy::precondition`, the Gauss-Newton Hessian "
-                   "of the cost; it also enables box screening and the arm split): SLSQP in the "
-                   f"problem's own variables, without screening of the box or arm split, takes {r} "
-                   "the preconditioned step.")
-    r = ratio_range(pair("BM_ControllerStepUnscreened"))
-    if r:
-        out.append("**Row screening** (`SolverStrategy::screening`; without it the arm split is "
-                   f"off too): SLSQP given every row takes {r} the screened step.")
-    r = ratio_range(pair("BM_ControllerStepCoupled"))
-    if r:
-        out.append("**Arms solved apart** (`ArmSplit::WhileApart`): every solve on the whole "
-                   f"problem takes {r} the split step.")
-    sweep = {(a, n, c): x for a, n, c, x in scaling_entries(results)}
-    mb = []
-    for arms in (1, 2, 3):
-        full, blocked = sweep.get((arms, 20, 20)), sweep.get((arms, 20, 3))
-        if full and blocked and step_ms(full) and step_ms(blocked):
-            mb.append(f"{arms} arm(s) {step_ms(full) / step_ms(blocked):.1f}×")
-    if mb:
-        out.append("**Move blocking** (`VpcOptions::control_horizon`): at Np = 20, every input "
-                   "free (Nc = Np) takes " + ", ".join(mb) + " the time of Nc = 3 (scaling table).")
-    for alg in ("MMA", "CCSAQ"):
-        r = ratio_range([(s, algo.get((s, alg, True)), algo.get((s, "SLSQP", True)))
-                         for s in sorted({k[0] for k in algo})])
-        if r:
-            out.append(f"**Algorithm** LD_{alg} instead of LD_SLSQP (same strategy): {r} the "
-                       "SLSQP step (the algorithm table has their cost and violations).")
-    return "\n".join(f"- {line}" for line in out)
-
-
-def cpu_model():
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as f:
-            for line in f:
-                if line.lower().startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return None
-
-
-def machine_line(context, reps):
-    model = cpu_model() or "unknown CPU"
-    cores = context.get("num_cpus", "?")
-    mhz = context.get("mhz_per_cpu")
-    date = str(context.get("date", "?"))
-    load_avg = context.get("load_avg")
-    load = f", load average {', '.join(f'{x:.2f}' for x in load_avg)}" if load_avg else ""
-    build = context.get("library_build_type", "?")
-    return (f"Machine: {model}, {cores} cores" + (f" at {mhz} MHz" if mhz else "") +
-            f"; run of {date}{load}; {reps} repetition(s); benchmark library built {build}.")
-
-
-PREAMBLE = """# Benchmarks
-
-Every figure on this page comes from one run of `vpc_bench` (Google Benchmark,
-`tests/benchmark/bench_*.cpp`), built in Release and written here by
-
-```sh
-bash scripts/bench.sh                  # the whole run; rewrites this page and the figure
-bash scripts/bench.sh 'Scaling'        # a filter: prints the tables, leaves this page alone
-```
-
-`bench.sh` runs `vpc_bench` pinned to core 0 (`taskset`) with `VPC_BENCH_REPETITIONS` (default 5)
-repetitions, keeps the JSON in `results/bench.json` and calls `scripts/bench_table.py`, which
-writes this page and `docs/figures/step_scaling.png`. Times are medians over the repetitions,
-with the min – max of the repetitions; a controller figure is the time of one step, each
-repetition replaying every recorded state once. On a shared machine, compare rows of the same run:
-the ratios of one table are the meaningful figures.
-
-## What is measured
-
-- **Kernels**: the projection and interaction matrix (eq. 1-3), forward kinematics and Jacobians,
-  the feature prediction over the horizon, the distances of eq. 16 with their gradients, and
-  NLopt's SLSQP alone on a synthetic problem.
-- **Controller step per scenario** (`BM_ControllerStep/<scenario>`): `VpcController::step()` at
-  16 states of the first 4 s of each paper loop (§5.2-5.5, `examples/scenarios`), warm-started
-  with the plan the loop had: the replay is the loop's own step (`replay = loop`). `Cold`: the same
-  states without a plan. `Unscreened`, `Coupled`, `Algorithm`: one lever of the strategy changed.
-- **Scaling sweep** (`BM_ControllerStepScaling/arms:<a>/Np:<n>/Nc:<c>`): the step against the
-  horizon Np, the free inputs Nc (move blocking) and the number of arms. Two arms: §5.2; one arm:
-  its right arm alone; three arms: the two PR2 arms and the 3-joint arm of
-  `models/third_arm.urdf` (the three-arm scene of the controller's tests). The step deadline is
-  lifted to 1 s so that the time is the solver's work (the cap of 60 evaluations per solve stays).
-  Each setting's own closed loop is recorded first (up to convergence, at most 15 s simulated and
-  30 s of wall time); 8 of its steps in the first 4 s are replayed. From that loop: when it
-  converges, its median step, the largest violation in the simulator's ground truth (distances
-  below d_min, joints outside their limits, features outside the image) and the largest violation
-  of an applied solution.
-- **IPOPT peer** (`BM_ControllerStepIpopt/<scenario>`): IPOPT 3 on the same `VpcProblem` at the
-  same states as `BM_ControllerStep`: every row as c(x) <= 0 (terminal rows included), the velocity
-  bounds as box bounds, exact gradients, a limited-memory Hessian, tol 1e-6 (acceptable 1e-4),
-  at most 100 iterations, no deadline, started from the controller's warm start (the previous plan
-  shifted by one input, made admissible). The ratio IPOPT / vpc is that of the medians.
-"""
-
-
-def markdown(context, results, figure_rel, slope):
-    reps = max((r.repetitions for r in results), default=1)
-    parts = [PREAMBLE, "## Results\n", machine_line(context, reps) + "\n"]
-    sections = [
-        ("Solver strategies", strategies(results)),
-        ("Controller step per scenario (ratios of the medians)", controller_table(results)),
-        ("IPOPT on the same problems", ipopt_table(results)),
-        ("Scaling: Np, Nc and the number of arms", scaling_table(results)),
-    ]
-    for title, body in sections:
-        if body:
-            parts.append(f"### {title}\n\n{body}\n")
-            if title.startswith("Scaling") and figure_rel:
-                fit = (f"The fitted slope of log(step time) against log(variables) over the sweep "
-                       f"is **{slope:.2f}**." if slope is not None else "")
-                parts.append(f"![step time against free variables]({figure_rel})\n\n{fit}\n")
-    parts.append("### NLopt algorithms on the same warm steps (preconditioned: the scenario's "
-                 "setting; no: the problem's own variables and box bounds)\n\n" +
-                 (algorithm_table(results) or "-") + "\n")
-    rows = slsqp_rows_table(results)
-    if rows:
-        parts.append("### NLopt's SLSQP against its rows (synthetic problem)\n\n" + rows + "\n")
-    parts.append("### Every benchmark\n\n" + all_table(results) + "\n")
-    return "\n".join(parts)
 
 
 def main(argv):
@@ -600,6 +393,7 @@ def main(argv):
     ap.add_argument("--markdown", help="write the whole benchmarks page here (docs/benchmarks.md)")
     ap.add_argument("--figure", help="write the scaling figure here (docs/figures/step_scaling.png)")
     args = ap.parse_args(argv[1:])
+    from bench_page import machine_line, markdown, scaling_plot, strategies
     try:
         context, results = load(args.json)
     except (OSError, ValueError) as e:
