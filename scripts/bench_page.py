@@ -201,7 +201,11 @@ the ratios of one table are the meaningful figures.
   30 s of wall time); 8 of its steps in the first 4 s are replayed. From that loop: when it
   converges, its median step, the largest violation in the simulator's ground truth (distances
   below d_min, joints outside their limits, features outside the image) and the largest violation
-  of an applied solution.
+  of an applied solution. Columns: `median step`, the median over every replayed step (median
+  over the repetitions); `mean step, min – max`, the range over the repetitions of the mean step;
+  `status`, the fraction of replayed steps per outcome (`budget hit`: the evaluation cap or the
+  deadline stopped the solver); `loop converges at`, the simulated time at which every arm holds
+  its target. Settings with more than 60 variables run 2 repetitions.
 - **IPOPT peer** (`BM_ControllerStepIpopt/<scenario>`): IPOPT 3 on the same `VpcProblem` at the
   same states as `BM_ControllerStep`: every row as c(x) <= 0 (terminal rows included), the velocity
   bounds as box bounds, exact gradients, a limited-memory Hessian, tol 1e-6 (acceptable 1e-4),
