@@ -139,8 +139,17 @@ def strategies(results):
     ip = by_scenario(results, "BM_ControllerStepIpopt")
     r = ratio_range([(s, ip.get(s), warm.get(s)) for s in sorted(ip)])
     if r:
-        out.append("**All of it against a general NLP solver**: IPOPT on the whole problem (every "
-                   f"row, L-BFGS Hessian, same start) takes {r} the vpc step (IPOPT table).")
+        line = ("**All of it against a general NLP solver**: IPOPT on the whole problem (every "
+                f"row, L-BFGS Hessian, same start) takes {r} the vpc step for its 100 iterations")
+        reach = []
+        for s in sorted(ip):
+            t, w = ip[s].counter("reached_ms"), warm.get(s)
+            if t is not None and t >= 0 and w is not None and w.seconds():
+                reach.append(f"§{s} {t * 1e-3 / w.seconds():.0f}×")
+        if reach:
+            line += ("; the time until its iterate first comes within 1e-4 of the vpc cost, "
+                     "feasible: " + ", ".join(reach))
+        out.append(line + " (IPOPT table).")
     return "\n".join(f"- {line}" for line in out)
 
 
@@ -215,7 +224,10 @@ the ratios of one table are the meaningful figures.
   divides it by the vpc step at the same states (the median over the repetitions of the mean
   step). `IPOPT solved`: the fraction of solves that met its tolerance (or its acceptable level)
   within the 100 iterations; the others stop at the iteration limit, at the point reached then
-  (its cost and violation are in the table beside the controller's).
+  (its cost and violation are in the table beside the controller's). `IPOPT reaches the vpc
+  cost`: the fraction of solves whose iterate comes within a relative 1e-4 of the cost of the
+  controller's step at that state, at a point feasible within 1e-6, with the mean iterations and
+  time until then.
 """
 
 

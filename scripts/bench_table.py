@@ -379,11 +379,28 @@ def ipopt_table(results):
             fmt_fraction(i.counter("solved")), fmt_violation(i.counter("max_violation")),
             fmt_violation(v and v.counter("max_violation")),
             fmt_num(i.counter("cost")), fmt_num(v and v.counter("cost")),
+            fmt_fraction(i.counter("reached")), reached_cell(i, "reached_iterations", None),
+            reached_cell(i, "reached_ms", "ms"), reached_ratio(i, v),
         ])
     return table(["scenario", "vpc step (median)", "IPOPT solve (mean of one pass)",
                   "IPOPT / vpc", "IPOPT iterations", "IPOPT evaluations",
                   "evaluations vpc / IPOPT", "IPOPT solved (or acceptable)", "IPOPT max violation",
-                  "vpc max violation", "IPOPT cost", "vpc cost"], rows)
+                  "vpc max violation", "IPOPT cost", "vpc cost", "IPOPT reaches the vpc cost",
+                  "its iterations to it", "its time to it", "that time / vpc step"], rows)
+
+
+def reached_cell(r, key, unit):
+    v = r.counter(key)
+    if v is None or v < 0:
+        return "-"
+    return fmt_time(v, unit) if unit else fmt_num(v)
+
+
+def reached_ratio(i, v):
+    t = i.counter("reached_ms")
+    if t is None or t < 0 or v is None or not v.seconds():
+        return "-"
+    return fmt_ratio(t * 1e-3, v.seconds())
 
 
 def main(argv):

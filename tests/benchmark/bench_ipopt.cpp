@@ -17,11 +17,16 @@
 // mean), solved (fraction that IPOPT reports Solve_Succeeded or Solved_To_Acceptable_Level),
 // cost (mean), max_violation (largest violation of a row other than the terminal ones or of the
 // box, over the solves, natural units; as BM_ControllerStep's), with_terminal_violation (the
-// same with the terminal rows), variables, rows.
+// same with the terminal rows), variables, rows; reached (fraction of solves whose iterate comes
+// within a relative 1e-4 of the controller's cost at that state, the step BM_ControllerStep
+// times, at a point feasible within 1e-6), reached_iterations and reached_ms (mean iterations
+// and time to that point over the solves that reach it; -1: none).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +35,7 @@
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 
+#include <vpc/control/vpc_controller.hpp>
 #include <vpc/control/vpc_problem.hpp>
 #include <vpc/detail/admissible.hpp>
 
@@ -43,6 +49,16 @@ class ProblemNlp : public Ipopt::TNLP {
   explicit ProblemNlp(vpc::VpcProblem& p) : p_(p), x0_(vpc::VecX::Zero(p.variables())) {}
 
   void set_start(const vpc::VecX& x0) { x0_ = x0; }
+  // The controller's cost at this state (NaN: none): the solve records when it first reaches
+  // it, within a relative 1e-4, at a point within 1e-6 of feasible.
+  void set_reference(double cost, std::chrono::steady_clock::time_point start) {
+    reference_ = cost;
+    start_ = start;
+    reached_iteration_ = -1;
+    reached_s_ = 0.0;
+  }
+  int reached_iteration() const { return reached_iteration_; }
+  double reached_s() const { return reached_s_; }
   const vpc::VecX& solution() const { return x_; }
   bool solved() const { return solved_; }
   int evaluations() const { return evaluations_; }
@@ -132,6 +148,27 @@ class ProblemNlp : public Ipopt::TNLP {
     return true;
   }
 
+  bool intermediate_callback(Ipopt::AlgorithmMode,
+                             Ipopt::Index iter,
+                             Ipopt::Number obj_value,
+                             Ipopt::Number inf_pr,
+                             Ipopt::Number,
+                             Ipopt::Number,
+                             Ipopt::Number,
+                             Ipopt::Number,
+                             Ipopt::Number,
+                             Ipopt::Number,
+                             Ipopt::Index,
+                             const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    if (reached_iteration_ < 0 && std::isfinite(reference_) && inf_pr <= 1e-6 &&
+        obj_value <= reference_ + 1e-4 * std::abs(reference_) + 1e-12) {
+      reached_iteration_ = iter;
+      reached_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+    return true;
+  }
+
   void finalize_solution(Ipopt::SolverReturn status,
                          Ipopt::Index n,
                          const Ipopt::Number* x,
@@ -172,7 +209,32 @@ class ProblemNlp : public Ipopt::TNLP {
   vpc::VecX x0_, x_, last_;
   bool solved_ = false;
   int evaluations_ = 0;
+  double reference_ = std::numeric_limits<double>::quiet_NaN();
+  std::chrono::steady_clock::time_point start_;
+  int reached_iteration_ = -1;
+  double reached_s_ = 0.0;
 };
+
+// The controller's cost at each kept state: the step BM_ControllerStep times (untimed here).
+std::vector<double> controller_costs(const vpc::bench::Recording& rec,
+                                     const vpc::bench::WarmStarts& warm) {
+  vpc::VpcController controller(rec.tasks, rec.scenario.obstacles, rec.scenario.controller,
+                                rec.scenario.solver);
+  std::vector<double> costs;
+  for (std::size_t j = 0; j < rec.kept.size(); ++j) {
+    if (warm[j]) {
+      controller.set_warm_start(warm[j]->plan, warm[j]->coupled);
+    } else {
+      controller.reset();
+    }
+    const vpc::LoopRecord& r = rec.records[rec.kept[j]];
+    const vpc::StepResult res = controller.step(vpc::bench::measurement(r), r.t);
+    costs.push_back(res.source == vpc::CommandSource::Solution
+                        ? res.cost
+                        : std::numeric_limits<double>::quiet_NaN());
+  }
+  return costs;
+}
 
 void bm_ipopt(benchmark::State& state, std::size_t scenario) {
   try {
@@ -199,6 +261,8 @@ void bm_ipopt(benchmark::State& state, std::size_t scenario) {
       return;
     }
     const bool real = options.depth == vpc::DepthPolicy::Real;
+    const std::vector<double> reference = controller_costs(rec, warm);
+    double reached = 0.0, reached_iterations = 0.0, reached_ms = 0.0;
     double iterations = 0.0, evaluations = 0.0, cost = 0.0, violation = 0.0, terminal = 0.0;
     int solves = 0, solved = 0;
     std::size_t j = 0;
@@ -225,6 +289,7 @@ void bm_ipopt(benchmark::State& state, std::size_t scenario) {
       vpc::detail::make_admissible(problem, x0);
       peer->set_start(x0);
       const auto start = std::chrono::steady_clock::now();
+      peer->set_reference(reference[j], start);
       const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
       const auto stop = std::chrono::steady_clock::now();
       state.SetIterationTime(std::chrono::duration<double>(stop - start).count());
@@ -233,6 +298,11 @@ void bm_ipopt(benchmark::State& state, std::size_t scenario) {
       const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
       iterations += Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
       evaluations += peer->evaluations();
+      if (peer->reached_iteration() >= 0) {
+        reached += 1.0;
+        reached_iterations += peer->reached_iteration();
+        reached_ms += 1e3 * peer->reached_s();
+      }
       if (peer->solution().size() == problem.variables()) {
         const vpc::VecX& x = peer->solution();
         cost += problem.evaluate(x, false).cost;
@@ -253,6 +323,9 @@ void bm_ipopt(benchmark::State& state, std::size_t scenario) {
     state.counters["cost"] = cost / n;
     state.counters["max_violation"] = violation;
     state.counters["with_terminal_violation"] = terminal;
+    state.counters["reached"] = reached / n;
+    state.counters["reached_iterations"] = reached > 0 ? reached_iterations / reached : -1.0;
+    state.counters["reached_ms"] = reached > 0 ? reached_ms / reached : -1.0;
     state.counters["variables"] = static_cast<double>(problem.variables());
     state.counters["rows"] = static_cast<double>(problem.rows());
   } catch (const std::exception& e) {
