@@ -1,20 +1,19 @@
 #!/usr/bin/env python3
 """Markdown tables of a vpc_bench run (Google Benchmark JSON, e.g. results/bench.json).
 
-Usage: python3 scripts/bench_table.py results/bench.json
+Usage: python3 scripts/bench_table.py results/bench.json [--markdown docs/benchmarks.md
+                                                          --figure docs/figures/step_scaling.png]
 
-Prints, for the run in the file:
-  * every benchmark: median time per iteration and its spread over the repetitions (min - max and
-    the coefficient of variation), grouped by subject;
-  * the controller step per scenario: warm, cold and finite-difference steps, the ratios
-    finite-difference / analytic and cold / warm from the same run, with the evaluations per step;
-  * the horizon scaling (Np = 5, 10, 20) with the solver's outcome counters;
-  * the NLopt algorithm comparison (LD_SLSQP, LD_MMA, LD_CCSAQ) with the cost reached, the largest
-    constraint violation and the fraction of commands taken from the solution.
+Without --markdown, prints the tables; with it, writes the whole benchmarks page (the page itself,
+the strategies list and the figure are scripts/bench_page.py): the machine and
+date of the run, the solver strategies and what each buys in the run, the controller step per
+scenario (warm, cold, unscreened, coupled), IPOPT on the same problems with the ratio IPOPT / vpc,
+the scaling sweep (Np, Nc, arms) with a log-log figure of the step against the free variables and
+its fitted slope (--figure, matplotlib), the NLopt algorithm comparison and every benchmark.
 
 The run is best made with --benchmark_repetitions=N --benchmark_report_aggregates_only=true
 (scripts/bench.sh does): the median and the min/max aggregates of vpc_bench are then used. A run
-without repetitions gives one value per benchmark and no spread. Standard library only.
+without repetitions gives one value per benchmark and no spread.
 """
 
 import json
@@ -120,6 +119,10 @@ def fmt_num(value, digits=3):
     return f"{value:.{digits}g}"
 
 
+def fmt_int(value):
+    return "-" if value is None else f"{value:.0f}"
+
+
 def fmt_fraction(value):
     return "-" if value is None else f"{100 * value:.0f} %"
 
@@ -127,7 +130,8 @@ def fmt_fraction(value):
 def fmt_ratio(a, b):
     if a is None or b is None or b == 0:
         return "-"
-    return f"{a / b:.2f}"
+    r = a / b
+    return f"{r:.0f}" if r >= 100 else f"{r:.1f}" if r >= 10 else f"{r:.2f}"
 
 
 def spread(r):
@@ -153,6 +157,7 @@ def table(header, rows):
 
 
 CONTROLLER_GROUP = "Controller: one full step (per step)"
+SCALING_GROUP = "Controller: the scaling sweep (per step)"
 GROUPS = [
     ("Camera: projection, interaction matrix, feature and depth velocities",
      {"BM_Project", "BM_InteractionMatrix", "BM_StackedInteractionMatrix",
@@ -169,6 +174,8 @@ GROUPS = [
 
 def group_of(name):
     f = name.split("/", 1)[0]
+    if f == "BM_ControllerStepScaling":
+        return SCALING_GROUP
     if f.startswith("BM_ControllerStep"):
         return CONTROLLER_GROUP
     for title, families in GROUPS:
@@ -179,7 +186,7 @@ def group_of(name):
 
 def all_table(results):
     out = []
-    titles = [t for t, _ in GROUPS] + [CONTROLLER_GROUP, "Other"]
+    titles = [t for t, _ in GROUPS] + [CONTROLLER_GROUP, SCALING_GROUP, "Other"]
     for title in titles:
         rows = []
         for r in results:
@@ -210,15 +217,14 @@ def by_scenario(results, prefix):
 def controller_table(results):
     warm = by_scenario(results, "BM_ControllerStep")
     cold = by_scenario(results, "BM_ControllerStepCold")
-    fd = by_scenario(results, "BM_ControllerStepFiniteDifference")
     scr = by_scenario(results, "BM_ControllerStepUnscreened")
     cpl = by_scenario(results, "BM_ControllerStepCoupled")
-    scenarios = sorted(set(warm) | set(cold) | set(fd))
+    scenarios = sorted(set(warm) | set(cold))
     if not scenarios:
         return ""
     rows = []
     for s in scenarios:
-        w, c, f, sc, cp = warm.get(s), cold.get(s), fd.get(s), scr.get(s), cpl.get(s)
+        w, c, sc, cp = warm.get(s), cold.get(s), scr.get(s), cpl.get(s)
 
         def cell(r):
             return "-" if r is None else f"{fmt_time(r.time(), r.unit)} ({spread(r)})"
@@ -227,20 +233,18 @@ def controller_table(results):
             return "-" if r is None else fmt_num(r.counter("evals"))
 
         rows.append([
-            s, cell(w), cell(c), cell(f),
-            fmt_ratio(f and f.seconds(), w and w.seconds()),
-            fmt_ratio(c and c.seconds(), w and w.seconds()),
+            s, cell(w), cell(c), fmt_ratio(c and c.seconds(), w and w.seconds()),
             cell(sc), fmt_ratio(sc and sc.seconds(), w and w.seconds()),
             cell(cp), fmt_ratio(cp and cp.seconds(), w and w.seconds()),
-            " / ".join(evals(r) for r in (w, c, f)),
+            " / ".join(evals(r) for r in (w, c)),
             fmt_fraction(w and w.counter("from_solution")),
+            fmt_num(w and w.counter("max_violation")),
             fmt_fraction(w and w.counter("replay_match")),
         ])
-    return table(["scenario", "warm (analytic)", "cold (analytic)", "warm, finite differences",
-                  "FD / analytic", "cold / warm", "warm, unscreened", "unscreened / warm",
-                  "warm, arms coupled", "coupled / warm",
-                  "evaluations warm / cold / FD",
-                  "command from solution (warm)", "replay = loop"], rows)
+    return table(["scenario", "warm", "cold", "cold / warm", "warm, unscreened",
+                  "unscreened / warm", "warm, arms coupled", "coupled / warm",
+                  "evaluations warm / cold", "command from solution (warm)", "max violation (warm)",
+                  "replay = loop"], rows)
 
 
 def outcome(r):
@@ -250,30 +254,6 @@ def outcome(r):
         if v:
             parts.append(f"{key.replace('_', ' ')} {100 * v:.0f} %")
     return ", ".join(parts) or "-"
-
-
-def horizon_table(results):
-    rows = []
-    base = {}
-    entries = []
-    for r in results:
-        m = re.match(r"BM_ControllerStepHorizon/([^/]+)/Np:(\d+)$", r.name)
-        if m:
-            entries.append((m.group(1), int(m.group(2)), r))
-            if int(m.group(2)) == 5:
-                base[m.group(1)] = r
-    if not entries:
-        return ""
-    for s, np_, r in sorted(entries, key=lambda e: (e[0], e[1])):
-        size = re.search(r"(\d+) variables, (\d+) rows", r.label or "")
-        b = base.get(s)
-        rows.append([
-            s, np_, size.group(1) if size else "-", size.group(2) if size else "-",
-            fmt_time(r.time(), r.unit), spread(r), fmt_ratio(r.seconds(), b and b.seconds()),
-            fmt_num(r.counter("evals")), outcome(r), fmt_fraction(r.counter("from_solution")),
-        ])
-    return table(["scenario", "Np", "variables", "rows", "median", "min – max", "/ Np = 5",
-                  "evaluations", "status", "command from solution"], rows)
 
 
 def algorithm_table(results):
@@ -333,31 +313,130 @@ def slsqp_rows_table(results):
                   "the 2n bound rows' share at that slope"], rows)
 
 
+def scaling_entries(results):
+    """(arms, Np, Nc, result) of the scaling sweep, in order of arms, Np, Nc."""
+    out = []
+    for r in results:
+        m = re.match(r"BM_ControllerStepScaling/arms:(\d+)/Np:(\d+)/Nc:(\d+)$", r.name)
+        if m and not r.error:
+            out.append((int(m.group(1)), int(m.group(2)), int(m.group(3)), r))
+    return sorted(out, key=lambda e: (e[0], e[1], e[2]))
+
+
+def step_ms(r):
+    """The median step of a sweep entry: its median_ms counter (the median over every replayed
+    step of a repetition, median over the repetitions), else the benchmark's median time."""
+    v = r.counter("median_ms")
+    if v is not None and v > 0:
+        return v
+    t = r.seconds()
+    return None if t is None else 1e3 * t
+
+
+def fmt_violation(v):
+    if v is None:
+        return "-"
+    return "0" if v <= 0 else fmt_num(v, 2)
+
+
+def scaling_table(results):
+    entries = scaling_entries(results)
+    if not entries:
+        return ""
+    rows = []
+    for arms, np_, nc, r in entries:
+        conv = r.counter("convergence_s")
+        conv_cell = (f"{conv:.2f} s" if conv is not None and conv >= 0 else
+                     f"not in {fmt_num(r.counter('recorded_s'))} s")
+        truth = max((r.counter(k) or 0.0) for k in
+                    ("truth_d_violation", "truth_joint_violation", "truth_image_violation"))
+        rows.append([
+            arms, np_, "Np" if nc == np_ else nc, fmt_int(r.counter("variables")),
+            fmt_int(r.counter("rows")), fmt_time(step_ms(r), "ms"), spread(r),
+            fmt_num(r.counter("evals")), outcome(r), fmt_fraction(r.counter("from_solution")),
+            conv_cell, fmt_time(r.counter("loop_median_ms"), "ms"), fmt_violation(truth),
+            fmt_violation(r.counter("loop_violation")),
+        ])
+    return table(["arms", "Np", "Nc", "variables", "rows", "median step", "mean step, min – max",
+                  "evaluations", "status", "command from solution", "loop converges at",
+                  "loop median step", "truth violation", "loop violation"], rows)
+
+
+def ipopt_table(results):
+    vpc = by_scenario(results, "BM_ControllerStep")
+    ip = by_scenario(results, "BM_ControllerStepIpopt")
+    if not ip:
+        return ""
+    rows = []
+    for s in sorted(ip):
+        i, v = ip[s], vpc.get(s)
+        rows.append([
+            s, "-" if v is None else fmt_time(v.time(), v.unit),
+            fmt_time(i.time(), i.unit) if not i.error else f"**error: {i.error}**",
+            fmt_ratio(i.seconds(), v and v.seconds()), fmt_num(i.counter("iterations")),
+            fmt_num(i.counter("evals")), " / ".join([fmt_num(v and v.counter("evals")),
+                                                     fmt_num(i.counter("evals"))]),
+            fmt_fraction(i.counter("solved")), fmt_violation(i.counter("max_violation")),
+            fmt_violation(v and v.counter("max_violation")),
+            fmt_num(i.counter("cost")), fmt_num(v and v.counter("cost")),
+            fmt_fraction(i.counter("reached")), reached_cell(i, "reached_iterations", None),
+            reached_cell(i, "reached_ms", "ms"), reached_ratio(i, v),
+        ])
+    return table(["scenario", "vpc step (median)", "IPOPT solve (mean of one pass)",
+                  "IPOPT / vpc", "IPOPT iterations", "IPOPT evaluations",
+                  "evaluations vpc / IPOPT", "IPOPT solved (or acceptable)", "IPOPT max violation",
+                  "vpc max violation", "IPOPT cost", "vpc cost", "IPOPT reaches the vpc cost",
+                  "its iterations to it", "its time to it", "that time / vpc step"], rows)
+
+
+def reached_cell(r, key, unit):
+    v = r.counter(key)
+    if v is None or v < 0:
+        return "-"
+    return fmt_time(v, unit) if unit else fmt_num(v)
+
+
+def reached_ratio(i, v):
+    t = i.counter("reached_ms")
+    if t is None or t < 0 or v is None or not v.seconds():
+        return "-"
+    return fmt_ratio(t * 1e-3, v.seconds())
+
+
 def main(argv):
-    if len(argv) != 2:
-        print(__doc__.strip().splitlines()[2], file=sys.stderr)
-        return 2
+    import argparse
+    ap = argparse.ArgumentParser(description="Markdown tables of a vpc_bench JSON run.")
+    ap.add_argument("json")
+    ap.add_argument("--markdown", help="write the whole benchmarks page here (docs/benchmarks.md)")
+    ap.add_argument("--figure", help="write the scaling figure here (docs/figures/step_scaling.png)")
+    args = ap.parse_args(argv[1:])
+    from bench_page import machine_line, markdown, scaling_plot, strategies
     try:
-        context, results = load(argv[1])
+        context, results = load(args.json)
     except (OSError, ValueError) as e:
-        print(f"bench_table.py: {argv[1]}: {e}", file=sys.stderr)
+        print(f"bench_table.py: {args.json}: {e}", file=sys.stderr)
         return 1
+    slope, written = scaling_plot(results, args.figure)
+    if args.markdown:
+        import os
+        rel = None
+        if written:
+            rel = os.path.relpath(args.figure, os.path.dirname(os.path.abspath(args.markdown)))
+        with open(args.markdown, "w", encoding="utf-8") as f:
+            f.write(markdown(context, results, rel, slope))
+        print(f"bench_table.py: wrote {args.markdown}" + (f" and {args.figure}" if written else ""),
+              file=sys.stderr)
+        return 0
     reps = max((r.repetitions for r in results), default=1)
-    load_avg = context.get("load_avg")
-    print(f"### vpc_bench, {context.get('date', '?')}, {context.get('host_name', '?')}\n")
-    print(f"{context.get('num_cpus', '?')} CPUs at {context.get('mhz_per_cpu', '?')} MHz, "
-          f"load average {', '.join(f'{x:.2f}' for x in load_avg) if load_avg else '?'}; "
-          f"{reps} repetition(s); median over the repetitions, min – max of the repetitions, cv = "
-          f"stddev / mean. Controller steps: time of step() only, per step, each repetition "
-          f"replaying every recorded state once.\n")
+    print(machine_line(context, reps) + "\n")
     sections = [
-        ("Controller step per scenario (FD / analytic, cold / warm: ratios of the medians)",
-         controller_table(results)),
-        ("Horizon scaling (warm steps, analytic gradients)", horizon_table(results)),
-        ("NLopt algorithms on the same warm steps (preconditioned: the scenario's setting; no: "
-         "the problem's own variables and box bounds)", algorithm_table(results)),
-        ("NLopt's SLSQP against its rows (synthetic problem, the same path at every row count)",
-         slsqp_rows_table(results)),
+        ("Solver strategies", strategies(results)),
+        ("Controller step per scenario", controller_table(results)),
+        ("IPOPT on the same problems", ipopt_table(results)),
+        ("Scaling" + (f" (fitted slope {slope:.2f})" if slope is not None else ""),
+         scaling_table(results)),
+        ("NLopt algorithms on the same warm steps", algorithm_table(results)),
+        ("NLopt's SLSQP against its rows", slsqp_rows_table(results)),
         ("Every benchmark", all_table(results)),
     ]
     for title, body in sections:
