@@ -342,6 +342,50 @@ TEST(FeaturePredictor, SensitivitiesMatchCentralDifferences) {
   EXPECT_LT(worst_overall, 1e-6);
 }
 
+// With a target's own image velocity (a drift, VpcController's target-motion estimate), every
+// model's sensitivities still match central differences, and the drift moves the predictions:
+// with zero input, the global model's features move by exactly (j + 1) T_s drift.
+TEST(FeaturePredictor, SensitivitiesWithATargetDriftMatchCentralDifferences) {
+  vpc::test::Random rng;
+  const auto model = pr2_arm("r");
+  const Index N = 4, np = 5;
+  vpc::FeaturePredictor<double> pred(model, N, np), fd(model, N, np);
+  const double dt = 0.05;
+  for (PredictionModel m : kModelsList) {
+    for (DepthPolicy d : kDepths) {
+      SCOPED_TRACE(name(m, d));
+      for (int trial = 0; trial < vpc::test::test_trials(3); ++trial) {
+        const Scenario sc = make_scenario(model, rng, N, np, 0.8);
+        const VecX drift = 0.3 * VecX::Random(2 * N);
+        ASSERT_EQ(pred.predict(m, d, sc.s0, sc.z0, sc.z_star, sc.q0, sc.dq, dt, true, &drift),
+                  PredictionStatus::Ok);
+        const auto f = [&](const VecX& dq) {
+          EXPECT_EQ(fd.predict(m, d, sc.s0, sc.z0, sc.z_star, sc.q0, dq, dt, false, &drift),
+                    PredictionStatus::Ok);
+          return fd.features();
+        };
+        EXPECT_MATRIX_NEAR_REL(pred.jacobian(), vpc::test::numerical_jacobian(f, sc.dq, 1e-6),
+                               1e-6);
+        // The drift changes the prediction (the static one differs by about np T_s |drift|).
+        ASSERT_EQ(fd.predict(m, d, sc.s0, sc.z0, sc.z_star, sc.q0, sc.dq, dt, false),
+                  PredictionStatus::Ok);
+        EXPECT_GT((pred.features() - fd.features()).cwiseAbs().maxCoeff(), 1e-3);
+      }
+      if (m == PredictionModel::Global) {
+        const Scenario sc = make_scenario(model, rng, N, np, 0.8);
+        const VecX drift = 0.3 * VecX::Random(2 * N);
+        const VecX zero = VecX::Zero(sc.dq.size());
+        ASSERT_EQ(pred.predict(m, d, sc.s0, sc.z0, sc.z_star, sc.q0, zero, dt, false, &drift),
+                  PredictionStatus::Ok);
+        for (Index j = 0; j < np; ++j) {
+          EXPECT_MATRIX_NEAR(pred.features().segment(2 * N * j, 2 * N),
+                             sc.s0 + static_cast<double>(j + 1) * dt * drift, 1e-12);
+        }
+      }
+    }
+  }
+}
+
 // The local models agree with the global one to first order in dt (small dt, real depth).
 TEST(FeaturePredictor, LocalAndGlobalAgreeForSmallPeriods) {
   const auto model = pr2_arm("r");
