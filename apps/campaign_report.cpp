@@ -68,6 +68,10 @@ Summary summarize(const std::vector<RunResult>& results) {
       s.targets_reached += t.reached ? 1 : 0;
       s.moving_targets += t.moving ? 1 : 0;
       s.moving_reached += t.moving && t.reached ? 1 : 0;
+      if (t.moving) {
+        s.moving_rms_error.push_back(t.rms_error);
+        s.moving_final_error.push_back(t.final_error);
+      }
       if (t.reached) {
         s.time_to_converge.push_back(t.time_to_converge);
       } else {
@@ -94,6 +98,7 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
   w.member("duration_per_target_s", c.run.duration);
   w.member("tolerance", c.run.tolerance);
   w.member("tracking_tolerance", c.run.tracking_tolerance);
+  w.member("target_motion", c.run.controller.target_motion.has_value());
   w.member("runs", s.runs);
   w.member("runs_completed", s.runs_ok);
   w.member("runs_succeeded", s.runs_succeeded);
@@ -111,6 +116,8 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
   w.begin_object(kInline);
   w.member("targets", s.moving_targets);
   w.member("reached", s.moving_reached);
+  w.member("rms_error_median", percentile(s.moving_rms_error, 0.5));
+  w.member("final_error_median", percentile(s.moving_final_error, 0.5));
   w.end_object();
   w.key("violations");
   w.begin_object(kInline);

@@ -24,7 +24,9 @@ struct Summary {
   int targets_reached = 0;
   int moving_targets = 0;
   int moving_reached = 0;
-  app::GroundTruthRecord truth;  ///< every run's ground-truth violations and extremes.
+  std::vector<double> moving_rms_error;    ///< per swaying target: TargetOutcome::rms_error.
+  std::vector<double> moving_final_error;  ///< per swaying target: TargetOutcome::final_error.
+  app::GroundTruthRecord truth;            ///< every run's ground-truth violations and extremes.
   int runs_with_violations = 0;
   std::vector<double> time_to_converge;
   std::vector<double> step_ms;

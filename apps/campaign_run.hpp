@@ -65,6 +65,8 @@ struct TargetOutcome {
   double time_to_converge = std::numeric_limits<double>::quiet_NaN();  ///< from its start, s.
   double start_error = 0.0;  ///< true feature error when it was set.
   double final_error = 0.0;  ///< true feature error when it was reached or abandoned.
+  double rms_error = 0.0;    ///< RMS of the true feature error over the target's last
+                             ///< RunOptions::stall_window (the tracking error of a swaying one).
   std::string cause;         ///< for a target not reached: why (docs/robustness.md).
   StepStatus dominant_status = StepStatus::Solved;  ///< most frequent status while it was active.
 };

@@ -4,7 +4,7 @@
 // (docs/robustness.md).
 //
 // Usage: vpc_campaign [--n N] [--seed S] [--jobs J] [--out DIR] [--duration T] [--only I]
-//                     [--model URDF] [--quiet]
+//                     [--model URDF] [--target-motion] [--quiet]
 // Writes DIR/campaign.json, DIR/runs.csv and DIR/targets.csv. --only I replays run I alone, prints
 // its scenario and outcome, and writes DIR/run-I.json and DIR/run-I.csv (its step log).
 // Exit codes: 0 no ground-truth violation; 1 a run failed with an error; 2 bad command line or
@@ -44,7 +44,8 @@ struct CliOptions {
   int jobs = 1;
   std::string out = "results/campaign";
   double duration = 8.0;
-  int only = -1;  ///< >= 0: replay this run alone.
+  int only = -1;               ///< >= 0: replay this run alone.
+  bool target_motion = false;  ///< ControllerOptions::target_motion on.
   bool quiet = false;
   bool help = false;
   std::string model;  ///< URDF file; empty = the caller's default.
@@ -52,7 +53,7 @@ struct CliOptions {
 
 constexpr const char* kUsage =
     "usage: vpc_campaign [--n N] [--seed S] [--jobs J] [--out DIR] [--duration T] [--only I] "
-    "[--model URDF] [--quiet]";
+    "[--model URDF] [--target-motion] [--quiet]";
 
 /// The integer `text` if it is one in [lo, hi].
 std::optional<long long> parse_integer(const std::string& text, long long lo, long long hi) {
@@ -86,6 +87,10 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
     const std::string& a = args[i];
     if (a == "--quiet") {
       o->quiet = true;
+      continue;
+    }
+    if (a == "--target-motion") {  // the controller estimates each target's own motion
+      o->target_motion = true;
       continue;
     }
     if (a == "-h" || a == "--help") {
@@ -223,6 +228,7 @@ int run(const CliOptions& cli) {
   c.seed = cli.seed;
   c.jobs = cli.jobs;
   c.run.duration = cli.duration;
+  if (cli.target_motion) c.run.controller.target_motion = vpc::TargetMotion{};
   if (cli.only >= 0) return replay(robot, c, cli.only, out);
 
   if (!cli.quiet) {
