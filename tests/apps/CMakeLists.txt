@@ -1,7 +1,7 @@
 # The scenario reader of vpc_run (apps/scenario.hpp, in the library vpc_app); needs the apps
 # folder (VPC_BUILD_APPS).
 if(TARGET vpc_app)
-  vpc_add_test(test_scenario test_scenario.cpp)
+  vpc_add_test(test_scenario test_scenario.cpp test_scenario_errors.cpp)
   target_link_libraries(test_scenario PRIVATE vpc_app)
   target_compile_definitions(test_scenario
                              PRIVATE VPC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
