@@ -183,7 +183,8 @@ class Run {
     out.start_error = s.start_error;
     out.final_error = err;
     const std::size_t n = s.errors.size();
-    const std::size_t w = static_cast<std::size_t>(window_);
+    // A swaying target: the last tracking_hold (the window it was held in, once reached).
+    const std::size_t w = static_cast<std::size_t>(tg.moving ? hold_steps_ : window_);
     const std::size_t from = n > w ? n - w : 0;
     for (std::size_t i = from; i < n; ++i) out.rms_error += s.errors[i] * s.errors[i];
     out.rms_error = n > from ? std::sqrt(out.rms_error / static_cast<double>(n - from)) : err;

@@ -66,7 +66,8 @@ struct TargetOutcome {
   double start_error = 0.0;  ///< true feature error when it was set.
   double final_error = 0.0;  ///< true feature error when it was reached or abandoned.
   double rms_error = 0.0;    ///< RMS of the true feature error over the target's last
-                             ///< RunOptions::stall_window (the tracking error of a swaying one).
+                             ///< RunOptions::tracking_hold for a swaying target (its tracking
+                             ///< error), the last stall_window for a static one.
   std::string cause;         ///< for a target not reached: why (docs/robustness.md).
   StepStatus dominant_status = StepStatus::Solved;  ///< most frequent status while it was active.
 };

@@ -39,7 +39,7 @@ def paper_table(runs):
         return []
     out = ["| scenario | converged | time (s) | final feature error | min d arms (m) "
            "| min d obstacle (m) | max abs dq (rad/s) | violations | step median (ms) "
-           "| step p95 (ms) | step max (ms) | deadline overruns |",
+           "| step p95 (ms) | step max (ms) | steps > deadline + 1 ms |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for s in rows:
         out.append("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
@@ -48,7 +48,7 @@ def paper_table(runs):
             fmt(s["min_d_arms"], ".3f"), fmt(s["min_d_obstacle"], ".3f"),
             fmt(s["max_abs_dq"], ".3f"), s["ground_truth_violations"],
             fmt(s["solve_ms"]["median"], ".1f"), fmt(s["solve_ms"]["p95"], ".1f"),
-            fmt(s["solve_ms"]["max"], ".1f"), s.get("deadline_overruns", "–")))
+            fmt(s["solve_ms"]["max"], ".1f"), s.get("deadline_overruns_beyond_1ms", "–")))
     return out
 
 

@@ -23,3 +23,10 @@ if(NOT CMAKE_VERSION VERSION_LESS 3.25)
 else()
   set_property(TARGET vpc::vpc PROPERTY IMPORTED_NO_SYSTEM TRUE)
 endif()
+# The README's loop, examples/05_embed_in_your_loop.cpp, built against the installed package with
+# the project's warnings; run_install_test.cmake runs it on the section 5.2-5.5 setups.
+if(DEFINED VPC_SOURCE_DIR)
+  add_executable(vpc_embed ${VPC_SOURCE_DIR}/examples/05_embed_in_your_loop.cpp)
+  target_link_libraries(vpc_embed PRIVATE vpc::vpc)
+  target_compile_definitions(vpc_embed PRIVATE VPC_MODELS_DIR="${VPC_SOURCE_DIR}/models")
+endif()
