@@ -694,4 +694,42 @@ TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
   }
 }
 
+// Points taken from the prediction (one unseen, the others through the outlier gate) add no
+// allocation to a step.
+TEST(ControllerAllocation, AStepOnPredictedPointsAllocatesNothing) {
+  TwoArms s;
+  vpc::ControllerOptions co = screened_options(40);
+  co.outlier_gate = 0.05;
+  vpc::VpcController controller(s.tasks, {}, rate_options(), co);
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  std::vector<vpc::ArmMeasurement> m = s.measure(sim);
+  m[0].seen = {true, true, true, true};
+  vpc::StepResult r;
+  for (int k = 0; k < 6; ++k) {
+    for (vpc::Index a = 0; a < sim.arms(); ++a) {
+      const vpc::CameraMeasurement cm = sim.measure(a);
+      m[static_cast<std::size_t>(a)].q = sim.q(a);
+      m[static_cast<std::size_t>(a)].s = cm.s;
+      m[static_cast<std::size_t>(a)].z = cm.z;
+    }
+    m[0].seen[1] = k == 0;  // point 2 of arm 1 hidden after the first step
+    const bool counted = k >= 2;
+    if (counted) {
+      g_news = 0;
+      Eigen::internal::set_is_malloc_allowed(false);
+      g_count_news = true;
+    }
+    controller.step(m, sim.time(), r);
+    g_count_news = false;
+    Eigen::internal::set_is_malloc_allowed(true);
+    if (counted) {
+      EXPECT_EQ(g_news.load(), 0) << "step " << k << ": " << r.message;
+      EXPECT_EQ(r.predicted_points, 1) << r.message;
+      EXPECT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+    }
+    sim.step(r.command, rate_options().dt);
+  }
+}
+
 }  // namespace

@@ -84,8 +84,14 @@ struct ControllerOptions {
   double feasibility_tolerance = 1e-6;  ///< largest violation accepted at the re-check, natural
                                         ///< units, >= 0.
   std::optional<TargetMotion> target_motion;  ///< nullopt: the targets are taken as static.
-  SolverStrategy strategy;                    ///< the levers.
-  SolverOptions solver;  ///< NLopt algorithm, evaluation cap of each run, tolerances.
+  /// Consecutive periods a target may have no usable point (all unseen or outliers), its
+  /// features then all predicted, >= 0; beyond them its arm holds (StepStatus::TargetLost).
+  int max_lost_periods = 10;
+  /// A seen point farther than this from its prediction (normalised units, Euclidean, > 0) is
+  /// an outlier, used as unseen; nullopt: no gate.
+  std::optional<double> outlier_gate;
+  SolverStrategy strategy;  ///< the levers.
+  SolverOptions solver;     ///< NLopt algorithm, evaluation cap of each run, tolerances.
 };
 
 /// A whole configuration: the problem's options and the controller's.
@@ -125,6 +131,13 @@ inline void validate(const ControllerOptions& o) {
   VPC_CHECK(!o.target_motion || (o.target_motion->gain > 0 && o.target_motion->gain <= 1), w,
             "target_motion.gain = " + to_text(o.target_motion ? o.target_motion->gain : 0.0) +
                 "; expected a value in (0, 1] (0.5 by default)");
+  VPC_CHECK(o.max_lost_periods >= 0, w,
+            "max_lost_periods = " + std::to_string(o.max_lost_periods) +
+                "; expected >= 0 periods (10 by default; 0: hold at the first period without a "
+                "point)");
+  VPC_CHECK(!o.outlier_gate || (std::isfinite(*o.outlier_gate) && *o.outlier_gate > 0), w,
+            "outlier_gate = " + to_text(o.outlier_gate ? *o.outlier_gate : 0.0) +
+                "; expected a finite distance > 0 (normalised units), or nullopt for no gate");
   const SolverStrategy& s = o.strategy;
   if (s.precondition) {
     VPC_CHECK(std::isfinite(s.precondition->regularization) && s.precondition->regularization > 0,

@@ -24,6 +24,10 @@ enum class StepStatus {
   StateInfeasible,     ///< the measured state already violates a joint limit, an image bound or
                        ///< d_min: the command is zero (no prediction can repair it safely).
   SolverFailure,       ///< NLopt failed (roundoff, incompatible constraints, callback error, ...).
+  TargetLost,  ///< an arm's unseen points cannot be predicted (no usable point for more than
+               ///< ControllerOptions::max_lost_periods, or no prediction yet): that arm holds
+               ///< (zero command), the others get the step's command; the message names the arm
+               ///< and what the rest of the step did.
 };
 
 inline const char* to_string(StepStatus s) {
@@ -42,6 +46,8 @@ inline const char* to_string(StepStatus s) {
       return "state infeasible";
     case StepStatus::SolverFailure:
       return "solver failure";
+    case StepStatus::TargetLost:
+      return "target lost";
   }
   return "unknown";
 }
@@ -68,8 +74,12 @@ inline const char* to_string(CommandSource s) {
 /// Measured state of one arm at time t_k.
 struct ArmMeasurement {
   VecX q;  ///< joints (URDF convention), size dof.
-  VecX s;  ///< measured features (2N, normalised).
-  VecX z;  ///< depth estimates (N, metres); used only with DepthPolicy::Real.
+  VecX s;  ///< measured features (2N, normalised); an unseen point's values are ignored.
+  VecX z;  ///< depth estimates (N, metres); used only with DepthPolicy::Real (an unseen
+           ///< point keeps the depth of the last step).
+  /// Which points the camera sees (N flags); empty: every point. VpcController takes an unseen
+  /// point's features from its model's prediction made at the last step.
+  std::vector<bool> seen{};
 };
 
 /// Result of one controller step.
@@ -92,6 +102,11 @@ struct StepResult {
   SolverStatus solver_status = SolverStatus::Failure;  ///< the last NLopt run's status.
   int nlopt_code = 0;                                  ///< its raw return code.
   std::string message;                                 ///< explanation of a non-Solved status.
+  int predicted_points = 0;  ///< points taken from the prediction (unseen or outliers).
+  int outliers = 0;          ///< seen points beyond ControllerOptions::outlier_gate.
+  int held_arms = 0;         ///< arms held for a lost target (StepStatus::TargetLost).
+  /// Whether the step ran partly on predicted features.
+  bool on_prediction() const { return predicted_points > 0; }
 };
 
 }  // namespace vpc

@@ -4,7 +4,9 @@
 ///
 /// step() never throws for an expected outcome (ruckig style): a bad measurement, an infeasible
 /// state, a solver fault or the deadline each give a StepStatus and a safe command. Targets and
-/// obstacles may change between any two steps (set_target(), set_obstacles()).
+/// obstacles may change between any two steps (set_target(), set_obstacles()). Points the camera
+/// does not see (ArmMeasurement::seen) or gated out as outliers are taken from the model's
+/// prediction (detail/vision_faults.hpp).
 #pragma once
 
 #include <algorithm>
@@ -25,6 +27,7 @@
 #include <vpc/detail/admissible.hpp>
 #include <vpc/detail/measurement_check.hpp>
 #include <vpc/detail/step_solver.hpp>
+#include <vpc/detail/vision_faults.hpp>
 
 namespace vpc {
 
@@ -34,7 +37,9 @@ namespace vpc {
 /// State kept between steps: the last feasible plan (the warm start, and the fallback when a
 /// solve fails), whether it was a coupled solution near an arm-arm row (the next step then solves
 /// the whole problem at once), which arms have a new target since it was made (they start cold),
-/// and the strategy's counters. Everything else is work space, sized at construction, so that a
+/// the strategy's counters, the features the model predicts for the next period (for unseen
+/// points and the target-motion estimate) and each target's periods without a usable point.
+/// Everything else is work space, sized at construction, so that a
 /// step after the first allocates nothing in vpc.
 class VpcController {
  public:
@@ -51,7 +56,9 @@ class VpcController {
         x2_(VecX::Zero(n_)),
         plan_(VecX::Zero(n_)),
         candidate_(VecX::Zero(n_)),
-        fresh_(static_cast<std::size_t>(problem_.arms()), 1) {
+        fresh_(static_cast<std::size_t>(problem_.arms()), 1),
+        trusted_(static_cast<std::size_t>(problem_.arms()), 0),
+        vision_(problem_.arms()) {
     solver_ = std::make_unique<detail::StepSolver>(problem_, options_, counters_);
     for (Index a = 0; a < problem_.arms(); ++a) {
       const ArmTask& t = problem_.task(a);
@@ -95,7 +102,8 @@ class VpcController {
   /// bounds, depths > 0).
   void set_target(Index a, const VecX& s_star, const VecX& z_star) {
     problem_.set_target(a, s_star, z_star);
-    fresh_[static_cast<std::size_t>(a)] = 1;  // a new fruit: its motion is estimated afresh
+    fresh_[static_cast<std::size_t>(a)] = 1;    // a new fruit: its motion is estimated afresh
+    trusted_[static_cast<std::size_t>(a)] = 0;  // and its points were never predicted
   }
 
   /// Arm a's estimate of its target's image velocity (ControllerOptions::target_motion; zero
@@ -153,8 +161,14 @@ class VpcController {
     clear(res);
     if (accept(measurements, t, res)) {
       const bool warm = start_point(x0_);
-      const Candidate c = solve(warm, deadline);
+      if (res.held_arms > 0) hold(x0_);
+      Candidate c = solve(warm, deadline);
+      if (res.held_arms > 0) {
+        hold(x_);
+        recheck(x_, c);
+      }
       choose_command(c, res);
+      if (res.held_arms > 0) report_holds(res);
       expect_next(res, t);
     }
     res.solve_time_s = std::chrono::duration<double>(detail::Clock::now() - start).count();
@@ -185,6 +199,7 @@ class VpcController {
     res.solver_status = SolverStatus::Failure;
     res.nlopt_code = 0;
     res.message.clear();
+    res.predicted_points = res.outliers = res.held_arms = 0;
   }
 
   // Validates the measurement and the measured state; false (with the status, a zero command and
@@ -193,17 +208,30 @@ class VpcController {
     const auto task_of = [this](Index a) -> const ArmTask& { return problem_.task(a); };
     const bool real = problem_.options().depth == DepthPolicy::Real;
     if (!detail::measurement_valid("[vpc] VpcController::step: ", problem_.arms(), task_of, real, m,
-                                   t, &res.message)) {
+                                   t, &res.message, true)) {
       res.status = StepStatus::InvalidInput;
       have_plan_ = false;
       expected_valid_ = false;
+      vision_.clear_holds();
       return false;
     }
+    const double dt = problem_.options().dt;
+    const bool follows = expected_valid_ && std::abs(t - expected_t_ - dt) <= 0.5 * dt;
     for (std::size_t a = 0; a < m.size(); ++a) {
+      const ArmTask& task = problem_.task(static_cast<Index>(a));
       q_[a] = m[a].q;
-      s_[a] = m[a].s;
-      z_[a] = real ? m[a].z : problem_.task(static_cast<Index>(a)).z_star;
+      const VecX* predicted = follows && trusted_[a] != 0 ? &expected_[a] : nullptr;
+      const detail::Sight sight =
+          vision_.fill(a, m[a], predicted, options_.outlier_gate, options_.max_lost_periods, s_[a],
+                       res.predicted_points, res.outliers);
+      for (Index i = 0; i < z_[a].size(); ++i) {
+        z_[a](i) = !real ? task.z_star(i) : detail::point_seen(m[a], i) ? m[a].z(i) : z_[a](i);
+      }
+      if (sight != detail::Sight::Held) continue;
+      ++res.held_arms;
+      s_[a] = task.s_star;  // no image error: the solver leaves the arm where it is
     }
+    if (res.held_arms > 0 && have_plan_) hold(plan_);
     problem_.set_state(q_, s_, z_, t);
     problem_.set_terminal_active(true);
     estimate_target_motion(t);
@@ -231,7 +259,7 @@ class VpcController {
     for (Index a = 0; a < problem_.arms(); ++a) {
       const std::size_t k = static_cast<std::size_t>(a);
       drift_[k] = problem_.feature_drift(a);
-      if (follows && fresh_[k] == 0) {
+      if (follows && fresh_[k] == 0 && !vision_.held(k)) {
         drift_[k] += (options_.target_motion->gain / dt) * (s_[k] - expected_[k]);
       } else {
         drift_[k].setZero();
@@ -241,15 +269,17 @@ class VpcController {
     expected_valid_ = false;
   }
 
-  // ControllerOptions::target_motion: the features the model predicts at the next period under
-  // the applied plan, for the next step's correction.
+  // The features the model predicts at the next period under the applied plan: the next step's
+  // unseen points and target-motion correction. A held arm keeps its last prediction (it does
+  // not move).
   void expect_next(const StepResult& res, double t) {
-    if (!options_.target_motion) return;
     try {
       problem_.evaluate(res.plan, false);
       for (Index a = 0; a < problem_.arms(); ++a) {
-        expected_[static_cast<std::size_t>(a)] =
-            problem_.predicted_features(a).head(problem_.task(a).s_star.size());
+        const std::size_t k = static_cast<std::size_t>(a);
+        if (vision_.held(k)) continue;
+        expected_[k] = problem_.predicted_features(a).head(problem_.task(a).s_star.size());
+        trusted_[k] = 1;
       }
       expected_t_ = t;
       expected_valid_ = true;
@@ -484,6 +514,36 @@ class VpcController {
     return CommandSource::Zero;
   }
 
+  // Zeroes the held arms' inputs in a plan (x layout).
+  void hold(VecX& x) const {
+    for (Index a = 0; a < problem_.arms(); ++a) {
+      if (!vision_.held(static_cast<std::size_t>(a))) continue;
+      x.segment(problem_.x_offset(a), problem_.arm_variables(a)).setZero();
+    }
+  }
+
+  // StepStatus::TargetLost: which arms hold and why, then what the rest of the step did
+  // (allocates; only for a held arm).
+  void report_holds(StepResult& res) const {
+    std::string why = "[vpc] VpcController::step: ";
+    for (Index a = 0; a < problem_.arms(); ++a) {
+      const std::size_t k = static_cast<std::size_t>(a);
+      if (!vision_.held(k)) continue;
+      why += "arm " + std::to_string(a + 1) + " holds: ";
+      why += vision_.reason(k) == detail::HoldReason::Lost
+                 ? "no usable point for " + std::to_string(vision_.lost_periods(k)) +
+                       " periods (more than ControllerOptions::max_lost_periods = " +
+                       std::to_string(options_.max_lost_periods) + "); "
+                 : std::string(
+                       "a point unseen and no prediction of it (first step, new target "
+                       "or after a step that stopped); ");
+    }
+    why += std::string("the other arms: ") + to_string(res.status);
+    if (!res.message.empty()) why += " (" + res.message + ")";
+    res.message = std::move(why);
+    res.status = StepStatus::TargetLost;
+  }
+
   // Label of a violated row (building it allocates; called only for a violation that matters).
   std::string label(Index row) const {
     if (row >= 0) return problem_.row_label(row);
@@ -503,12 +563,14 @@ class VpcController {
   VecX plan_;         // the last feasible plan
   VecX candidate_;    // the unshifted start, the cold start, the fallback (work space)
   bool have_plan_ = false;
-  bool couple_next_ = false;  // the last plan was a coupled solution near an arm-arm row
-  std::vector<char> fresh_;   // 1 for an arm whose target changed since the plan was made
+  bool couple_next_ = false;     // the last plan was a coupled solution near an arm-arm row
+  std::vector<char> fresh_;      // 1 for an arm whose target changed since the plan was made
+  std::vector<char> trusted_;    // 1 for an arm whose expected_ predicts its current target
+  detail::VisionFaults vision_;  // unseen points, outliers, lost targets
   std::vector<std::unique_ptr<ResolvedRate>> rates_;  // the cold start of each arm
   std::vector<VecX> q_, s_, z_;                       // the measured state, as the problem uses it
-  // ControllerOptions::target_motion: the features predicted for the next period (at expected_t_
-  // + T_s) under the applied plan, and each arm's drift estimate (work space).
+  // The features predicted for the next period (at expected_t_ + T_s) under the applied plan, and
+  // each arm's drift estimate (ControllerOptions::target_motion; work space).
   std::vector<VecX> expected_, drift_;
   double expected_t_ = 0.0;
   bool expected_valid_ = false;

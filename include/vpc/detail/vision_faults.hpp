@@ -1,0 +1,101 @@
+/// @file
+/// @brief The features a step uses when the cameras do not see every point (internal): the seen
+/// points as measured, the unseen ones and the outliers as the model predicted them one period
+/// ago, and the arms whose target cannot be predicted held.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include <vpc/control/step_result.hpp>
+#include <vpc/core/types.hpp>
+
+namespace vpc::detail {
+
+/// Whether point i of a measurement is seen (an empty mask: every point is).
+inline bool point_seen(const ArmMeasurement& m, Index i) {
+  return m.seen.empty() || m.seen[static_cast<std::size_t>(i)];
+}
+
+/// How one arm's features were formed at a step.
+enum class Sight {
+  Measured,   ///< every point seen and inside the outlier gate.
+  Predicted,  ///< some points taken from the prediction.
+  Held,       ///< points are missing and cannot be predicted: the arm holds.
+};
+
+/// Why an arm holds.
+enum class HoldReason {
+  None,
+  Lost,          ///< no point seen for more than the allowed periods.
+  NoPrediction,  ///< a point unseen and no prediction of it (first step, new target, a step
+                 ///< that stopped before predicting).
+};
+
+/// @brief Per arm: the number of consecutive periods without any usable point, and whether the
+/// arm holds at this step. Sized at construction; a step allocates nothing.
+class VisionFaults {
+ public:
+  explicit VisionFaults(Index arms)
+      : lost_(static_cast<std::size_t>(arms), 0),
+        reason_(static_cast<std::size_t>(arms), HoldReason::None) {}
+
+  /// @brief Arm k's features for this step into s (same size as m.s): a seen point farther than
+  /// `gate` (normalised units, Euclidean; nullopt: no gate) from its prediction is an outlier and
+  /// counts as unseen; unseen points take their prediction. Without a prediction (`predicted`
+  /// null) any unseen point holds the arm; so does a target none of whose points is usable for
+  /// more than `max_lost` consecutive periods. Adds to `predicted_points` and `outliers`.
+  Sight fill(std::size_t k,
+             const ArmMeasurement& m,
+             const VecX* predicted,
+             const std::optional<double>& gate,
+             int max_lost,
+             VecX& s,
+             int& predicted_points,
+             int& outliers) {
+    const Index n = m.s.size() / 2;
+    s = m.s;
+    int unseen = 0;
+    for (Index i = 0; i < n; ++i) {
+      bool use = point_seen(m, i);
+      if (use && predicted != nullptr && gate) {
+        const double dx = m.s(2 * i) - (*predicted)(2 * i);
+        const double dy = m.s(2 * i + 1) - (*predicted)(2 * i + 1);
+        if (std::hypot(dx, dy) > *gate) {
+          use = false;
+          ++outliers;
+        }
+      }
+      if (use) continue;
+      ++unseen;
+      if (predicted != nullptr) s.segment(2 * i, 2) = predicted->segment(2 * i, 2);
+    }
+    lost_[k] = unseen == n ? lost_[k] + 1 : 0;
+    reason_[k] = HoldReason::None;
+    if (unseen == 0) return Sight::Measured;
+    if (predicted == nullptr) {
+      reason_[k] = HoldReason::NoPrediction;
+    } else if (lost_[k] > max_lost) {
+      reason_[k] = HoldReason::Lost;
+    }
+    if (reason_[k] != HoldReason::None) return Sight::Held;
+    predicted_points += unseen;
+    return Sight::Predicted;
+  }
+
+  /// Whether arm k holds at this step, and why.
+  bool held(std::size_t k) const { return reason_[k] != HoldReason::None; }
+  HoldReason reason(std::size_t k) const { return reason_[k]; }
+  /// Consecutive periods (this one included) in which arm k had no usable point.
+  int lost_periods(std::size_t k) const { return lost_[k]; }
+  /// Clears the holds of a step that did not get as far as the features.
+  void clear_holds() { std::fill(reason_.begin(), reason_.end(), HoldReason::None); }
+
+ private:
+  std::vector<int> lost_;
+  std::vector<HoldReason> reason_;
+};
+
+}  // namespace vpc::detail
