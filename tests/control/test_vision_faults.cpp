@@ -349,4 +349,61 @@ TEST(VisionFaults, OptionsAndMasksAreValidated) {
   EXPECT_THAT(r.message, HasSubstr("seen[1] = false"));
 }
 
+// Latency: the camera delivers each measurement `delay` periods late. With its capture time the
+// controller brings it forward with the commands applied since; without, it takes it as now.
+VisionFaultRun vision_fault_delayed_loop(const VisionFaultScene& s, int delay, bool stamped) {
+  std::vector<std::vector<vpc::VecX>> seen_s(2), seen_z(2);
+  const double dt = vpc::VpcOptions{}.dt;
+  const auto late = [&, delay, stamped, dt](std::size_t a, int k, vpc::ArmMeasurement& m) {
+    seen_s[a].push_back(m.s);
+    seen_z[a].push_back(m.z);
+    const int c = std::max(0, k - delay);
+    m.s = seen_s[a][static_cast<std::size_t>(c)];
+    m.z = seen_z[a][static_cast<std::size_t>(c)];
+    if (stamped) m.captured_at = c * dt;
+  };
+  return vision_fault_loop(s, vision_fault_options(), late, 12.0);
+}
+
+TEST(VisionFaults, ALateMeasurementIsBroughtForwardToTheStepTime) {
+  const VisionFaultScene s;
+  const VisionFaultRun clean = vision_fault_loop(s, vision_fault_options(), {}, 12.0);
+  ASSERT_TRUE(clean.converged);
+  for (const int delay : {1, 2}) {
+    SCOPED_TRACE("delay " + std::to_string(delay));
+    const VisionFaultRun stamped = vision_fault_delayed_loop(s, delay, true);
+    const VisionFaultRun raw = vision_fault_delayed_loop(s, delay, false);
+    EXPECT_TRUE(stamped.converged);
+    expect_vision_fault_run_safe(stamped);
+    for (const vpc::StepResult& r : stamped.steps) {
+      ASSERT_NE(r.status, vpc::StepStatus::InvalidInput) << r.message;
+    }
+    const double raw_time = raw.converged ? raw.time_to_converge : HUGE_VAL;
+    EXPECT_LE(std::abs(stamped.time_to_converge - clean.time_to_converge),
+              std::abs(raw_time - clean.time_to_converge) + 1e-9);
+    std::printf(
+        "[ figures  ] delay %d periods: convergence compensated %.2f s, uncompensated "
+        "%.2f s (converged %d), no delay %.2f s\n",
+        delay, stamped.time_to_converge, raw.time_to_converge, raw.converged ? 1 : 0,
+        clean.time_to_converge);
+  }
+  // A capture in the future, or older than the commands kept, is invalid.
+  vpc::VpcController controller(s.tasks, {}, vpc::VpcOptions{}, vision_fault_options());
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  std::vector<vpc::ArmMeasurement> m;
+  for (vpc::Index a = 0; a < 2; ++a) {
+    const vpc::CameraMeasurement cm = sim.measure(a);
+    m.push_back({sim.q(a), cm.s, cm.z});
+  }
+  m[1].captured_at = 0.01;
+  vpc::StepResult r = controller.step(m, 0.0);
+  EXPECT_EQ(r.status, vpc::StepStatus::InvalidInput);
+  EXPECT_THAT(r.message, HasSubstr("arm 2: captured_at = 0.01"));
+  m[1].captured_at = -1.0;
+  r = controller.step(m, 0.0);
+  EXPECT_EQ(r.status, vpc::StepStatus::InvalidInput);
+  EXPECT_THAT(r.message, HasSubstr("captured_at"));
+}
+
 }  // namespace

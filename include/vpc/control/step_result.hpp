@@ -4,6 +4,7 @@
 /// expected outcome, it returns a status and a safe command).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,10 @@ struct ArmMeasurement {
   /// Which points the camera sees (N flags); empty: every point. VpcController takes an unseen
   /// point's features from its model's prediction made at the last step.
   std::vector<bool> seen{};
+  /// Time the camera captured s and z, <= the step's time t; nullopt: at t. VpcController brings
+  /// the features forward to t with the commands it applied since (at most
+  /// detail::CommandHistory::kPeriods periods back).
+  std::optional<double> captured_at{};
 };
 
 /// Result of one controller step.

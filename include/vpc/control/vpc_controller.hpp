@@ -25,6 +25,7 @@
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/detail/admissible.hpp>
+#include <vpc/detail/latency.hpp>
 #include <vpc/detail/measurement_check.hpp>
 #include <vpc/detail/step_solver.hpp>
 #include <vpc/detail/vision_faults.hpp>
@@ -38,9 +39,9 @@ namespace vpc {
 /// solve fails), whether it was a coupled solution near an arm-arm row (the next step then solves
 /// the whole problem at once), which arms have a new target since it was made (they start cold),
 /// the strategy's counters, the features the model predicts for the next period (for unseen
-/// points and the target-motion estimate) and each target's periods without a usable point.
-/// Everything else is work space, sized at construction, so that a
-/// step after the first allocates nothing in vpc.
+/// points and the target-motion estimate), each target's periods without a usable point and the
+/// last commands (for late measurements). Everything else is work space, sized at construction,
+/// so that a step after the first allocates nothing in vpc.
 class VpcController {
  public:
   /// @throws vpc::InvalidArgument for bad options or tasks, naming the field.
@@ -63,6 +64,8 @@ class VpcController {
     for (Index a = 0; a < problem_.arms(); ++a) {
       const ArmTask& t = problem_.task(a);
       rates_.push_back(std::make_unique<ResolvedRate>(t.model, t.s_star.size() / 2));
+      history_.push_back(std::make_unique<detail::CommandHistory>(t.model, t.s_star.size() / 2));
+      late_.push_back(t.s_star);
       q_.push_back(VecX::Zero(t.model.dof()));
       s_.push_back(t.s_star);
       z_.push_back(t.z_star);
@@ -161,15 +164,22 @@ class VpcController {
     clear(res);
     if (accept(measurements, t, res)) {
       const bool warm = start_point(x0_);
-      if (res.held_arms > 0) hold(x0_);
+      if (res.held_arms > 0) vision_.hold(problem_, x0_);
       Candidate c = solve(warm, deadline);
       if (res.held_arms > 0) {
-        hold(x_);
+        vision_.hold(problem_, x_);
         recheck(x_, c);
       }
       choose_command(c, res);
-      if (res.held_arms > 0) report_holds(res);
+      if (res.held_arms > 0) vision_.report(options_.max_lost_periods, res);
       expect_next(res, t);
+    }
+    for (std::size_t a = 0; a < history_.size(); ++a) {  // the commands, for late measurements
+      if (res.status == StepStatus::InvalidInput) {
+        history_[a]->clear();
+      } else {
+        history_[a]->record(t, q_[a], res.command[a]);
+      }
     }
     res.solve_time_s = std::chrono::duration<double>(detail::Clock::now() - start).count();
   }
@@ -208,7 +218,8 @@ class VpcController {
     const auto task_of = [this](Index a) -> const ArmTask& { return problem_.task(a); };
     const bool real = problem_.options().depth == DepthPolicy::Real;
     if (!detail::measurement_valid("[vpc] VpcController::step: ", problem_.arms(), task_of, real, m,
-                                   t, &res.message, true)) {
+                                   t, &res.message, true) ||
+        !bring_forward(m, t, res.message)) {
       res.status = StepStatus::InvalidInput;
       have_plan_ = false;
       expected_valid_ = false;
@@ -221,17 +232,14 @@ class VpcController {
       const ArmTask& task = problem_.task(static_cast<Index>(a));
       q_[a] = m[a].q;
       const VecX* predicted = follows && trusted_[a] != 0 ? &expected_[a] : nullptr;
-      const detail::Sight sight =
-          vision_.fill(a, m[a], predicted, options_.outlier_gate, options_.max_lost_periods, s_[a],
-                       res.predicted_points, res.outliers);
-      for (Index i = 0; i < z_[a].size(); ++i) {
-        z_[a](i) = !real ? task.z_star(i) : detail::point_seen(m[a], i) ? m[a].z(i) : z_[a](i);
-      }
+      const detail::Sight sight = vision_.fill(
+          a, m[a], m[a].captured_at ? late_[a] : m[a].s, predicted, options_.outlier_gate,
+          options_.max_lost_periods, s_[a], res.predicted_points, res.outliers);
       if (sight != detail::Sight::Held) continue;
       ++res.held_arms;
       s_[a] = task.s_star;  // no image error: the solver leaves the arm where it is
     }
-    if (res.held_arms > 0 && have_plan_) hold(plan_);
+    if (res.held_arms > 0 && have_plan_) vision_.hold(problem_, plan_);
     problem_.set_state(q_, s_, z_, t);
     problem_.set_terminal_active(true);
     estimate_target_motion(t);
@@ -247,6 +255,35 @@ class VpcController {
     have_plan_ = false;
     expected_valid_ = false;
     return false;
+  }
+
+  // The depths the problem uses, then each late measurement's features brought forward to t with
+  // the commands applied since its capture (into late_); false, with why, for a capture time
+  // after t or not covered by the commands kept.
+  bool bring_forward(const std::vector<ArmMeasurement>& m, double t, std::string& why) {
+    const bool real = problem_.options().depth == DepthPolicy::Real;
+    const double dt = problem_.options().dt;
+    for (std::size_t a = 0; a < m.size(); ++a) {
+      const ArmTask& task = problem_.task(static_cast<Index>(a));
+      for (Index i = 0; i < z_[a].size(); ++i) {
+        z_[a](i) = !real ? task.z_star(i) : detail::point_seen(m[a], i) ? m[a].z(i) : z_[a](i);
+      }
+      if (!m[a].captured_at) continue;
+      const double tc = *m[a].captured_at;
+      late_[a] = m[a].s;
+      if (std::isfinite(tc) && tc <= t &&
+          (tc >= t - 1e-9 * dt ||
+           history_[a]->advance(late_[a], m[a].seen, z_[a], task.s_star, tc, t, dt))) {
+        continue;
+      }
+      why = "[vpc] VpcController::step: arm " + std::to_string(a + 1) +
+            ": captured_at = " + detail::to_text(tc) +
+            " s; expected a finite time <= t = " + detail::to_text(t) + " s, within the " +
+            std::to_string(detail::CommandHistory::kPeriods) +
+            " periods of commands kept since the last invalid step";
+      return false;
+    }
+    return true;
   }
 
   // ControllerOptions::target_motion: each arm's drift estimate corrected by the measurement's
@@ -514,36 +551,6 @@ class VpcController {
     return CommandSource::Zero;
   }
 
-  // Zeroes the held arms' inputs in a plan (x layout).
-  void hold(VecX& x) const {
-    for (Index a = 0; a < problem_.arms(); ++a) {
-      if (!vision_.held(static_cast<std::size_t>(a))) continue;
-      x.segment(problem_.x_offset(a), problem_.arm_variables(a)).setZero();
-    }
-  }
-
-  // StepStatus::TargetLost: which arms hold and why, then what the rest of the step did
-  // (allocates; only for a held arm).
-  void report_holds(StepResult& res) const {
-    std::string why = "[vpc] VpcController::step: ";
-    for (Index a = 0; a < problem_.arms(); ++a) {
-      const std::size_t k = static_cast<std::size_t>(a);
-      if (!vision_.held(k)) continue;
-      why += "arm " + std::to_string(a + 1) + " holds: ";
-      why += vision_.reason(k) == detail::HoldReason::Lost
-                 ? "no usable point for " + std::to_string(vision_.lost_periods(k)) +
-                       " periods (more than ControllerOptions::max_lost_periods = " +
-                       std::to_string(options_.max_lost_periods) + "); "
-                 : std::string(
-                       "a point unseen and no prediction of it (first step, new target "
-                       "or after a step that stopped); ");
-    }
-    why += std::string("the other arms: ") + to_string(res.status);
-    if (!res.message.empty()) why += " (" + res.message + ")";
-    res.message = std::move(why);
-    res.status = StepStatus::TargetLost;
-  }
-
   // Label of a violated row (building it allocates; called only for a violation that matters).
   std::string label(Index row) const {
     if (row >= 0) return problem_.row_label(row);
@@ -567,8 +574,10 @@ class VpcController {
   std::vector<char> fresh_;      // 1 for an arm whose target changed since the plan was made
   std::vector<char> trusted_;    // 1 for an arm whose expected_ predicts its current target
   detail::VisionFaults vision_;  // unseen points, outliers, lost targets
-  std::vector<std::unique_ptr<ResolvedRate>> rates_;  // the cold start of each arm
-  std::vector<VecX> q_, s_, z_;                       // the measured state, as the problem uses it
+  std::vector<std::unique_ptr<ResolvedRate>> rates_;              // the cold start of each arm
+  std::vector<std::unique_ptr<detail::CommandHistory>> history_;  // each arm's last commands
+  std::vector<VecX> late_;       // late measurements brought forward (work space)
+  std::vector<VecX> q_, s_, z_;  // the measured state, as the problem uses it
   // The features predicted for the next period (at expected_t_ + T_s) under the applied plan, and
   // each arm's drift estimate (ControllerOptions::target_motion; work space).
   std::vector<VecX> expected_, drift_;

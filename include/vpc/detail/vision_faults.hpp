@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <vpc/control/step_result.hpp>
@@ -42,27 +44,29 @@ class VisionFaults {
       : lost_(static_cast<std::size_t>(arms), 0),
         reason_(static_cast<std::size_t>(arms), HoldReason::None) {}
 
-  /// @brief Arm k's features for this step into s (same size as m.s): a seen point farther than
+  /// @brief Arm k's features for this step into s from the seen ones, `measured` (m.s, or m.s
+  /// brought forward to the step's time; same size): a seen point farther than
   /// `gate` (normalised units, Euclidean; nullopt: no gate) from its prediction is an outlier and
   /// counts as unseen; unseen points take their prediction. Without a prediction (`predicted`
   /// null) any unseen point holds the arm; so does a target none of whose points is usable for
   /// more than `max_lost` consecutive periods. Adds to `predicted_points` and `outliers`.
   Sight fill(std::size_t k,
              const ArmMeasurement& m,
+             const VecX& measured,
              const VecX* predicted,
              const std::optional<double>& gate,
              int max_lost,
              VecX& s,
              int& predicted_points,
              int& outliers) {
-    const Index n = m.s.size() / 2;
-    s = m.s;
+    const Index n = measured.size() / 2;
+    s = measured;
     int unseen = 0;
     for (Index i = 0; i < n; ++i) {
       bool use = point_seen(m, i);
       if (use && predicted != nullptr && gate) {
-        const double dx = m.s(2 * i) - (*predicted)(2 * i);
-        const double dy = m.s(2 * i + 1) - (*predicted)(2 * i + 1);
+        const double dx = measured(2 * i) - (*predicted)(2 * i);
+        const double dy = measured(2 * i + 1) - (*predicted)(2 * i + 1);
         if (std::hypot(dx, dy) > *gate) {
           use = false;
           ++outliers;
@@ -90,6 +94,36 @@ class VisionFaults {
   HoldReason reason(std::size_t k) const { return reason_[k]; }
   /// Consecutive periods (this one included) in which arm k had no usable point.
   int lost_periods(std::size_t k) const { return lost_[k]; }
+  /// Zeroes the held arms' inputs in a plan x (the x layout of `problem`, a VpcProblem).
+  template <typename Problem>
+  void hold(const Problem& problem, VecX& x) const {
+    for (Index a = 0; a < problem.arms(); ++a) {
+      if (!held(static_cast<std::size_t>(a))) continue;
+      x.segment(problem.x_offset(a), problem.arm_variables(a)).setZero();
+    }
+  }
+
+  /// @brief StepStatus::TargetLost: the message names each held arm and why, then what the
+  /// rest of the step did (its status and message). Allocates; only for a held arm.
+  void report(int max_lost, StepResult& res) const {
+    std::string why = "[vpc] VpcController::step: ";
+    for (std::size_t k = 0; k < reason_.size(); ++k) {
+      if (!held(k)) continue;
+      why += "arm " + std::to_string(k + 1) + " holds: ";
+      why += reason_[k] == HoldReason::Lost
+                 ? "no usable point for " + std::to_string(lost_[k]) +
+                       " periods (more than ControllerOptions::max_lost_periods = " +
+                       std::to_string(max_lost) + "); "
+                 : std::string(
+                       "a point unseen and no prediction of it (first step, new target "
+                       "or after a step that stopped); ");
+    }
+    why += std::string("the other arms: ") + to_string(res.status);
+    if (!res.message.empty()) why += " (" + res.message + ")";
+    res.message = std::move(why);
+    res.status = StepStatus::TargetLost;
+  }
+
   /// Clears the holds of a step that did not get as far as the features.
   void clear_holds() { std::fill(reason_.begin(), reason_.end(), HoldReason::None); }
 
