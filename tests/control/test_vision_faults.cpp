@@ -387,6 +387,35 @@ TEST(VisionFaults, ALateMeasurementIsBroughtForwardToTheStepTime) {
         delay, stamped.time_to_converge, raw.time_to_converge, raw.converged ? 1 : 0,
         clean.time_to_converge);
   }
+  // A step with an invalid measurement (NaN joints) between late ones: its zero command is
+  // kept, and the next late measurement, captured before it, is still brought forward.
+  {
+    vpc::VpcController c(s.tasks, {}, vpc::VpcOptions{}, vision_fault_options());
+    vpc::Simulator sim(s.models, s.targets);
+    sim.reset(s.q0);
+    const double dt = c.dt();
+    std::vector<std::vector<vpc::ArmMeasurement>> captured;
+    for (int k = 0; k < 6; ++k) {
+      captured.emplace_back();
+      for (vpc::Index a = 0; a < 2; ++a) {
+        const vpc::CameraMeasurement cm = sim.measure(a);
+        captured.back().push_back({sim.q(a), cm.s, cm.z});
+      }
+      std::vector<vpc::ArmMeasurement> m = captured[static_cast<std::size_t>(std::max(0, k - 2))];
+      for (std::size_t a = 0; a < 2; ++a) {
+        m[a].q = sim.q(static_cast<vpc::Index>(a));
+        m[a].captured_at = std::max(0, k - 2) * dt;
+      }
+      if (k == 3) m[0].q(0) = std::nan("");
+      const vpc::StepResult r = c.step(m, k * dt);
+      if (k == 3) {
+        EXPECT_EQ(r.status, vpc::StepStatus::InvalidInput);
+      } else {
+        EXPECT_NE(r.status, vpc::StepStatus::InvalidInput) << "k = " << k << ": " << r.message;
+      }
+      sim.step(r.command, dt);
+    }
+  }
   // A capture in the future, or older than the commands kept, is invalid.
   vpc::VpcController controller(s.tasks, {}, vpc::VpcOptions{}, vision_fault_options());
   vpc::Simulator sim(s.models, s.targets);

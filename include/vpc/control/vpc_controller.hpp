@@ -175,8 +175,10 @@ class VpcController {
       expect_next(res, t);
     }
     for (std::size_t a = 0; a < history_.size(); ++a) {  // the commands, for late measurements
-      if (res.status == StepStatus::InvalidInput) {
+      if (!std::isfinite(t)) {
         history_[a]->clear();
+      } else if (res.status == StepStatus::InvalidInput) {  // the command was zero
+        history_[a]->record_stop(t, dt());
       } else {
         history_[a]->record(t, q_[a], res.command[a]);
       }

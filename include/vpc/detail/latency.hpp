@@ -40,8 +40,17 @@ class CommandHistory {
     dq_[h] = dq;
     size_ = std::min(size_ + 1, kPeriods);
   }
-  /// Forgets every command (after a step whose command is unknown).
+  /// Forgets every command.
   void clear() { size_ = 0; }
+  /// @brief Records a zero command from time t of a step without a valid measurement, from the
+  /// joints the last command reached (nothing if none is recorded).
+  void record_stop(double t, double dt) {
+    if (size_ == 0) return;
+    const std::size_t last = static_cast<std::size_t>(head_);
+    q_at_ = q_[last] + std::min(std::max(t - t_[last], 0.0), dt) * dq_[last];
+    record(t, q_at_, dq_[last]);
+    dq_[static_cast<std::size_t>(head_)].setZero();
+  }
 
   /// @brief Moves the seen points of s (2N), captured at tc, to time t > tc: per recorded
   /// command over [tc, t), s += L(s, z) J(q(tau)) dq * (its share of the interval), the unseen
