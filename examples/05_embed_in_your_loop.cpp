@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   std::vector<vpc::ArmMeasurement> m(2);
   vpc::StepResult r;  // reused: a step after the first allocates nothing
   std::vector<double> times;
-  int violations = 0, late = 0, fallbacks = 0;
+  int violations = 0, late = 0, fallbacks = 0, held = 0;
   double t = 0.0, converged_at = -1.0;
   for (; t < 25.0; t += dt) {
     double error = 0.0;
@@ -116,6 +116,9 @@ int main(int argc, char** argv) {
       case vpc::StepStatus::Infeasible:
       case vpc::StepStatus::SolverFailure:  // r.source: the rest of the last plan, or zero
         ++fallbacks;
+        break;
+      case vpc::StepStatus::TargetLost:  // a target unseen too long: its arm holds, others go on
+        ++held;
         break;
       case vpc::StepStatus::InvalidInput:     // a sensor fault: the command is zero
       case vpc::StepStatus::StateInfeasible:  // already outside a constraint: zero
@@ -142,8 +145,9 @@ int main(int argc, char** argv) {
   std::sort(times.begin(), times.end());
   std::printf(
       "%s: %s at t = %.2f s; step median %.2f ms, slowest %.2f ms over %zu steps; "
-      "%d deadline hits, %d fallbacks, %d violations\n",
+      "%d deadline hits, %d fallbacks, %d holds, %d violations\n",
       section.c_str(), converged_at >= 0 ? "converged" : "not converged", t,
-      1e3 * times[times.size() / 2], 1e3 * times.back(), times.size(), late, fallbacks, violations);
+      1e3 * times[times.size() / 2], 1e3 * times.back(), times.size(), late, fallbacks, held,
+      violations);
   return converged_at >= 0 && violations == 0 ? 0 : 1;
 }
