@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include <vpc/control/vpc_problem.hpp>
+#include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/geometry/obstacle.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>

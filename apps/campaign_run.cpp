@@ -12,6 +12,7 @@
 #include <utility>
 
 #include <vpc/camera/pinhole_camera.hpp>
+#include <vpc/control/vpc_controller.hpp>
 #include <vpc/simulation/simulator.hpp>
 
 namespace vpc::campaign {

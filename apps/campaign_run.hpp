@@ -13,8 +13,9 @@
 #include <string>
 #include <vector>
 
-#include <vpc/control/vpc_controller.hpp>
-#include <vpc/control/vpc_problem.hpp>
+#include <vpc/control/controller_options.hpp>
+#include <vpc/control/step_result.hpp>
+#include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
 
 #include "campaign_generator.hpp"

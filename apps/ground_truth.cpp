@@ -4,6 +4,8 @@
 #include <cmath>
 #include <memory>
 
+#include <vpc/constraints/collision.hpp>
+
 namespace vpc::app {
 
 double TrueDistances::min_obstacle() const {
@@ -89,6 +91,8 @@ GroundTruth::GroundTruth(const std::vector<ArmModel<double>>& arms,
   for (const auto& a : arms) models.push_back(&a);
   set_ = std::make_unique<DistanceSet>(models, std::move(obstacles), dopt);
 }
+
+GroundTruth::~GroundTruth() = default;
 
 TrueState GroundTruth::measure(const Simulator& sim) const {
   std::vector<const ArmData<double>*> data;

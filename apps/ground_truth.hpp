@@ -11,12 +11,15 @@
 #include <string>
 #include <vector>
 
-#include <vpc/constraints/collision.hpp>
-#include <vpc/control/vpc_problem.hpp>
+#include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/geometry/obstacle.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/simulation/simulator.hpp>
+
+namespace vpc {
+class DistanceSet;  // vpc/constraints/collision.hpp
+}  // namespace vpc
 
 namespace vpc::app {
 
@@ -101,6 +104,9 @@ class GroundTruth {
   GroundTruth(const std::vector<ArmModel<double>>& arms,
               std::vector<Obstacle> obstacles,
               const VpcOptions& o);
+  ~GroundTruth();
+  GroundTruth(const GroundTruth&) = delete;
+  GroundTruth& operator=(const GroundTruth&) = delete;
 
   /// The true state at the simulator's state and time.
   TrueState measure(const Simulator& sim) const;

@@ -12,9 +12,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <vpc/control/controller_options.hpp>
 #include <vpc/control/nlopt_solver.hpp>
-#include <vpc/control/vpc_controller.hpp>
-#include <vpc/control/vpc_problem.hpp>
+#include <vpc/control/vpc_options.hpp>
 
 #include "scenario_types.hpp"
 

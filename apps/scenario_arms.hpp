@@ -10,7 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <vpc/control/vpc_problem.hpp>
+#include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
 
 #include "scenario_types.hpp"

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
+#include <vpc/control/controller_options.hpp>
 #include <vpc/control/ibvs_controller.hpp>
-#include <vpc/control/vpc_controller.hpp>
-#include <vpc/control/vpc_problem.hpp>
+#include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/geometry/obstacle.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
-#include <vpc/simulation/closed_loop.hpp>
+#include <vpc/simulation/closed_loop_types.hpp>
 
 namespace vpc::app {
 

@@ -6,7 +6,7 @@
 // Notation: cam_p is a point in the camera frame (z forward, x right, y down).
 #include <cstdio>
 
-#include <vpc/vpc.hpp>
+#include <vpc/camera/pinhole_camera.hpp>
 
 int main() {
   const vpc::Vec3 centre(0.05, -0.02, 1.0);

@@ -5,7 +5,8 @@
 // by moving the camera for 1 ms and projecting again.
 #include <cstdio>
 
-#include <vpc/vpc.hpp>
+#include <vpc/camera/interaction_matrix.hpp>
+#include <vpc/camera/pinhole_camera.hpp>
 
 int main() {
   const vpc::Vec3 cam_p(0.2, -0.1, 0.8);

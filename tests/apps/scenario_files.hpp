@@ -16,11 +16,11 @@
 #include <unistd.h>
 
 #include <vpc/camera/pinhole_camera.hpp>
-#include <vpc/control/vpc_controller.hpp>
-#include <vpc/control/vpc_problem.hpp>
+#include <vpc/control/controller_options.hpp>
+#include <vpc/control/vpc_options.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
-#include <vpc/simulation/closed_loop.hpp>
+#include <vpc/simulation/closed_loop_types.hpp>
 
 #include "json_writer.hpp"
 #include "scenario.hpp"

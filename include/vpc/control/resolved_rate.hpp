@@ -8,11 +8,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/SVD>
-
 #include <vpc/camera/interaction_matrix.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/detail/jacobi_svd.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 
 namespace vpc {
@@ -29,9 +28,8 @@ class ResolvedRate {
         L_(2 * points, 6),
         J_(6, model.dof()),
         A_(2 * points, model.dof()),
-        svd_(2 * points, model.dof(), Eigen::ComputeThinU | Eigen::ComputeThinV),
+        svd_(2 * points, model.dof()),
         e_(2 * points),
-        w_(std::min(2 * points, model.dof())),
         dq_(VecX::Zero(model.dof())) {
     VPC_CHECK(points >= 1, "ResolvedRate",
               "points = " + std::to_string(points) + "; expected >= 1 target point");
@@ -79,19 +77,17 @@ class ResolvedRate {
   /// @brief -gain A^+ e at the last linearize(), scaled down uniformly so that no joint exceeds
   /// bound: the rate that removes the image error e (2N) in 1/gain seconds to first order.
   /// @return the command, valid until the next call.
-  /// @throws vpc::InvalidArgument for a gain or bound that is not finite and > 0.
+  /// @throws vpc::InvalidArgument for a gain or bound that is not finite and > 0, or an e of
+  /// another size than 2N.
   const VecX& rate(const Eigen::Ref<const VecX>& e, double gain, double bound) {
+    VPC_CHECK_SIZE("ResolvedRate::rate", "e (feature error)", 2 * points_, e.size());
     VPC_CHECK(std::isfinite(gain) && gain > 0 && std::isfinite(bound) && bound > 0,
               "ResolvedRate::rate",
               "gain = " + detail::to_text(gain) + ", bound = " + detail::to_text(bound) +
                   "; expected finite values > 0");
-    // (L J)^+ e = V diag(1/sigma) U^T e over the singular values above a relative threshold
-    // (the redundant directions of a 7-joint arm and a 6-dof camera have none).
-    w_.noalias() = svd_.matrixU().transpose() * e;
-    const VecX& sigma = svd_.singularValues();
-    const double floor = kRelativeRankThreshold * (sigma.size() > 0 ? sigma(0) : 0.0);
-    for (Index i = 0; i < w_.size(); ++i) w_(i) = sigma(i) > floor ? w_(i) / sigma(i) : 0.0;
-    dq_.noalias() = svd_.matrixV() * w_;
+    // (L J)^+ e over the singular values above a relative threshold (the redundant directions
+    // of a 7-joint arm and a 6-dof camera have none).
+    svd_.solve(e, kRelativeRankThreshold, dq_);
     dq_ *= -gain;
     const double top = dq_.cwiseAbs().maxCoeff();
     if (!std::isfinite(top)) {
@@ -111,8 +107,8 @@ class ResolvedRate {
   MatX L_;
   Mat6X J_;
   MatX A_;
-  Eigen::JacobiSVD<MatX> svd_;
-  VecX e_, w_;  // feature error, and U^T e scaled by the inverse singular values
+  detail::SmallJacobiSvd svd_;  // of A_, at the last linearize()
+  VecX e_;                      // feature error
   VecX dq_;
 };
 

@@ -77,8 +77,13 @@ inline fcl::Transform3d fcl_segment_frame(const Vec3& a0, const Vec3& a1, double
   *length = d.norm();
   fcl::Transform3d world_T_segment = fcl::Transform3d::Identity();
   if (*length > 0.0) {
-    world_T_segment.linear() =
-        Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d).toRotationMatrix();
+    // Any right-handed frame with z along d: the capsule and the cylinder are symmetric about
+    // their axis.
+    const Vec3 z = d / *length;
+    const Vec3 x = z.unitOrthogonal();
+    world_T_segment.linear().col(0) = x;
+    world_T_segment.linear().col(1) = z.cross(x);
+    world_T_segment.linear().col(2) = z;
   }
   world_T_segment.translation() = 0.5 * (a0 + a1);
   return world_T_segment;
