@@ -25,32 +25,7 @@ using ::testing::HasSubstr;
 using vpc::test::pr2_arm;
 using vpc::test::pr2_urdf;
 using vpc::test::target_at;
-
-// Two PR2 arms of section 5.2 at q = 0 with targets seen at the paper's q*.
-struct TwoArms {
-  std::vector<vpc::ArmTask> tasks;
-  std::vector<vpc::ArmModel<double>> models;
-  std::vector<vpc::SimulatedTarget> targets;
-  std::vector<vpc::VecX> q0;
-  explicit TwoArms(const vpc::VecX& q_star = vpc::pr2_paper_q_star_5_2()) {
-    for (int a = 0; a < 2; ++a) {
-      vpc::ArmModel<double> m = pr2_arm(a == 0 ? "r" : "l");
-      const vpc::SquareTarget t = target_at(m, pr2_urdf(q_star, a));
-      tasks.push_back({m, t.s_star, t.z_star});
-      targets.push_back({t.base_points, {}});
-      models.push_back(m);
-      q0.push_back(vpc::VecX::Zero(7));
-    }
-  }
-  std::vector<vpc::ArmMeasurement> measure(vpc::Simulator& sim) const {
-    std::vector<vpc::ArmMeasurement> m;
-    for (vpc::Index a = 0; a < sim.arms(); ++a) {
-      const vpc::CameraMeasurement cm = sim.measure(a);
-      m.push_back({sim.q(a), cm.s, cm.z});
-    }
-    return m;
-  }
-};
+using vpc::test::TwoPr2Arms;
 
 // The default strategy with an evaluation cap and a deadline no step comes near, so that a step
 // takes the same path on any machine.
@@ -88,7 +63,7 @@ void expect_safe_command(const vpc::StepResult& r, const vpc::VpcOptions& o) {
 }
 
 TEST(ControllerFaults, TinyEvaluationBudgetGivesTimeBudgetHitAndASafeCommand) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   vpc::VpcController controller(s.tasks, {}, o, capped(1));
   vpc::Simulator sim(s.models, s.targets);
@@ -101,7 +76,7 @@ TEST(ControllerFaults, TinyEvaluationBudgetGivesTimeBudgetHitAndASafeCommand) {
 }
 
 TEST(ControllerFaults, TinyTimeBudgetGivesTimeBudgetHitAndASafeCommand) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   vpc::ControllerOptions co = capped(100000);
   co.max_time_s = 1e-6;
@@ -120,7 +95,7 @@ TEST(ControllerFaults, TinyTimeBudgetGivesTimeBudgetHitAndASafeCommand) {
 // step reports a solver failure with the exception's text, and the command is zero (no plan yet)
 // and then the remainder of the last plan while it stays feasible.
 TEST(ControllerFaults, ExceptionInsideACallbackGivesSolverFailureAndASafeCommand) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   bool poison = false;
   const vpc::Obstacle far =
@@ -145,7 +120,7 @@ TEST(ControllerFaults, ExceptionInsideACallbackGivesSolverFailureAndASafeCommand
 
 // The same obstacle returning NaN: Obstacle::pose_at() rejects it inside the callback.
 TEST(ControllerFaults, NanInsideACallbackGivesSolverFailureAndZeroCommand) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   const vpc::Obstacle nan_obstacle =
       vpc::Obstacle::sphere(vpc::Vec3(3.0, 0.0, 0.0), 0.05, "nan").with_motion([](double) {
@@ -167,7 +142,7 @@ TEST(ControllerFaults, NanInsideACallbackGivesSolverFailureAndZeroCommand) {
 // (delta_tc = 0) from far away: the linearised rows cannot all hold. The step says so and still
 // applies a safe input found without the terminal rows.
 TEST(ControllerFaults, ContradictoryConstraintsGiveAStatusAndASafeCommand) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   o.terminal_tolerance = 0.0;
   vpc::VpcController controller(s.tasks, {}, o, capped(60));
@@ -182,7 +157,7 @@ TEST(ControllerFaults, ContradictoryConstraintsGiveAStatusAndASafeCommand) {
 // Long horizons let the solver try inputs of 5 rad/s over many steps, whose prediction can
 // overflow: such trial points are rejected (penalised), not reported as a callback fault.
 TEST(ControllerFaults, PredictionOverflowAtLongHorizonsIsRejectedNotAFault) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   o.horizon = 20;
   vpc::VpcController controller(s.tasks, {}, o, capped(8));
@@ -195,7 +170,7 @@ TEST(ControllerFaults, PredictionOverflowAtLongHorizonsIsRejectedNotAFault) {
 }
 
 TEST(ControllerFaults, StateBeyondAJointLimitGivesStateInfeasibleAndZero) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   vpc::VpcController controller(s.tasks, {}, o, capped(30));
   vpc::Simulator sim(s.models, s.targets);
@@ -211,7 +186,7 @@ TEST(ControllerFaults, StateBeyondAJointLimitGivesStateInfeasibleAndZero) {
 }
 
 TEST(ControllerFaults, StateInsideDminGivesStateInfeasibleAndZero) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   // An obstacle 5 cm from the right arm's tool at q = 0.
   vpc::ArmData<double> d(s.models[0]);
@@ -228,7 +203,7 @@ TEST(ControllerFaults, StateInsideDminGivesStateInfeasibleAndZero) {
 }
 
 TEST(ControllerFaults, FeatureOutsideTheImageGivesStateInfeasibleAndZero) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   vpc::VpcController controller(s.tasks, {}, o, capped(30));
   vpc::Simulator sim(s.models, s.targets);
@@ -242,7 +217,7 @@ TEST(ControllerFaults, FeatureOutsideTheImageGivesStateInfeasibleAndZero) {
 }
 
 TEST(ControllerFaults, BadOptionsThrowNamingTheField) {
-  TwoArms s;
+  TwoPr2Arms s;
   const auto expect_throw = [&](vpc::VpcOptions o, vpc::ControllerOptions co, const char* field) {
     try {
       vpc::VpcController c(s.tasks, {}, o, co);
@@ -328,7 +303,7 @@ TEST(ControllerFaults, BadOptionsThrowNamingTheField) {
 // given every row (within the evaluation cap both are truncated solves, so their points differ),
 // even with a margin so small that nearly every row is behind the guard.
 TEST(ControllerScreening, FeasibleAsGoodAndResolvesWhenADroppedRowIsViolated) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   // The paper's point obstacle near the right arm's path (sections 5.4/5.5).
   const std::vector<vpc::Obstacle> obstacles = {
@@ -416,7 +391,7 @@ TEST(ControllerScreening, GuardBindingAddsTheRowsNearActiveAndSolvesAgain) {
 // The crossing is caught, the bound rows near it join, the solve runs again, and the command and
 // the plan are inside the box. Without screening_box the same step leaves nothing out.
 TEST(ControllerScreening, BoxRowsLeftOutAndCrossedJoinAndTheStepSolvesAgain) {
-  TwoArms s;
+  TwoPr2Arms s;
   const vpc::VpcOptions o = rate_options();
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
@@ -445,7 +420,7 @@ TEST(ControllerScreening, BoxRowsLeftOutAndCrossedJoinAndTheStepSolvesAgain) {
 // Near the goal the box is far from every input: with the box rows left out the solves take the
 // same path (no QP of SLSQP makes a box row active), so the loop's evaluations are the same.
 TEST(ControllerScreening, BoxRowsLeftOutFarFromTheBoxChangeNothingButTheRows) {
-  TwoArms s;
+  TwoPr2Arms s;
   const vpc::VpcOptions o = rate_options();
   long evaluations[2] = {0, 0}, screened[2] = {0, 0};
   vpc::VecX last[2];
@@ -472,7 +447,7 @@ TEST(ControllerScreening, BoxRowsLeftOutFarFromTheBoxChangeNothingButTheRows) {
 }
 
 TEST(ControllerFaults, BadMeasurementsNameTheFieldTheValueAndTheRange) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::VpcOptions o;
   o.depth = vpc::DepthPolicy::Real;
   vpc::VpcController controller(s.tasks, {}, o, capped(30));
@@ -521,7 +496,7 @@ TEST(ControllerFaults, BadMeasurementsNameTheFieldTheValueAndTheRange) {
 // whole problem. Steps of section 5.2 from the same states and warm starts: every one separated,
 // feasible, and its cost that of the coupled solve.
 TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
-  TwoArms s;
+  TwoPr2Arms s;
   const vpc::VpcOptions o = rate_options();
   vpc::ControllerOptions together = screened_options(60);
   const vpc::ControllerOptions apart = screened_options(60);
@@ -555,7 +530,7 @@ TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
 // when the arms' plans, each solved alone, come closer than d_min at the joined point, the
 // controller solves the whole problem instead, and every applied plan keeps every row.
 TEST(ControllerSeparated, ACouplingRowViolatedAtTheJoinedPointSendsTheStepToTheCoupledSolve) {
-  TwoArms s(vpc::pr2_paper_q_star_5_3());
+  TwoPr2Arms s(vpc::pr2_paper_q_star_5_3());
   const vpc::VpcOptions o = rate_options();
   const vpc::ControllerOptions co = screened_options(60);
   vpc::VpcController c(s.tasks, {}, o, co);
@@ -601,7 +576,7 @@ double coupling_max_scaled(vpc::VpcController& c, const vpc::VecX& x) {
 // second controller given each plan and its flag (set_warm_start) replays every step exactly,
 // and given the plan alone it takes the other path at some held step.
 TEST(ControllerSeparated, ACoupledSolutionNearACouplingRowHoldsTheNextStepCoupled) {
-  TwoArms s(vpc::pr2_paper_q_star_5_3());
+  TwoPr2Arms s(vpc::pr2_paper_q_star_5_3());
   const vpc::VpcOptions o = rate_options();
   const vpc::ControllerOptions co = screened_options(60);
   vpc::VpcController c(s.tasks, {}, o, co), replay(s.tasks, {}, o, co),
@@ -653,7 +628,7 @@ TEST(ControllerSeparated, ACoupledSolutionNearACouplingRowHoldsTheNextStepCouple
 // Every row given to the solver, and the §5.2-5.5 setting: screening, the box rows left out, the
 // arms solved one by one.
 TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
-  TwoArms s;
+  TwoPr2Arms s;
   const std::vector<vpc::Obstacle> obstacles = {
       vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
   for (const bool screened : {false, true}) {
@@ -697,7 +672,7 @@ TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
 // Points taken from the prediction (one unseen, the others through the outlier gate) add no
 // allocation to a step.
 TEST(ControllerAllocation, AStepOnPredictedPointsAllocatesNothing) {
-  TwoArms s;
+  TwoPr2Arms s;
   vpc::ControllerOptions co = screened_options(40);
   co.outlier_gate = 0.05;
   vpc::VpcController controller(s.tasks, {}, rate_options(), co);

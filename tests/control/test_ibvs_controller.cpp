@@ -14,24 +14,7 @@
 
 namespace {
 
-using vpc::test::pr2_arm;
-using vpc::test::pr2_urdf;
-using vpc::test::target_at;
-
-struct IbvsTwoArms {
-  std::vector<vpc::ArmTask> tasks;
-  std::vector<vpc::ArmModel<double>> models;
-  std::vector<vpc::SimulatedTarget> targets;
-  explicit IbvsTwoArms(const vpc::VecX& q_star) {
-    for (int a = 0; a < 2; ++a) {
-      vpc::ArmModel<double> m = pr2_arm(a == 0 ? "r" : "l");
-      const vpc::SquareTarget t = target_at(m, pr2_urdf(q_star, a));
-      tasks.push_back({m, t.s_star, t.z_star});
-      targets.push_back({t.base_points, {}});
-      models.push_back(m);
-    }
-  }
-};
+using vpc::test::TwoPr2Arms;
 
 // What a closed loop of a controller (VPC or IBVS) did, in the simulator's ground truth.
 struct Outcome {
@@ -42,7 +25,7 @@ struct Outcome {
 
 template <typename Controller>
 Outcome run(Controller& c,
-            IbvsTwoArms& s,
+            const TwoPr2Arms& s,
             const std::vector<vpc::VecX>& q0,
             const vpc::Obstacle& branch,
             double seconds) {
@@ -51,12 +34,10 @@ Outcome run(Controller& c,
   const vpc::DistanceSet set({&s.models[0], &s.models[1]}, {branch});
   Outcome o;
   for (double t = 0.0; t < seconds; t += 0.05) {
-    std::vector<vpc::ArmMeasurement> m;
+    const std::vector<vpc::ArmMeasurement> m = s.measure(sim);
     o.error = 0.0;
-    for (vpc::Index a = 0; a < 2; ++a) {
-      const vpc::CameraMeasurement cm = sim.measure(a);
-      m.push_back({sim.q(a), cm.s, cm.z});
-      o.error = std::max(o.error, (cm.s - s.tasks[std::size_t(a)].s_star).cwiseAbs().maxCoeff());
+    for (std::size_t a = 0; a < 2; ++a) {
+      o.error = std::max(o.error, (m[a].s - s.tasks[a].s_star).cwiseAbs().maxCoeff());
     }
     if (o.error <= 1e-4) break;
     const vpc::StepResult r = c.step(m, sim.time());
@@ -82,19 +63,17 @@ Outcome run(Controller& c,
 // Section 5.5: IBVS leaves the joint limits and passes the branch within d_min, and stalls;
 // VPC converges with every constraint held.
 TEST(IbvsController, HandlesNoConstraintWhereVpcHoldsThemAll) {
-  IbvsTwoArms s(vpc::pr2_paper_q_star_5_5());
-  const vpc::VecX qi = vpc::paper_to_urdf(vpc::pr2_paper_q_init_5_5());
-  const std::vector<vpc::VecX> q0 = {qi.head(7), qi.tail(7)};
+  const TwoPr2Arms s(vpc::pr2_paper_q_star_5_5(), vpc::pr2_paper_q_init_5_5());
   const vpc::Obstacle branch = vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0);
   vpc::IbvsController ibvs(s.tasks);
-  const Outcome i = run(ibvs, s, q0, branch, 20.0);
+  const Outcome i = run(ibvs, s, s.q0, branch, 20.0);
   EXPECT_LT(i.joint_margin, -0.1);
   EXPECT_LT(i.closest_obstacle, 0.1);
   EXPECT_GT(i.error, 1e-2);
   vpc::ControllerOptions co;
   co.max_time_s = 30.0;
   vpc::VpcController vpc_controller(s.tasks, {branch}, vpc::VpcOptions{}, co);
-  const Outcome v = run(vpc_controller, s, q0, branch, 20.0);
+  const Outcome v = run(vpc_controller, s, s.q0, branch, 20.0);
   EXPECT_LE(v.error, 1e-4);
   EXPECT_GE(v.closest_obstacle, 0.1 - 1e-6);
   EXPECT_GE(v.joint_margin, -1e-9);
@@ -105,7 +84,7 @@ TEST(IbvsController, HandlesNoConstraintWhereVpcHoldsThemAll) {
 // Started near its goal, with nothing in the way, IBVS converges.
 TEST(IbvsController, ConvergesNearItsGoal) {
   const vpc::VecX q_star = vpc::paper_to_urdf(vpc::pr2_paper_q_star_5_2());
-  IbvsTwoArms s(vpc::pr2_paper_q_star_5_2());
+  const TwoPr2Arms s;
   const std::vector<vpc::VecX> q0 = {q_star.head(7) + vpc::VecX::Constant(7, -0.05),
                                      q_star.tail(7) + vpc::VecX::Constant(7, -0.05)};
   vpc::IbvsController ibvs(s.tasks);
@@ -114,14 +93,13 @@ TEST(IbvsController, ConvergesNearItsGoal) {
 }
 
 TEST(IbvsController, ItsCommandIsTheResolvedRateAndABadMeasurementIsAStatus) {
-  IbvsTwoArms s(vpc::pr2_paper_q_star_5_2());
+  const TwoPr2Arms s;
   vpc::IbvsOptions io;
   io.gain = 2.0;
   vpc::IbvsController ibvs(s.tasks, vpc::VpcOptions{}, io);
   vpc::Simulator sim(s.models, s.targets);
-  sim.reset({vpc::VecX::Zero(7), vpc::VecX::Zero(7)});
-  std::vector<vpc::ArmMeasurement> m;
-  for (vpc::Index a = 0; a < 2; ++a) m.push_back({sim.q(a), sim.measure(a).s, sim.measure(a).z});
+  sim.reset(s.q0);
+  std::vector<vpc::ArmMeasurement> m = s.measure(sim);
   const vpc::StepResult r = ibvs.step(m, 0.0);
   vpc::ResolvedRate rr(s.models[1], 4);
   EXPECT_EQ(r.command[1],

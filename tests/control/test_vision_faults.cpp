@@ -20,24 +20,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// The two PR2 arms of section 5.2 at q = 0, their targets seen at the paper's q*.
-struct VisionFaultScene {
-  std::vector<vpc::ArmTask> tasks;
-  std::vector<vpc::ArmModel<double>> models;
-  std::vector<vpc::SimulatedTarget> targets;
-  std::vector<vpc::VecX> q0;
-  VisionFaultScene() {
-    const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
-    for (int a = 0; a < 2; ++a) {
-      vpc::ArmModel<double> m = vpc::test::pr2_arm(a == 0 ? "r" : "l");
-      const vpc::SquareTarget t = vpc::test::target_at(m, vpc::test::pr2_urdf(q_star, a));
-      tasks.push_back({m, t.s_star, t.z_star});
-      targets.push_back({t.base_points, {}});
-      models.push_back(m);
-      q0.push_back(vpc::VecX::Zero(7));
-    }
-  }
-};
+using vpc::test::TwoPr2Arms;
 
 // A step's evaluation cap, not wall time, so that a run takes the same path on any machine.
 vpc::ControllerOptions vision_fault_options() {
@@ -64,7 +47,7 @@ struct VisionFaultRun {
 
 // Runs the controller against the simulator for `duration`, the camera faults applied to the
 // true measurement; converged: every arm's true feature error <= 1e-4.
-VisionFaultRun vision_fault_loop(const VisionFaultScene& s,
+VisionFaultRun vision_fault_loop(const TwoPr2Arms& s,
                                  const vpc::ControllerOptions& co,
                                  const VisionFaultCamera& camera,
                                  double duration) {
@@ -147,7 +130,7 @@ void nan_arm0_target(std::size_t a, int k, vpc::ArmMeasurement& m) {
 // arms go on and reach their targets with every constraint held; given as NaN, every step of the
 // occlusion is InvalidInput with a zero command and the arms stand still.
 TEST(VisionFaults, ATargetOccludedForTenPeriodsIsStillReachedOnPrediction) {
-  const VisionFaultScene s;
+  const TwoPr2Arms s;
   const VisionFaultRun clean = vision_fault_loop(s, vision_fault_options(), {}, 10.0);
   ASSERT_TRUE(clean.converged);
   ASSERT_GT(clean.time_to_converge, 2.0 * kOcclusionStart * 0.05);  // the occlusion is mid-way
@@ -192,7 +175,7 @@ TEST(VisionFaults, ATargetOccludedForTenPeriodsIsStillReachedOnPrediction) {
 
 // Two of four points hidden for 40 periods: the step mixes measured and predicted points.
 TEST(VisionFaults, HalfATargetHiddenIsPredictedPointByPoint) {
-  const VisionFaultScene s;
+  const TwoPr2Arms s;
   const auto hide_two = [](std::size_t a, int k, vpc::ArmMeasurement& m) {
     if (a != 1 || k < 10 || k >= 50) return;
     m.seen = {true, false, true, false};
@@ -212,7 +195,7 @@ TEST(VisionFaults, HalfATargetHiddenIsPredictedPointByPoint) {
 // reported, replaced by its prediction, the command near that of the fault-free run. Without it,
 // the jump enters the step and throws the command far off.
 TEST(VisionFaults, ASingleOutlierJumpIsGatedAndReported) {
-  const VisionFaultScene s;
+  const TwoPr2Arms s;
   constexpr int kJump = 15;
   const auto jump = [](std::size_t a, int k, vpc::ArmMeasurement& m) {
     if (a == 0 && k == kJump) m.s(4) += 0.3;
@@ -247,7 +230,7 @@ TEST(VisionFaults, ASingleOutlierJumpIsGatedAndReported) {
 // then arm 0 holds (TargetLost, zero command) while arm 1 goes on; when the target is seen
 // again arm 0 resumes and both converge.
 TEST(VisionFaults, ATargetLostBeyondTheLimitHoldsItsArmAndTheOtherGoesOn) {
-  const VisionFaultScene s;
+  const TwoPr2Arms s;
   vpc::ControllerOptions co = vision_fault_options();
   co.max_lost_periods = 3;
   const auto hide = [](std::size_t a, int k, vpc::ArmMeasurement& m) {
@@ -278,15 +261,11 @@ TEST(VisionFaults, ATargetLostBeyondTheLimitHoldsItsArmAndTheOtherGoesOn) {
 
 // Without a prediction (the first step) an unseen point cannot be filled in: that arm holds.
 TEST(VisionFaults, AnUnseenPointWithoutAPredictionHoldsItsArm) {
-  const VisionFaultScene s;
+  const TwoPr2Arms s;
   vpc::VpcController controller(s.tasks, {}, vpc::VpcOptions{}, vision_fault_options());
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
-  std::vector<vpc::ArmMeasurement> m;
-  for (vpc::Index a = 0; a < 2; ++a) {
-    const vpc::CameraMeasurement cm = sim.measure(a);
-    m.push_back({sim.q(a), cm.s, cm.z});
-  }
+  std::vector<vpc::ArmMeasurement> m = s.measure(sim);
   m[1].seen = {true, true, false, true};
   const vpc::StepResult r = controller.step(m, 0.0);
   EXPECT_EQ(r.status, vpc::StepStatus::TargetLost) << r.message;
@@ -297,7 +276,7 @@ TEST(VisionFaults, AnUnseenPointWithoutAPredictionHoldsItsArm) {
 }
 
 TEST(VisionFaults, OptionsAndMasksAreValidated) {
-  const VisionFaultScene s;
+  const TwoPr2Arms s;
   const auto rejects = [&](const vpc::ControllerOptions& co, const std::string& field) {
     try {
       vpc::VpcController c(s.tasks, {}, vpc::VpcOptions{}, co);
@@ -322,11 +301,7 @@ TEST(VisionFaults, OptionsAndMasksAreValidated) {
   vpc::VpcController controller(s.tasks, {}, vpc::VpcOptions{}, vision_fault_options());
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
-  std::vector<vpc::ArmMeasurement> m;
-  for (vpc::Index a = 0; a < 2; ++a) {
-    const vpc::CameraMeasurement cm = sim.measure(a);
-    m.push_back({sim.q(a), cm.s, cm.z});
-  }
+  std::vector<vpc::ArmMeasurement> m = s.measure(sim);
   m[0].seen = {true, false, true};
   vpc::StepResult r = controller.step(m, 0.0);
   EXPECT_EQ(r.status, vpc::StepStatus::InvalidInput);
@@ -351,7 +326,7 @@ TEST(VisionFaults, OptionsAndMasksAreValidated) {
 
 // Latency: the camera delivers each measurement `delay` periods late. With its capture time the
 // controller brings it forward with the commands applied since; without, it takes it as now.
-VisionFaultRun vision_fault_delayed_loop(const VisionFaultScene& s, int delay, bool stamped) {
+VisionFaultRun vision_fault_delayed_loop(const TwoPr2Arms& s, int delay, bool stamped) {
   std::vector<std::vector<vpc::VecX>> seen_s(2), seen_z(2);
   const double dt = vpc::VpcOptions{}.dt;
   const auto late = [&, delay, stamped, dt](std::size_t a, int k, vpc::ArmMeasurement& m) {
@@ -366,7 +341,7 @@ VisionFaultRun vision_fault_delayed_loop(const VisionFaultScene& s, int delay, b
 }
 
 TEST(VisionFaults, ALateMeasurementIsBroughtForwardToTheStepTime) {
-  const VisionFaultScene s;
+  const TwoPr2Arms s;
   const VisionFaultRun clean = vision_fault_loop(s, vision_fault_options(), {}, 12.0);
   ASSERT_TRUE(clean.converged);
   for (const int delay : {1, 2}) {
@@ -396,11 +371,7 @@ TEST(VisionFaults, ALateMeasurementIsBroughtForwardToTheStepTime) {
     const double dt = c.dt();
     std::vector<std::vector<vpc::ArmMeasurement>> captured;
     for (int k = 0; k < 6; ++k) {
-      captured.emplace_back();
-      for (vpc::Index a = 0; a < 2; ++a) {
-        const vpc::CameraMeasurement cm = sim.measure(a);
-        captured.back().push_back({sim.q(a), cm.s, cm.z});
-      }
+      captured.push_back(s.measure(sim));
       std::vector<vpc::ArmMeasurement> m = captured[static_cast<std::size_t>(std::max(0, k - 2))];
       for (std::size_t a = 0; a < 2; ++a) {
         m[a].q = sim.q(static_cast<vpc::Index>(a));
@@ -420,11 +391,7 @@ TEST(VisionFaults, ALateMeasurementIsBroughtForwardToTheStepTime) {
   vpc::VpcController controller(s.tasks, {}, vpc::VpcOptions{}, vision_fault_options());
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
-  std::vector<vpc::ArmMeasurement> m;
-  for (vpc::Index a = 0; a < 2; ++a) {
-    const vpc::CameraMeasurement cm = sim.measure(a);
-    m.push_back({sim.q(a), cm.s, cm.z});
-  }
+  std::vector<vpc::ArmMeasurement> m = s.measure(sim);
   m[1].captured_at = 0.01;
   vpc::StepResult r = controller.step(m, 0.0);
   EXPECT_EQ(r.status, vpc::StepStatus::InvalidInput);

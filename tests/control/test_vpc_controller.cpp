@@ -13,36 +13,14 @@
 
 namespace {
 
+using vpc::test::ArmScene;
 using vpc::test::pr2_arm;
 using vpc::test::pr2_urdf;
 using vpc::test::target_at;
-
-struct Scene {
-  std::vector<vpc::ArmTask> tasks;
-  std::vector<vpc::SimulatedTarget> targets;
-  std::vector<vpc::ArmModel<double>> models;
-  std::vector<vpc::VecX> q0;
-};
-
-void add_arm(Scene& s, vpc::ArmModel<double> model, const vpc::VecX& q0, const vpc::VecX& q_star) {
-  const vpc::SquareTarget t = target_at(model, q_star);
-  s.tasks.push_back({model, t.s_star, t.z_star});
-  s.targets.push_back({t.base_points, {}});
-  s.models.push_back(std::move(model));
-  s.q0.push_back(q0);
-}
-
-// Both PR2 arms at q = 0, with the targets of section 5.2.
-Scene section_5_2() {
-  Scene s;
-  const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
-  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(q_star, 0));
-  add_arm(s, pr2_arm("l"), vpc::VecX::Zero(7), pr2_urdf(q_star, 1));
-  return s;
-}
+using vpc::test::TwoPr2Arms;
 
 // Checks every constraint of the options on the ground-truth records of a run.
-void expect_safe(const vpc::ClosedLoopResult& r, const vpc::VpcOptions& o, const Scene& s) {
+void expect_safe(const vpc::ClosedLoopResult& r, const vpc::VpcOptions& o, const ArmScene& s) {
   ASSERT_FALSE(r.records.empty());
   for (const vpc::LoopRecord& rec : r.records) {
     for (std::size_t a = 0; a < rec.dq.size(); ++a) {
@@ -66,7 +44,7 @@ vpc::ControllerOptions deterministic() {
   return co;
 }
 
-vpc::ClosedLoopResult run(Scene& s,
+vpc::ClosedLoopResult run(const ArmScene& s,
                           const std::vector<vpc::Obstacle>& obstacles,
                           const vpc::VpcOptions& o,
                           double duration,
@@ -80,8 +58,8 @@ vpc::ClosedLoopResult run(Scene& s,
 }
 
 TEST(VpcController, OneArmConvergesFromADistantPose) {
-  Scene s;
-  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+  ArmScene s;
+  s.add_arm(pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
   vpc::VpcOptions o;
   const auto r = run(s, {}, o, 8.0);
   EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
@@ -90,7 +68,7 @@ TEST(VpcController, OneArmConvergesFromADistantPose) {
 }
 
 TEST(VpcController, TwoPr2ArmsConvergeSafelyInSection52) {
-  Scene s = section_5_2();
+  const TwoPr2Arms s;
   vpc::VpcOptions o;
   const auto r = run(s, {}, o, 12.0);
   EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
@@ -102,7 +80,7 @@ TEST(VpcController, TwoPr2ArmsConvergeSafelyInSection52) {
 // previous plan unshifted is the better start: the loop takes it, solves the approach in fewer
 // evaluations (an evaluation cap, so the counts do not depend on the machine) and stays safe.
 TEST(VpcController, UnshiftedWarmStartShortensTheApproachSolves) {
-  Scene s = section_5_2();
+  const TwoPr2Arms s;
   vpc::VpcOptions o;
   o.input_rate_weight = 1e-4;
   const auto approach = [&](bool unshifted, long* starts) {
@@ -136,9 +114,9 @@ TEST(VpcController, UnshiftedWarmStartShortensTheApproachSolves) {
 // The paper's point obstacle lies under the straight path of the section 5.1 goal (the right
 // arm swings over it 8 cm above): it is gone around with d >= d_min.
 TEST(VpcController, GoesAroundAnObstacleOnThePath) {
-  Scene s;
+  ArmScene s;
   const vpc::VecX q_star = pr2_urdf(vpc::pr2_paper_q_star_5_1(), 0);
-  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), q_star);
+  s.add_arm(pr2_arm("r"), vpc::VecX::Zero(7), q_star);
   const std::vector<vpc::Obstacle> obstacles = {
       vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
   vpc::VpcOptions o;
@@ -165,8 +143,8 @@ TEST(VpcController, GoesAroundAnObstacleOnThePath) {
 // With the later steps bounded like the first one, the terminal constraint cannot be met from
 // far away: the controller says so, and its command is still safe.
 TEST(VpcController, UnreachableTerminalConstraintIsReported) {
-  Scene s;
-  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+  ArmScene s;
+  s.add_arm(pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
   vpc::VpcOptions o;
   o.velocity_bound_later = 0.2;
   o.terminal_tolerance = 1e-3;
@@ -187,8 +165,8 @@ TEST(VpcController, UnreachableTerminalConstraintIsReported) {
 }
 
 TEST(VpcController, InvalidMeasurementGivesStatusAndZeroCommand) {
-  Scene s;
-  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+  ArmScene s;
+  s.add_arm(pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
   vpc::VpcController controller(s.tasks, {}, vpc::VpcOptions{});
   std::vector<vpc::ArmMeasurement> m(1);
   m[0].q = vpc::VecX::Zero(6);
@@ -210,8 +188,8 @@ TEST(VpcController, InvalidMeasurementGivesStatusAndZeroCommand) {
 // A state that already violates a joint limit: no prediction can repair it safely; the step
 // says which joint and stops the arms.
 TEST(VpcController, InfeasibleStateGivesZeroCommand) {
-  Scene s;
-  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+  ArmScene s;
+  s.add_arm(pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
   vpc::VpcController controller(s.tasks, {}, vpc::VpcOptions{}, deterministic());
   vpc::Simulator sim(s.models, s.targets);
   vpc::VecX q = vpc::VecX::Zero(7);
@@ -232,8 +210,8 @@ TEST(VpcController, InfeasibleStateGivesZeroCommand) {
 TEST(VpcController, FirstInputKeepsTheNextJointStateInsideItsLimits) {
   for (const int evaluations : {1, 60}) {
     SCOPED_TRACE("max_evaluations = " + std::to_string(evaluations));
-    Scene s;
-    add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
+    ArmScene s;
+    s.add_arm(pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0));
     vpc::ControllerOptions co = deterministic();
     co.solver.max_evaluations = evaluations;
     const vpc::VpcOptions o;
@@ -260,13 +238,13 @@ TEST(VpcController, FirstInputKeepsTheNextJointStateInsideItsLimits) {
 // against the limit for many periods, and the ground truth never crosses it by more than
 // rounding (the solver alone leaves it up to 1e-12 rad beyond, and up to its tolerance).
 TEST(VpcController, PressingAgainstAJointLimitNeverCrossesIt) {
-  Scene s;
+  ArmScene s;
   const vpc::ArmModel<double> model = pr2_arm("r");
   vpc::VecX q_star = pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0);
   q_star(3) = model.upper_limits()(3) + 0.3;
   vpc::VecX q0 = q_star;
   q0(3) = model.upper_limits()(3) - 0.02;
-  add_arm(s, model, q0, q_star);
+  s.add_arm(model, q0, q_star);
   const vpc::ClosedLoopResult r = run(s, {}, vpc::VpcOptions{}, 1.5);
   int pressing = 0;
   for (const vpc::LoopRecord& rec : r.records) {
@@ -279,13 +257,10 @@ TEST(VpcController, PressingAgainstAJointLimitNeverCrossesIt) {
 
 // Any number of arms: the two PR2 arms and a third, smaller arm above them.
 TEST(VpcController, ThreeArmsShareTheWorkspace) {
-  Scene s;
-  const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
-  add_arm(s, pr2_arm("r"), vpc::VecX::Zero(7), pr2_urdf(q_star, 0));
-  add_arm(s, pr2_arm("l"), vpc::VecX::Zero(7), pr2_urdf(q_star, 1));
+  TwoPr2Arms s;
   auto third = vpc::ArmModel<double>::from_urdf_file(vpc::test::models_dir() + "/third_arm.urdf",
                                                      "torso_lift_link", "c_camera_optical_frame");
-  add_arm(s, third, vpc::VecX::Zero(3), vpc::Vec3(0.2, 0.2, -0.3));
+  s.add_arm(third, vpc::VecX::Zero(3), vpc::Vec3(0.2, 0.2, -0.3));
   vpc::VpcOptions o;
   const auto r = run(s, {}, o, 12.0);
   EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
@@ -308,10 +283,7 @@ TEST(VpcController, TheFirstStepStartsFromTheResolvedRateCommand) {
                         {"5.5", vpc::pr2_paper_q_init_5_5(), vpc::pr2_paper_q_star_5_5(), true}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    Scene s;
-    const vpc::VecX qi = vpc::paper_to_urdf(c.q_init), qs = vpc::paper_to_urdf(c.q_star);
-    add_arm(s, pr2_arm("r"), qi.head(7), qs.head(7));
-    add_arm(s, pr2_arm("l"), qi.tail(7), qs.tail(7));
+    const TwoPr2Arms s(c.q_star, c.q_init);
     std::vector<vpc::Obstacle> obstacles;
     if (c.obstacle) obstacles.push_back(vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0));
     for (const auto cold : {vpc::ColdStart::ResolvedRate, vpc::ColdStart::Zero}) {
@@ -321,9 +293,7 @@ TEST(VpcController, TheFirstStepStartsFromTheResolvedRateCommand) {
       vpc::VpcController controller(s.tasks, obstacles, vpc::VpcOptions{}, co);
       vpc::Simulator sim(s.models, s.targets);
       sim.reset(s.q0);
-      std::vector<vpc::ArmMeasurement> m;
-      for (vpc::Index a = 0; a < 2; ++a)
-        m.push_back({sim.q(a), sim.measure(a).s, sim.measure(a).z});
+      const std::vector<vpc::ArmMeasurement> m = s.measure(sim);
       const vpc::StepResult r = controller.step(m, 0.0);
       EXPECT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
       EXPECT_LE(r.max_violation, 1e-6);
@@ -345,7 +315,7 @@ TEST(VpcController, TheFirstStepStartsFromTheResolvedRateCommand) {
 // fruit after fruit; the other arm keeps its warm start, and the step after each switch costs no
 // more evaluations than a cold step of a new controller from the same state.
 TEST(VpcController, LiveTargetsArePickedOneAfterAnotherWithoutRebuilding) {
-  Scene s = section_5_2();
+  const TwoPr2Arms s;
   const vpc::VecX q_star = pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0);
   std::vector<vpc::SquareTarget> fruit;  // the right arm's sequence: three goals near q*
   for (const double shift : {0.0, 0.15, -0.15}) {
@@ -362,12 +332,11 @@ TEST(VpcController, LiveTargetsArePickedOneAfterAnotherWithoutRebuilding) {
   int reached = 1, switch_steps = 0;
   double t_switch = 0.0;
   for (int k = 0; k < 400 && next <= fruit.size(); ++k) {
-    std::vector<vpc::ArmMeasurement> m;
+    std::vector<vpc::ArmMeasurement> m = s.measure(sim);
     double error = 0.0;
     for (vpc::Index a = 0; a < 2; ++a) {
-      const vpc::CameraMeasurement cm = sim.measure(a);
-      m.push_back({sim.q(a), cm.s, cm.z});
-      error = std::max(error, (cm.s - controller.problem().task(a).s_star).cwiseAbs().maxCoeff());
+      const vpc::VecX& s_a = m[static_cast<std::size_t>(a)].s;
+      error = std::max(error, (s_a - controller.problem().task(a).s_star).cwiseAbs().maxCoeff());
     }
     bool switched = false;
     if (error <= 1e-3 && sim.time() > t_switch + 0.2) {
@@ -403,7 +372,7 @@ TEST(VpcController, LiveTargetsArePickedOneAfterAnotherWithoutRebuilding) {
 // Live obstacles: a branch appears between two steps; the controller keeps its plan as the
 // warm start, and every row of the new obstacle holds from the next step on.
 TEST(VpcController, AnObstacleAddedBetweenStepsKeepsTheWarmStartAndIsAvoided) {
-  Scene s = section_5_2();
+  const TwoPr2Arms s;
   const vpc::VpcOptions o;
   vpc::VpcController controller(s.tasks, {}, o, deterministic());
   vpc::Simulator sim(s.models, s.targets);
@@ -417,8 +386,7 @@ TEST(VpcController, AnObstacleAddedBetweenStepsKeepsTheWarmStartAndIsAvoided) {
       controller.set_obstacles({branch});
       EXPECT_TRUE(controller.has_plan());
     }
-    std::vector<vpc::ArmMeasurement> m;
-    for (vpc::Index a = 0; a < 2; ++a) m.push_back({sim.q(a), sim.measure(a).s, sim.measure(a).z});
+    const std::vector<vpc::ArmMeasurement> m = s.measure(sim);
     const long unshifted = controller.counters().unshifted_starts;
     const vpc::StepResult r = controller.step(m, sim.time());
     ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
@@ -442,7 +410,7 @@ TEST(VpcController, AnObstacleAddedBetweenStepsKeepsTheWarmStartAndIsAvoided) {
 
 // The paper's literal problem is one call away: its cost alone, every row, every input free.
 TEST(VpcController, ThePaperExactPresetSolvesTheLiteralProblem) {
-  Scene s = section_5_2();
+  const TwoPr2Arms s;
   vpc::VpcConfiguration paper = vpc::paper_exact();
   EXPECT_EQ(paper.problem.input_weight, 0.0);
   EXPECT_EQ(paper.problem.input_rate_weight, 0.0);
@@ -465,7 +433,7 @@ TEST(VpcController, ThePaperExactPresetSolvesTheLiteralProblem) {
 // on after it held one for the dwell time; the run converges only once every arm holds its last
 // target (not at the switch to it), and every reach time is recorded, in order.
 TEST(ClosedLoop, TargetSequencesArePickedInOrderAfterTheDwell) {
-  Scene s = section_5_2();
+  const TwoPr2Arms s;
   const vpc::VecX q_star = vpc::pr2_paper_q_star_5_2();
   std::vector<std::vector<vpc::SequenceTarget>> sequences(2);
   for (int a = 0; a < 2; ++a) {

@@ -1,8 +1,10 @@
 // Shared set-up of the tests and benchmarks: the PR2 arms of models/pr2_arms.urdf, the paper's
-// configurations in the model's convention, and square targets at z* = 1 m in front of a camera.
+// configurations in the model's convention, square targets at z* = 1 m in front of a camera, and
+// the scene of the closed-loop tests (the two PR2 arms of section 5.2 and their targets).
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <vpc/vpc.hpp>
@@ -33,5 +35,49 @@ inline SquareTarget target_at(const ArmModel<double>& model,
 inline VecX pr2_urdf(const VecX& paper14, int arm) {
   return paper_to_urdf(paper14).segment(7 * arm, 7);
 }
+
+/// Arms with their tasks, simulated targets and start joints: what a controller and a Simulator
+/// of a closed-loop test are built from (index a of each vector is arm a).
+struct ArmScene {
+  std::vector<ArmTask> tasks;
+  std::vector<ArmModel<double>> models;
+  std::vector<SimulatedTarget> targets;
+  std::vector<VecX> q0;  ///< start joints (URDF convention)
+
+  /// Adds an arm that starts at q_start and whose target is seen at q_star (URDF convention).
+  void add_arm(ArmModel<double> model, const VecX& q_start, const VecX& q_star) {
+    const SquareTarget t = target_at(model, q_star);
+    tasks.push_back({model, t.s_star, t.z_star});
+    targets.push_back({t.base_points, {}});
+    models.push_back(std::move(model));
+    q0.push_back(q_start);
+  }
+
+  /// The measurement of every arm of `sim` now: its joints, true features and depths (every
+  /// point seen, captured now).
+  std::vector<ArmMeasurement> measure(Simulator& sim) const {
+    std::vector<ArmMeasurement> m;
+    for (Index a = 0; a < sim.arms(); ++a) {
+      const CameraMeasurement cm = sim.measure(a);
+      m.push_back({sim.q(a), cm.s, cm.z});
+    }
+    return m;
+  }
+};
+
+/// The two PR2 arms of sections 5.2-5.5 (arm 0 = right, 1 = left), their targets seen at q_star
+/// (paper convention, 14 values). Start: q = 0, or q_init (paper convention, 14 values).
+struct TwoPr2Arms : ArmScene {
+  explicit TwoPr2Arms(const VecX& q_star = pr2_paper_q_star_5_2()) {
+    for (int a = 0; a < 2; ++a) {
+      add_arm(pr2_arm(a == 0 ? "r" : "l"), VecX::Zero(7), pr2_urdf(q_star, a));
+    }
+  }
+  TwoPr2Arms(const VecX& q_star, const VecX& q_init) {
+    for (int a = 0; a < 2; ++a) {
+      add_arm(pr2_arm(a == 0 ? "r" : "l"), pr2_urdf(q_init, a), pr2_urdf(q_star, a));
+    }
+  }
+};
 
 }  // namespace vpc::test

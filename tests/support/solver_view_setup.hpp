@@ -24,15 +24,8 @@ struct TwoArmsAtRest {
   detail::SolverView view;
 
   static VpcProblem make(const VpcOptions& options) {
-    const VecX q_star = pr2_paper_q_star_5_2();
-    std::vector<ArmTask> tasks;
-    for (int a = 0; a < 2; ++a) {
-      ArmModel<double> m = pr2_arm(a == 0 ? "r" : "l");
-      const SquareTarget t = target_at(m, pr2_urdf(q_star, a));
-      tasks.push_back({m, t.s_star, t.z_star});
-    }
-    return VpcProblem(tasks, {Obstacle::sphere(Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")},
-                      options);
+    return VpcProblem(TwoPr2Arms().tasks,
+                      {Obstacle::sphere(Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")}, options);
   }
   explicit TwoArmsAtRest(const VpcOptions& options = {})
       : problem(make(options)), ws(problem), pre(problem.variables()), view(problem, ws) {
