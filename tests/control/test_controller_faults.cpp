@@ -647,17 +647,12 @@ TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
         m[static_cast<std::size_t>(a)].s = cm.s;
         m[static_cast<std::size_t>(a)].z = cm.z;
       }
-      const bool counted = k >= 2;
-      if (counted) {
-        g_news = 0;
-        Eigen::internal::set_is_malloc_allowed(false);
-        g_count_news = true;
-      }
-      controller.step(m, sim.time(), r);
-      g_count_news = false;
-      Eigen::internal::set_is_malloc_allowed(true);
-      if (counted) {
-        EXPECT_EQ(g_news.load(), 0) << "step " << k << ": " << r.message;
+      const auto step = [&] { controller.step(m, sim.time(), r); };
+      if (k < 2) {
+        step();
+      } else {
+        const long news = count_allocations(step);
+        EXPECT_EQ(news, 0) << "step " << k << ": " << r.message;
         EXPECT_NE(r.solver_status, vpc::SolverStatus::CallbackError) << r.message;
         EXPECT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
       }
@@ -689,17 +684,12 @@ TEST(ControllerAllocation, AStepOnPredictedPointsAllocatesNothing) {
       m[static_cast<std::size_t>(a)].z = cm.z;
     }
     m[0].seen[1] = k == 0;  // point 2 of arm 1 hidden after the first step
-    const bool counted = k >= 2;
-    if (counted) {
-      g_news = 0;
-      Eigen::internal::set_is_malloc_allowed(false);
-      g_count_news = true;
-    }
-    controller.step(m, sim.time(), r);
-    g_count_news = false;
-    Eigen::internal::set_is_malloc_allowed(true);
-    if (counted) {
-      EXPECT_EQ(g_news.load(), 0) << "step " << k << ": " << r.message;
+    const auto step = [&] { controller.step(m, sim.time(), r); };
+    if (k < 2) {
+      step();
+    } else {
+      const long news = count_allocations(step);
+      EXPECT_EQ(news, 0) << "step " << k << ": " << r.message;
       EXPECT_EQ(r.predicted_points, 1) << r.message;
       EXPECT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
     }

@@ -1,7 +1,8 @@
 /// @file
 /// @brief Makes heap allocations observable in one test executable: Eigen's own allocations
 /// (EIGEN_RUNTIME_NO_MALLOC, with eigen_assert throwing) and every global operator new while
-/// g_count_news is set. Include it first, before any Eigen header, in exactly one file of a test.
+/// g_count_news is set, and count_allocations(), which counts them over one call. Include it first,
+/// before any Eigen header, in exactly one file of a test.
 #pragma once
 
 #define EIGEN_RUNTIME_NO_MALLOC
@@ -15,9 +16,33 @@
 #include <cstdlib>
 #include <new>
 
+#include <Eigen/Core>
+
 namespace {
 std::atomic<bool> g_count_news{false};  ///< count operator new calls while true.
 std::atomic<long> g_news{0};            ///< operator new calls counted.
+
+/// @brief Calls f() with every operator new counted and Eigen's heap allocations refused (one
+/// throws std::logic_error through eigen_assert); both end when f returns or throws.
+/// @return the operator new calls made during f().
+template <typename F>
+long count_allocations(F&& f) {
+  struct Counting {
+    Counting() {
+      g_news = 0;
+      Eigen::internal::set_is_malloc_allowed(false);
+      g_count_news = true;
+    }
+    ~Counting() {
+      g_count_news = false;
+      Eigen::internal::set_is_malloc_allowed(true);
+    }
+    Counting(const Counting&) = delete;
+    Counting& operator=(const Counting&) = delete;
+  } counting;
+  f();
+  return g_news.load();
+}
 }  // namespace
 
 void* operator new(std::size_t size) {
