@@ -1,1 +1,1 @@
-vpc_add_tests(test_input_validation.cpp)
+vpc_add_tests(test_input_validation.cpp test_input_validation_scene.cpp)
