@@ -41,4 +41,13 @@ class Random {
   std::mt19937 gen_;
 };
 
+/// A random unit vector: a point of the unit ball, away from its centre, normalised.
+inline Eigen::Vector3d random_direction(Random& rng) {
+  Eigen::Vector3d v;
+  do {
+    v = rng.vec3(-1, 1);
+  } while (v.norm() < 0.1 || v.norm() > 1.0);
+  return v.normalized();
+}
+
 }  // namespace vpc::test
