@@ -11,6 +11,7 @@ import sys
 
 from bench_table import (algorithm_table, all_table, by_scenario, controller_table, ipopt_table,
                          scaling_entries, scaling_table, slsqp_rows_table, step_ms)
+from machine import cpu_model, machine_line
 
 
 def fit_slope(points):
@@ -153,26 +154,13 @@ def strategies(results):
     return "\n".join(f"- {line}" for line in out)
 
 
-def cpu_model():
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as f:
-            for line in f:
-                if line.lower().startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return None
-
-
-def machine_line(context, reps):
-    model = cpu_model() or "unknown CPU"
-    cores = context.get("num_cpus", "?")
-    mhz = context.get("mhz_per_cpu")
+def bench_machine_line(context, reps):
+    """The machine line of a vpc_bench run, from its context (Google Benchmark's JSON)."""
     date = str(context.get("date", "?"))[:10]  # the day only
     load_avg = context.get("load_avg")
     load = f", load average {', '.join(f'{x:.2f}' for x in load_avg)}" if load_avg else ""
-    return (f"Machine: {model}, {cores} cores" + (f" at {mhz} MHz" if mhz else "") +
-            f"; run of {date}{load}; {reps} repetition(s).")
+    return machine_line(cpu_model("unknown CPU"), context.get("num_cpus", "?"),
+                        f"run of {date}{load}; {reps} repetition(s)", context.get("mhz_per_cpu"))
 
 
 PREAMBLE = """# Benchmarks
@@ -233,7 +221,7 @@ the ratios of one table are the meaningful figures.
 
 def markdown(context, results, figure_rel, slope):
     reps = max((r.repetitions for r in results), default=1)
-    parts = [PREAMBLE, "## Results\n", machine_line(context, reps) + "\n"]
+    parts = [PREAMBLE, "## Results\n", bench_machine_line(context, reps) + "\n"]
     sections = [
         ("Solver strategies", strategies(results)),
         ("Controller step per scenario (ratios of the medians)", controller_table(results)),

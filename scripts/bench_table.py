@@ -410,7 +410,7 @@ def main(argv):
     ap.add_argument("--markdown", help="write the whole benchmarks page here (docs/benchmarks.md)")
     ap.add_argument("--figure", help="write the scaling figure here (docs/figures/step_scaling.png)")
     args = ap.parse_args(argv[1:])
-    from bench_page import machine_line, markdown, scaling_plot, strategies
+    from bench_page import bench_machine_line, markdown, scaling_plot, strategies
     try:
         context, results = load(args.json)
     except (OSError, ValueError) as e:
@@ -428,7 +428,7 @@ def main(argv):
               file=sys.stderr)
         return 0
     reps = max((r.repetitions for r in results), default=1)
-    print(machine_line(context, reps) + "\n")
+    print(bench_machine_line(context, reps) + "\n")
     sections = [
         ("Solver strategies", strategies(results)),
         ("Controller step per scenario", controller_table(results)),

@@ -17,6 +17,8 @@ import platform
 import sys
 from pathlib import Path
 
+from machine import cpu_model, machine_line
+
 
 def fmt(v, spec):
     if v is None or (isinstance(v, float) and math.isnan(v)):
@@ -91,20 +93,6 @@ def ibvs_table(runs):
     return out
 
 
-def machine_line():
-    """One line: the machine (CPU model, cores) and the date the tables were printed."""
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return (f"Machine: {cpu}, {os.cpu_count()} cores; "
-            f"date: {datetime.date.today().isoformat()} (`bash scripts/main.sh`).")
-
-
 def main():
     root = Path(sys.argv[1] if len(sys.argv) > 1 else "results")
     runs = [json.loads(p.read_text()) for p in sorted(root.glob("*/summary.json"))]
@@ -112,7 +100,9 @@ def main():
         print(f"results_table: no */summary.json under {root}", file=sys.stderr)
         return 2
     tables = [t for t in (paper_table(runs), harvest_table(runs), ibvs_table(runs)) if t]
-    print(machine_line() + "\n")
+    cpu = cpu_model(platform.processor() or platform.machine())
+    when = f"date: {datetime.date.today().isoformat()} (`bash scripts/main.sh`)"
+    print(machine_line(cpu, os.cpu_count(), when) + "\n")
     print("\n\n".join("\n".join(t) for t in tables))
     return 0
 
