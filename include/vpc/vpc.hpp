@@ -26,5 +26,6 @@
 #include <vpc/kinematics/urdf_chain.hpp>
 #include <vpc/prediction/feature_predictor.hpp>
 #include <vpc/simulation/closed_loop.hpp>
+#include <vpc/simulation/fault_injection.hpp>
 #include <vpc/simulation/simulator.hpp>
 #include <vpc/simulation/square_target.hpp>
