@@ -4,6 +4,7 @@
 #include <sstream>
 #include <utility>
 
+#include "campaign_faults.hpp"
 #include "json_writer.hpp"
 #include "report_format.hpp"
 
@@ -37,6 +38,78 @@ void counts(JsonWriter& w, const std::string& key, const std::map<std::string, C
   w.end_object();
 }
 
+/// The member `key`: the fault options, the faults injected and the controller's counts.
+void faults(JsonWriter& w, const std::string& key, const Summary& s, const CampaignConfig& c) {
+  const FaultCounts& i = s.faults.injected;
+  const FaultTally& f = s.faults;
+  w.key(key);
+  w.begin_object();
+  w.key("options");
+  w.begin_object(kInline);
+  const JsonWriter::Numbers was = w.set_numbers(JsonWriter::Numbers::Exact);
+  for (const auto& [k, v] : fault_values(c.run)) w.member(k, v);
+  w.set_numbers(was);
+  w.end_object();
+  w.key("injected");
+  w.begin_object(kInline);
+  w.member("frames", i.frames);
+  w.member("occlusions", i.occlusions);
+  w.member("occluded_point_periods", i.occluded_point_periods);
+  w.member("losses", i.losses);
+  w.member("lost_periods", i.lost_periods);
+  w.member("outliers", i.outliers);
+  w.member("delayed_frames", i.delayed_frames);
+  w.member("delay_periods", i.delay_periods);
+  w.end_object();
+  w.key("controller");
+  w.begin_object(kInline);
+  w.member("steps_on_prediction", f.steps_on_prediction);
+  w.member("predicted_points", f.predicted_points);
+  w.member("outliers_rejected", f.outliers_rejected);
+  w.member("held_arms", f.held_arms);
+  w.member("target_lost_steps", f.target_lost_steps);
+  w.end_object();
+  w.end_object();
+}
+
+/// The member `key`: what a merge needs beyond the counts, every number exact.
+void statistics(JsonWriter& w, const std::string& key, const Summary& s) {
+  const JsonWriter::Numbers was = w.set_numbers(JsonWriter::Numbers::Exact);
+  w.key(key);
+  w.begin_object();
+  w.member("sim_time_ns", s.sim_time_ns);
+  w.key("ground_truth");
+  w.begin_object(kInline);
+  w.member("min_d_arms", s.truth.min_d_arms);
+  w.member("min_d_obstacle", s.truth.min_d_obstacle);
+  w.member("min_joint_margin", s.truth.min_joint_margin);
+  w.member("max_abs_dq", s.truth.max_abs_dq);
+  w.member("velocity_bound_arms", s.truth.violations.velocity_bound_arms);
+  w.key("first");
+  if (const auto& first = s.truth.violations.first) {
+    w.begin_object(kInline);
+    w.member("kind", violation_kind_key(first->kind));
+    w.member("value", first->value);
+    w.member("t", first->t);
+    w.end_object();
+  } else {
+    w.null();
+  }
+  w.end_object();
+  w.key("time_to_converge_s");
+  w.numbers(s.time_to_converge);
+  w.key("moving_rms_error");
+  w.numbers(s.moving_rms_error);
+  w.key("moving_final_error");
+  w.numbers(s.moving_final_error);
+  w.key("step_time_us");
+  w.begin_object(kInline);
+  for (const auto& [us, n] : s.step_times.us) w.member(std::to_string(us), n);
+  w.end_object();
+  w.end_object();
+  w.set_numbers(was);
+}
+
 /// Every value of Enum the library names, with its count (0 if absent).
 template <typename Enum>
 std::map<std::string, long> every(const std::map<Enum, long>& m) {
@@ -50,60 +123,49 @@ std::map<std::string, long> every(const std::map<Enum, long>& m) {
 
 }  // namespace
 
-Summary summarize(const std::vector<RunResult>& results) {
-  Summary s;
-  for (const RunResult& r : results) {
-    ++s.runs;
-    if (!r.ok) {
-      ++s.errors[r.error];
-      continue;
-    }
-    ++s.runs_ok;
-    s.runs_succeeded += r.succeeded() ? 1 : 0;
-    s.steps += r.steps;
-    s.truth += r.truth;
-    s.runs_with_violations += r.truth.violations.total() > 0 ? 1 : 0;
-    for (const TargetOutcome& t : r.targets) {
-      ++s.targets;
-      s.targets_reached += t.reached ? 1 : 0;
-      s.moving_targets += t.moving ? 1 : 0;
-      s.moving_reached += t.moving && t.reached ? 1 : 0;
-      if (t.moving) {
-        s.moving_rms_error.push_back(t.rms_error);
-        s.moving_final_error.push_back(t.final_error);
-      }
-      if (t.reached) {
-        s.time_to_converge.push_back(t.time_to_converge);
-      } else {
-        ++s.failure_causes[t.cause];
-        ++s.failure_status[to_string(t.dominant_status)];
-      }
-    }
-    s.step_ms.insert(s.step_ms.end(), r.step_ms.begin(), r.step_ms.end());
-    for (const auto& [k, v] : r.status_counts) s.status_counts[k] += v;
-    for (const auto& [k, v] : r.source_counts) s.source_counts[k] += v;
-    for (const auto& [k, v] : r.zero_reasons) s.zero_reasons[k] += v;
-    s.sim_time += r.sim_time;
+const char* violation_kind_key(app::ViolationKind k) {
+  switch (k) {
+    case app::ViolationKind::ArmDistance:
+      return "arm_distance";
+    case app::ViolationKind::ObstacleDistance:
+      return "obstacle_distance";
+    case app::ViolationKind::JointLimit:
+      return "joint_limit";
+    case app::ViolationKind::VelocityBound:
+      return "velocity_bound";
   }
-  return s;
+  return "unknown";
 }
 
 std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall_time_s) {
   const app::Violations& v = s.truth.violations;
   JsonWriter w(JsonWriter::Numbers::TenDigits);
   w.begin_object();
-  w.member("n", c.n);
+  w.member("n", scenario_count(s.scenarios));
   w.member("seed", c.seed);
+  w.key("scenarios");
+  w.begin_array(kInline);
+  for (const auto& [first, end] : s.scenarios) {
+    w.begin_array(kInline);
+    w.value(first);
+    w.value(end);
+    w.end_array();
+  }
+  w.end_array();
+  w.member("shards", s.shards);
   w.member("jobs", c.jobs);
+  const JsonWriter::Numbers was = w.set_numbers(JsonWriter::Numbers::Exact);
   w.member("duration_per_target_s", c.run.duration);
   w.member("tolerance", c.run.tolerance);
   w.member("tracking_tolerance", c.run.tracking_tolerance);
   w.member("target_motion", c.run.controller.target_motion.has_value());
+  w.member("deadline_s", c.run.controller.max_time_s);
+  w.set_numbers(was);
   w.member("runs", s.runs);
   w.member("runs_completed", s.runs_ok);
   w.member("runs_succeeded", s.runs_succeeded);
   w.member("steps", s.steps);
-  w.member("simulated_time_s", s.sim_time);
+  w.member("simulated_time_s", s.sim_time());
   w.member("targets", s.targets);
   w.member("targets_reached", s.targets_reached);
   w.member("success_rate", s.success_rate());
@@ -143,7 +205,15 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
   w.member("max_abs_dq", s.truth.max_abs_dq);
   w.end_object();
   stats(w, "time_to_converge", s.time_to_converge, {{"median", 0.5}, {"p90", 0.9}, {"max", 1.0}});
-  stats(w, "step_time_ms", s.step_ms, {{"median", 0.5}, {"p99", 0.99}, {"max", 1.0}});
+  w.key("step_time_ms");
+  w.begin_object(kInline);
+  for (const auto& [name, p] :
+       {std::pair<const char*, double>{"median", 0.5}, {"p99", 0.99}, {"max", 1.0}}) {
+    w.member(name, s.step_times.percentile_ms(p));
+  }
+  w.end_object();
+  w.member("deadline_overruns", s.deadline_overruns);
+  faults(w, "faults", s, c);
   counts(w, "status_counts", every(s.status_counts));
   counts(w, "source_counts", every(s.source_counts));
   counts(w, "failure_causes", s.failure_causes);
@@ -151,15 +221,28 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
   counts(w, "zero_command_reasons", s.zero_reasons);
   counts(w, "run_errors", s.errors);
   w.member("wall_time_s", wall_time_s);
+  statistics(w, "statistics", s);
   w.end_object();
   return w.str();
 }
 
+std::string runs_csv_header() {
+  return "run,completed,targets,reached,moving,obstacles,noise_std,steps,sim_time_s,wall_time_s,"
+         "violations,v_d_min,v_joint_limits,v_velocity_bound,min_d_arms,min_d_obstacle,"
+         "min_joint_margin,max_abs_dq,zero_commands,deadline_overruns,occlusions,"
+         "occluded_point_periods,losses,lost_periods,outliers_injected,delayed_frames,"
+         "steps_on_prediction,predicted_points,outliers_rejected,held_arms,target_lost_steps,"
+         "statuses,first_failure,error\n";
+}
+
+std::string targets_csv_header() {
+  return "run,arm,target,moving,reached,time_to_converge_s,start_error,final_error,cause,"
+         "dominant_status\n";
+}
+
 std::string runs_csv(const std::vector<RunResult>& results) {
   std::ostringstream f;
-  f << "run,completed,targets,reached,moving,obstacles,noise_std,steps,sim_time_s,wall_time_s,"
-       "violations,v_d_min,v_joint_limits,v_velocity_bound,min_d_arms,min_d_obstacle,"
-       "min_joint_margin,max_abs_dq,zero_commands,statuses,first_failure,error\n";
+  f << runs_csv_header();
   for (const RunResult& r : results) {
     std::string failure;
     for (const TargetOutcome& t : r.targets) {
@@ -178,21 +261,26 @@ std::string runs_csv(const std::vector<RunResult>& results) {
     }
     const auto zero = r.source_counts.find(CommandSource::Zero);
     const app::Violations& v = r.truth.violations;
+    const FaultCounts& fi = r.faults.injected;
     f << r.index << "," << (r.ok ? 1 : 0) << "," << r.targets.size() << "," << r.reached() << ","
       << r.moving << "," << r.obstacles << "," << num(r.noise_std) << "," << r.steps << ","
       << num(r.sim_time) << "," << num(r.wall_time) << "," << v.total() << "," << v.d_min() << ","
       << v.joint_limits << "," << v.velocity_bound << "," << num(r.truth.min_d_arms) << ","
       << num(r.truth.min_d_obstacle) << "," << num(r.truth.min_joint_margin) << ","
       << num(r.truth.max_abs_dq) << "," << (zero == r.source_counts.end() ? 0L : zero->second)
-      << ",\"" << statuses << "\",\"" << failure << "\",\"" << err << "\"\n";
+      << "," << r.deadline_overruns << "," << fi.occlusions << "," << fi.occluded_point_periods
+      << "," << fi.losses << "," << fi.lost_periods << "," << fi.outliers << ","
+      << fi.delayed_frames << "," << r.faults.steps_on_prediction << ","
+      << r.faults.predicted_points << "," << r.faults.outliers_rejected << "," << r.faults.held_arms
+      << "," << r.faults.target_lost_steps << ",\"" << statuses << "\",\"" << failure << "\",\""
+      << err << "\"\n";
   }
   return f.str();
 }
 
 std::string targets_csv(const std::vector<RunResult>& results) {
   std::ostringstream f;
-  f << "run,arm,target,moving,reached,time_to_converge_s,start_error,final_error,cause,"
-       "dominant_status\n";
+  f << targets_csv_header();
   for (const RunResult& r : results) {
     for (const TargetOutcome& t : r.targets) {
       f << r.index << "," << t.arm + 1 << "," << t.index + 1 << "," << (t.moving ? 1 : 0) << ","
@@ -207,7 +295,8 @@ std::string targets_csv(const std::vector<RunResult>& results) {
 std::string log_csv_header() {
   std::string h =
       "t,target_arm1,target_arm2,error_arm1,error_arm2,d_arms,d_obstacle_arm1,d_obstacle_arm2,"
-      "joint_margin,status,source,step_ms,evaluations,max_abs_dq,message";
+      "joint_margin,status,source,step_ms,evaluations,max_abs_dq,predicted_points,outliers,"
+      "held_arms,message";
   for (int a = 1; a <= kArms; ++a) {
     for (int j = 1; j <= 7; ++j) h += ",q" + std::to_string(j) + "_arm" + std::to_string(a);
   }
@@ -219,7 +308,8 @@ std::string log_csv_line(const StepLog& l) {
     << num(l.error[1]) << "," << num(l.d.arms) << "," << num(l.d.obstacle[0]) << ","
     << num(l.d.obstacle[1]) << "," << num(l.joint_margin) << "," << to_string(l.status) << ","
     << to_string(l.source) << "," << num(l.step_ms) << "," << l.evaluations << ","
-    << num(l.max_abs_dq) << ",\"" << l.message << "\"";
+    << num(l.max_abs_dq) << "," << l.predicted_points << "," << l.outliers << "," << l.held_arms
+    << ",\"" << l.message << "\"";
   for (const VecX& q : l.q) {
     for (Index j = 0; j < q.size(); ++j) f << "," << num(q(j));
   }

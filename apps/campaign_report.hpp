@@ -1,53 +1,32 @@
 /// @file
-/// @brief The reports of vpc_campaign: the campaign's figures (Summary), campaign.json, runs.csv,
-/// targets.csv, and the scenario and step log of a replayed run (--only).
+/// @brief The reports of vpc_campaign: campaign.json (the figures of a Summary, and what a merge
+/// needs to sum summaries exactly), runs.csv, targets.csv, and the scenario and step log of a
+/// replayed run (--only).
 #pragma once
 
-#include <limits>
-#include <map>
 #include <string>
 #include <vector>
 
 #include "campaign_generator.hpp"
 #include "campaign_run.hpp"
+#include "campaign_summary.hpp"
 #include "ground_truth.hpp"
 
 namespace vpc::campaign {
 
-/// The figures of a campaign.
-struct Summary {
-  int runs = 0;
-  int runs_ok = 0;  ///< completed without exception.
-  int runs_succeeded = 0;
-  long steps = 0;
-  int targets = 0;
-  int targets_reached = 0;
-  int moving_targets = 0;
-  int moving_reached = 0;
-  std::vector<double> moving_rms_error;    ///< per swaying target: TargetOutcome::rms_error.
-  std::vector<double> moving_final_error;  ///< per swaying target: TargetOutcome::final_error.
-  app::GroundTruthRecord truth;            ///< every run's ground-truth violations and extremes.
-  int runs_with_violations = 0;
-  std::vector<double> time_to_converge;
-  std::vector<double> step_ms;
-  StatusCounts status_counts;
-  SourceCounts source_counts;
-  std::map<std::string, int> failure_causes;
-  std::map<std::string, int> failure_status;  ///< dominant status of the targets not reached.
-  std::map<std::string, int> errors;          ///< exceptions, by message.
-  std::map<std::string, long> zero_reasons;   ///< zero-command steps, by controller message.
-  double sim_time = 0.0;
+/// The key of a violation kind in campaign.json ("arm_distance", "obstacle_distance",
+/// "joint_limit", "velocity_bound").
+const char* violation_kind_key(app::ViolationKind k);
 
-  double success_rate() const {
-    return targets > 0 ? static_cast<double>(targets_reached) / targets : 0.0;
-  }
-};
-
-/// The figures of the runs of a campaign.
-Summary summarize(const std::vector<RunResult>& results);
-
-/// campaign.json.
+/// @brief campaign.json: the configuration of c (its scenarios: those of s), the figures of s,
+/// and under `statistics` its samples, extremes and sums, numbers written exactly (a merge reads
+/// them back, campaign_merge.hpp). wall_time_s: of the campaign (of every shard, summed, for a
+/// merge).
 std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall_time_s);
+
+/// The header line of runs.csv and of targets.csv.
+std::string runs_csv_header();
+std::string targets_csv_header();
 
 /// runs.csv: one line per run.
 std::string runs_csv(const std::vector<RunResult>& results);

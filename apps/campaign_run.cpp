@@ -13,11 +13,23 @@
 
 #include <vpc/camera/pinhole_camera.hpp>
 #include <vpc/control/vpc_controller.hpp>
+#include <vpc/simulation/fault_injection.hpp>
 #include <vpc/simulation/simulator.hpp>
 
 namespace vpc::campaign {
 
 namespace {
+
+/// The random streams of a scenario's fault injectors: stream kFaultStream + segment of
+/// Random(seed, index, .), apart from the simulators' noise streams 1 + segment.
+constexpr std::uint64_t kFaultStream = std::uint64_t{1} << 32;
+
+/// Whether arm a (0-based) holds at this step: VpcController names each held arm in the
+/// message of a TargetLost step ("arm 1 holds: ...").
+bool arm_held(const StepResult& step, std::size_t a) {
+  return step.held_arms > 0 &&
+         step.message.find("arm " + std::to_string(a + 1) + " holds:") != std::string::npos;
+}
 
 /// Largest |s - s*| of a camera (noise-free), +inf if a point has no image.
 double feature_error(const Pose& base_T_camera,
@@ -47,6 +59,7 @@ struct ArmState {
   StatusCounts status;
   std::vector<bool> invalid;  // per step: the measurement was rejected
   std::vector<bool> zero;     // per step: no feasible command, zero applied
+  std::vector<bool> held;     // per step: the arm held, its target lost
 };
 
 /// One run of run_scenario(): the controller and simulator of the current targets, each arm's
@@ -90,17 +103,23 @@ class Run {
       if (std::all_of(st_.begin(), st_.end(), [](const ArmState& s) { return s.done; })) break;
       if (changed) err = restart();
       for (std::size_t a = 0; a < kArms; ++a) {
-        m[a].q = sim_->q(static_cast<Index>(a));
-        m[a].s = cm_[a].s;
-        m[a].z = cm_[a].z;
+        const Index ai = static_cast<Index>(a);
+        if (faults_) {
+          m[a] = faults_->apply(ai, cm_[a], sim_->q(ai), t_);
+        } else {
+          m[a].q = sim_->q(ai);
+          m[a].s = cm_[a].s;
+          m[a].z = cm_[a].z;
+        }
       }
       const StepResult step = controller_->step(m, t_);
       count(step);
       const app::CommandCheck command = gt_.check_command(step.command, t_);
       r_.truth.add(command);
-      if (on_step) on_step(step_log(m, err, truth, step, command));
+      if (on_step) on_step(step_log(err, truth, step, command));
       sim_->step(step.command, dt_);
     }
+    if (faults_) r_.faults.injected += faults_->counts();
     r_.sim_time = sim_->time();
     r_.ok = true;
     r_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
@@ -109,7 +128,9 @@ class Run {
 
  private:
   /// A new controller and simulator for the arms' current targets, from the current joints and
-  /// time; the simulator's noise seed is that of the segment.
+  /// time; the simulator's noise seed and the fault injector's are those of the segment (the
+  /// injector starts afresh, as the controller does: a late frame is never older than the
+  /// controller).
   void build() {
     std::vector<ArmTask> tasks;
     std::vector<SimulatedTarget> targets;
@@ -126,6 +147,12 @@ class Run {
     so.seed = static_cast<unsigned>(seeds.bits() & 0xffffffffu);
     sim_ = std::make_unique<Simulator>(arms_, targets, so);
     sim_->reset(q_, t_);
+    if (!ro_.faults.any()) return;
+    std::vector<Index> points;
+    for (std::size_t a = 0; a < kArms; ++a) points.push_back(target(a).s_star.size() / 2);
+    Random fault_seeds(sc_.seed, static_cast<std::uint64_t>(sc_.index),
+                       kFaultStream + static_cast<std::uint64_t>(segment_));
+    faults_ = std::make_unique<FaultInjector>(ro_.faults, points, fault_seeds.bits());
   }
 
   /// The current target of arm a.
@@ -164,6 +191,7 @@ class Run {
     s.errors.clear();
     s.invalid.clear();
     s.zero.clear();
+    s.held.clear();
     s.status.clear();
     s.below = 0;
     return true;
@@ -212,11 +240,12 @@ class Run {
     const std::size_t window = static_cast<std::size_t>(window_);
     const std::size_t n = s.errors.size();
     const double before = n > window ? s.errors[n - 1 - window] : s.start_error;
-    long invalid = 0, zero = 0;
+    long invalid = 0, zero = 0, held = 0;
     for (std::size_t i = s.invalid.size() > window ? s.invalid.size() - window : 0;
          i < s.invalid.size(); ++i) {
       invalid += s.invalid[i] ? 1 : 0;
       zero += s.zero[i] ? 1 : 0;
+      held += s.held[i] ? 1 : 0;
     }
     double image = 0.0;
     if (cm_[a].s.allFinite()) image = cm_[a].s.cwiseAbs().maxCoeff();
@@ -225,6 +254,7 @@ class Run {
         std::min({o.image_max.x(), o.image_max.y(), -o.image_min.x(), -o.image_min.y()});
     const double active = o.d_min + ro_.active_margin;
     if (!std::isfinite(err) || 2 * invalid > window_) return "target out of view";
+    if (held > 0) return "target lost: the arm was held (TargetLost) in the last second";
     if (2 * zero > window_) return "no feasible command (zero input applied)";
     if (!target(a).moving && err < ro_.stall_progress * before) {
       return "still converging at the time limit";
@@ -241,6 +271,7 @@ class Run {
   /// the true feature errors on the current targets.
   std::array<double, kArms> restart() {
     for (std::size_t a = 0; a < kArms; ++a) q_[a] = sim_->q(static_cast<Index>(a));
+    if (faults_) r_.faults.injected += faults_->counts();
     ++segment_;
     build();
     std::array<double, kArms> err{};
@@ -261,18 +292,21 @@ class Run {
     ++r_.status_counts[step.status];
     ++r_.source_counts[step.source];
     if (step.source == CommandSource::Zero) ++r_.zero_reasons[message_kind(step.message)];
-    r_.step_ms.push_back(1e3 * step.solve_time_s);
-    for (ArmState& s : st_) {
+    r_.step_times.add(step.solve_time_s);
+    if (step.solve_time_s > ro_.controller.max_time_s + ro_.overrun_margin) ++r_.deadline_overruns;
+    r_.faults.add(step);
+    for (std::size_t a = 0; a < kArms; ++a) {
+      ArmState& s = st_[a];
       if (s.done) continue;
       ++s.status[step.status];
       s.invalid.push_back(step.status == StepStatus::InvalidInput);
       s.zero.push_back(step.source == CommandSource::Zero);
+      s.held.push_back(arm_held(step, a));
     }
   }
 
   /// The log line of a step.
-  StepLog step_log(const std::vector<ArmMeasurement>& m,
-                   const std::array<double, kArms>& err,
+  StepLog step_log(const std::array<double, kArms>& err,
                    const app::TrueState& truth,
                    const StepResult& step,
                    const app::CommandCheck& command) const {
@@ -280,7 +314,7 @@ class Run {
     l.t = t_;
     for (std::size_t a = 0; a < kArms; ++a) {
       l.target[a] = static_cast<int>(st_[a].current);
-      l.q[a] = m[a].q;
+      l.q[a] = sim_->q(static_cast<Index>(a));  // the truth (m holds the measured joints)
     }
     l.error = err;
     l.d = truth.d;
@@ -290,6 +324,9 @@ class Run {
     l.step_ms = 1e3 * step.solve_time_s;
     l.max_abs_dq = command.max_abs_dq;
     l.evaluations = step.evaluations;
+    l.predicted_points = step.predicted_points;
+    l.outliers = step.outliers;
+    l.held_arms = step.held_arms;
     l.message = step.message;
     std::replace(l.message.begin(), l.message.end(), '"', '\'');
     return l;
@@ -308,6 +345,7 @@ class Run {
   int segment_ = 0;      // simulators built before the current one
   std::unique_ptr<VpcController> controller_;
   std::unique_ptr<Simulator> sim_;
+  std::unique_ptr<FaultInjector> faults_;    // the segment's, with faults on
   std::array<CameraMeasurement, kArms> cm_;  // what the cameras see now
   RunResult r_;
 };
@@ -367,13 +405,13 @@ std::vector<RunResult> run_campaign(const Robot& robot,
   int finished = 0;
   const auto worker = [&]() {
     for (;;) {
-      const int i = next.fetch_add(1);
-      if (i >= c.n) return;
-      RunResult r = run_one(robot, c, i);
+      const int k = next.fetch_add(1);
+      if (k >= c.n) return;
+      RunResult r = run_one(robot, c, c.first + k);
       const std::lock_guard<std::mutex> lock(mutex);
-      results[static_cast<std::size_t>(i)] = std::move(r);
+      results[static_cast<std::size_t>(k)] = std::move(r);
       ++finished;
-      if (progress) progress(results[static_cast<std::size_t>(i)], finished);
+      if (progress) progress(results[static_cast<std::size_t>(k)], finished);
     }
   };
   const int jobs = std::max(1, std::min(c.jobs, c.n));

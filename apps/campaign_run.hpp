@@ -17,8 +17,10 @@
 #include <vpc/control/step_result.hpp>
 #include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/simulation/fault_injection.hpp>
 
 #include "campaign_generator.hpp"
+#include "campaign_tally.hpp"
 #include "ground_truth.hpp"
 #include "options.hpp"
 
@@ -38,6 +40,11 @@ struct RunOptions {
   double active_margin = 0.01;       ///< a constraint within this (m, rad) of its bound is active.
   VpcOptions vpc;                    ///< the library's defaults
   ControllerOptions controller = app::campaign_controller_options();  ///< 1 s deadline
+  /// The faults injected between the simulator and the controller (none by default); the
+  /// injector of each segment is seeded from (seed, scenario index, segment).
+  FaultOptions faults;
+  double overrun_margin = 1e-3;  ///< a step longer than controller.max_time_s + this (s) is a
+                                 ///< deadline overrun.
 };
 
 /// Every StepStatus (or CommandSource) the library names: the values 0, 1, ... up to the first
@@ -86,7 +93,10 @@ struct StepLog {
   double step_ms = 0.0;
   double max_abs_dq = 0.0;
   int evaluations = 0;
-  std::string message;  ///< the controller's explanation of a status other than Solved.
+  std::string message;       ///< the controller's explanation of a status other than Solved.
+  int predicted_points = 0;  ///< StepResult::predicted_points, outliers, held_arms.
+  int outliers = 0;
+  int held_arms = 0;
 };
 
 /// Result of one run.
@@ -106,7 +116,9 @@ struct RunResult {
   StatusCounts status_counts;
   SourceCounts source_counts;
   std::map<std::string, long> zero_reasons;  ///< steps with a zero command, by controller message.
-  std::vector<double> step_ms;
+  StepTimes step_times;                      ///< wall time of every step.
+  long deadline_overruns = 0;  ///< steps longer than the deadline + RunOptions::overrun_margin.
+  FaultTally faults;           ///< the faults injected and what the controller did with them.
 
   int reached() const;
   bool succeeded() const { return ok && reached() == static_cast<int>(targets.size()); }
@@ -128,8 +140,9 @@ RunResult run_scenario(const Robot& robot,
                        const RunOptions& ro = {},
                        const std::function<void(const StepLog&)>& on_step = {});
 
-/// A campaign: which scenarios, how many threads, how they are run.
+/// A campaign: which scenarios (first .. first + n - 1), how many threads, how they are run.
 struct CampaignConfig {
+  int first = 0;
   int n = 1000;
   std::uint64_t seed = 1;
   int jobs = 1;
@@ -140,7 +153,8 @@ struct CampaignConfig {
 /// Generates and runs scenario i; never throws (an exception becomes RunResult::error).
 RunResult run_one(const Robot& robot, const CampaignConfig& c, int i);
 
-/// @brief Runs scenarios 0 .. n-1 on c.jobs threads; results by index (independent of jobs).
+/// @brief Runs scenarios c.first .. c.first + c.n - 1 on c.jobs threads; results by index
+/// (independent of jobs).
 /// @param[in] progress  optional, called (serialised) after each run with the number done.
 std::vector<RunResult> run_campaign(
     const Robot& robot,

@@ -70,6 +70,13 @@ class JsonWriter {
   /// An inline array of strings.
   void strings(const std::vector<std::string>& v);
 
+  /// Switches how the numbers that follow are written; returns the mode it replaces.
+  Numbers set_numbers(Numbers numbers) {
+    const Numbers old = numbers_;
+    numbers_ = numbers;
+    return old;
+  }
+
   /// A number as this writer writes it; null for inf/NaN (JSON has no literal for them).
   std::string number(double v) const;
 

@@ -21,4 +21,7 @@ set(VPC_APP_CAMPAIGN_SOURCES
     ${VPC_APP_DIR}/ground_truth.cpp
     ${VPC_APP_DIR}/campaign_generator.cpp
     ${VPC_APP_DIR}/campaign_run.cpp
-    ${VPC_APP_DIR}/campaign_report.cpp)
+    ${VPC_APP_DIR}/campaign_faults.cpp
+    ${VPC_APP_DIR}/campaign_summary.cpp
+    ${VPC_APP_DIR}/campaign_report.cpp
+    ${VPC_APP_DIR}/campaign_merge.cpp)

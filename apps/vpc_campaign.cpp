@@ -3,12 +3,20 @@
 // parallel, every applied step checked in the simulator's ground truth
 // (docs/robustness.md).
 //
-// Usage: vpc_campaign [--n N] [--seed S] [--jobs J] [--out DIR] [--duration T] [--only I]
+// Usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] [--duration T]
+//                     [--deadline S] [--faults] [--set faults.KEY=VALUE ...] [--only I]
 //                     [--model URDF] [--target-motion] [--quiet]
-// Writes DIR/campaign.json, DIR/runs.csv and DIR/targets.csv. --only I replays run I alone, prints
-// its scenario and outcome, and writes DIR/run-I.json and DIR/run-I.csv (its step log).
-// Exit codes: 0 no ground-truth violation; 1 a run failed with an error; 2 bad command line or
-// model; 3 a ground-truth violation of d_min, a joint limit or the applied velocity bound.
+//        vpc_campaign --merge DIR1 DIR2 ... [--out DIR] [--quiet]
+// Writes DIR/campaign.json, DIR/runs.csv and DIR/targets.csv for scenarios 0 .. N-1 (or A .. B-1).
+// --faults injects vision faults at the preset rates (apps/campaign_faults.cpp), which
+// --set faults.KEY=VALUE overrides (joint noise too); --deadline S is the controller's deadline
+// per step (1 s).
+// --only I replays run I alone, prints its scenario and outcome, and writes DIR/run-I.json and
+// DIR/run-I.csv (its step log). --merge joins the outputs of shards of one campaign (run with
+// --seed-range) into the outputs one process would have written.
+// Exit codes: 0 no ground-truth violation; 1 a run failed with an error; 2 bad command line,
+// model or shards; 3 a ground-truth violation of d_min, a joint limit or the applied velocity
+// bound.
 #include <cctype>
 #include <chrono>
 #include <cstdint>
@@ -18,6 +26,7 @@
 #include <iostream>
 #include <limits>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <utility>
@@ -39,21 +48,57 @@ using vpc::app::num;
 
 /// The command line of vpc_campaign.
 struct CliOptions {
+  int first = 0;  ///< scenarios first .. first + n - 1 (--n N, or --seed-range A:B).
   int n = 1000;
   std::uint64_t seed = 1;
   int jobs = 1;
   std::string out = "results/campaign";
-  double duration = 8.0;
-  int only = -1;               ///< >= 0: replay this run alone.
-  bool target_motion = false;  ///< ControllerOptions::target_motion on.
+  vc::RunOptions run;  ///< --duration, --deadline, --target-motion, --faults, --set.
+  int only = -1;       ///< >= 0: replay this run alone.
   bool quiet = false;
   bool help = false;
-  std::string model;  ///< URDF file; empty = the caller's default.
+  std::string model;               ///< URDF file; empty = the caller's default.
+  std::vector<std::string> merge;  ///< --merge: the shards' folders.
 };
 
 constexpr const char* kUsage =
-    "usage: vpc_campaign [--n N] [--seed S] [--jobs J] [--out DIR] [--duration T] [--only I] "
-    "[--model URDF] [--target-motion] [--quiet]";
+    "usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] "
+    "[--duration T] [--deadline S] [--faults] [--set faults.KEY=VALUE] [--only I] "
+    "[--model URDF] [--target-motion] [--quiet]; or: vpc_campaign --merge DIR... [--out DIR] "
+    "[--quiet]";
+
+/// What --help prints after the usage line.
+constexpr const char* kHelp =
+    "  --n N              scenarios 0 .. N-1 (1000)\n"
+    "  --seed-range A:B   scenarios A .. B-1 instead (0 <= A < B; not with --n)\n"
+    "  --seed S           campaign seed, an integer in [0, 2^64) (1)\n"
+    "  --jobs J           threads; the results do not depend on J (the cores)\n"
+    "  --out DIR          output folder (results/campaign)\n"
+    "  --duration T       simulated seconds per target, in (0, 600] (8)\n"
+    "  --deadline S       the controller's deadline per step, seconds in (0, 60] (1)\n"
+    "  --faults           inject occlusions, lost targets, outliers and late frames at the\n"
+    "                     preset rates, with the controller's outlier gate (no joint noise)\n"
+    "  --set faults.KEY=VALUE  one fault key, after the preset (the keys are below)\n"
+    "  --only I           replay run I alone and write its step log\n"
+    "  --model URDF       the robot description (models/pr2_arms.urdf)\n"
+    "  --target-motion    the controller estimates each target's own motion\n"
+    "  --quiet            no line per run\n"
+    "  --merge DIR...     merge the outputs of shards (run with --seed-range) into --out\n"
+    "Writes DIR/campaign.json, runs.csv and targets.csv (docs/robustness.md). Exit codes: 0 no\n"
+    "ground-truth violation, 1 a run failed, 2 bad command line, model or shard, 3 a violation.";
+
+/// The number `text` if all of it is one.
+std::optional<double> parse_real(const std::string& text) {
+  std::size_t pos = 0;
+  double d = std::numeric_limits<double>::quiet_NaN();
+  try {
+    d = std::stod(text, &pos);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (pos != text.size()) return std::nullopt;
+  return d;
+}
 
 /// The integer `text` if it is one in [lo, hi].
 std::optional<long long> parse_integer(const std::string& text, long long lo, long long hi) {
@@ -83,29 +128,75 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
     c.error = "vpc_campaign: " + what + "; " + kUsage;
     return c;
   };
+  std::set<std::string> given;                            // the options on the command line
+  std::vector<std::pair<std::string, std::string>> sets;  // --set faults.KEY=VALUE, in order
+  bool faults = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    given.insert(a);
     if (a == "--quiet") {
       o->quiet = true;
       continue;
     }
     if (a == "--target-motion") {  // the controller estimates each target's own motion
-      o->target_motion = true;
+      o->run.controller.target_motion = vpc::TargetMotion{};
+      continue;
+    }
+    if (a == "--faults") {
+      faults = true;
       continue;
     }
     if (a == "-h" || a == "--help") {
       o->help = true;
       continue;
     }
+    if (a == "--merge") {
+      for (; i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0; ++i) {
+        o->merge.push_back(args[i + 1]);
+      }
+      if (o->merge.empty()) return fail("--merge: expected the folders of one or more shards");
+      continue;
+    }
     const bool takes_value = a == "--n" || a == "--seed" || a == "--jobs" || a == "--out" ||
-                             a == "--duration" || a == "--only" || a == "--model";
+                             a == "--duration" || a == "--only" || a == "--model" ||
+                             a == "--deadline" || a == "--seed-range" || a == "--set";
     if (!takes_value) return fail("unknown option '" + a + "'");
     if (i + 1 >= args.size()) return fail(a + " needs a value");
     const std::string& v = args[++i];
     if (a == "--n") {
       const std::optional<long long> k = parse_integer(v, 1, 100000000);
       if (!k) return fail("--n: expected an integer >= 1, got '" + v + "'");
+      o->first = 0;
       o->n = static_cast<int>(*k);
+    } else if (a == "--seed-range") {
+      const std::size_t colon = v.find(':');
+      const std::optional<long long> lo = colon == std::string::npos
+                                              ? std::nullopt
+                                              : parse_integer(v.substr(0, colon), 0, 100000000);
+      const std::optional<long long> hi = colon == std::string::npos
+                                              ? std::nullopt
+                                              : parse_integer(v.substr(colon + 1), 0, 100000000);
+      if (!lo || !hi || *lo >= *hi) {
+        return fail(
+            "--seed-range: expected A:B, scenarios A .. B-1 with 0 <= A < B <= 100000000, "
+            "got '" +
+            v + "'");
+      }
+      o->first = static_cast<int>(*lo);
+      o->n = static_cast<int>(*hi - *lo);
+    } else if (a == "--set") {
+      const std::size_t eq = v.find('=');
+      if (v.rfind("faults.", 0) != 0 || eq == std::string::npos) {
+        return fail("--set: expected faults.KEY=VALUE with KEY among " + vc::fault_key_list() +
+                    ", got '" + v + "'");
+      }
+      sets.emplace_back(v.substr(7, eq - 7), v.substr(eq + 1));
+    } else if (a == "--deadline") {
+      const std::optional<double> d = parse_real(v);
+      if (!d || !(*d > 0.0 && *d <= 60.0)) {
+        return fail("--deadline: expected seconds per controller step in (0, 60], got '" + v + "'");
+      }
+      o->run.controller.max_time_s = *d;
     } else if (a == "--jobs") {
       const std::optional<long long> k = parse_integer(v, 1, 4096);
       if (!k) return fail("--jobs: expected an integer in [1, 4096], got '" + v + "'");
@@ -130,22 +221,34 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
       }
       o->seed = static_cast<std::uint64_t>(s);
     } else if (a == "--duration") {
-      std::size_t pos = 0;
-      double d = std::numeric_limits<double>::quiet_NaN();
-      try {
-        d = std::stod(v, &pos);
-      } catch (const std::exception&) {
-        pos = 0;
-      }
-      if (pos != v.size() || !(d > 0.0 && d <= 600.0)) {
+      const std::optional<double> d = parse_real(v);
+      if (!d || !(*d > 0.0 && *d <= 600.0)) {
         return fail("--duration: expected seconds per target in (0, 600], got '" + v + "'");
       }
-      o->duration = d;
+      o->run.duration = *d;
     } else if (a == "--out" || a == "--model") {
       if (v.empty() || v[0] == '-') return fail(a + ": expected a path, got '" + v + "'");
       (a == "--out" ? o->out : o->model) = v;
     }
   }
+  if (given.count("--n") > 0 && given.count("--seed-range") > 0) {
+    return fail("--n and --seed-range both given; --n N is --seed-range 0:N, give one of them");
+  }
+  if (!o->merge.empty()) {
+    for (const std::string& g : given) {
+      if (g != "--merge" && g != "--out" && g != "--quiet") {
+        return fail("--merge takes the shards' folders, --out and --quiet only; got " + g +
+                    " (the shards' campaign.json hold their options)");
+      }
+    }
+  }
+  if (faults) vc::apply_fault_preset(o->run);  // the preset first, then the overrides
+  for (const auto& [key, value] : sets) {
+    const std::string why = vc::set_fault_key(o->run, key, value);
+    if (!why.empty()) return fail("--set: " + why);
+  }
+  const std::string why = vc::check_faults(o->run);
+  if (!why.empty()) return fail("--set: " + why);
   return c;
 }
 
@@ -205,7 +308,80 @@ int replay(const vc::Robot& robot, const vc::CampaignConfig& c, int index, const
   return truth.violations.total() > 0 ? 3 : 0;
 }
 
+/// Creates the output folder; false (with a message) if it cannot.
+bool make_folder(const fs::path& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (!ec) return true;
+  std::cerr << "vpc_campaign: --out: " << out.string()
+            << ": cannot create the folder: " << ec.message() << "\n";
+  return false;
+}
+
+/// Prints the figures of a campaign (or a merge) written to out; returns the exit code.
+int report(const vc::Summary& s, double wall, const fs::path& out, bool quiet) {
+  const vpc::app::Violations& v = s.truth.violations;
+  std::printf(
+      "vpc_campaign: %d runs, %ld steps, %d/%d targets reached (%.1f %%), %d runs fully "
+      "succeeded; ground-truth violations: d_min %ld, joint limits %ld, velocity bound %ld; "
+      "%ld deadline overrun(s); %.0f s wall -> %s\n",
+      s.runs, s.steps, s.targets_reached, s.targets, 100.0 * s.success_rate(), s.runs_succeeded,
+      v.d_min(), v.joint_limits, v.velocity_bound, s.deadline_overruns, wall,
+      (out / "campaign.json").string().c_str());
+  const vpc::FaultCounts& f = s.faults.injected;
+  if (f.occlusions + f.losses + f.outliers + f.delayed_frames > 0 && !quiet) {
+    std::printf(
+        "faults: %ld occlusions (%ld point-periods), %ld losses (%ld periods), %ld outliers "
+        "(%ld rejected), %ld late frames; %ld steps on prediction, %ld arm holds\n",
+        f.occlusions, f.occluded_point_periods, f.losses, f.lost_periods, f.outliers,
+        s.faults.outliers_rejected, f.delayed_frames, s.faults.steps_on_prediction,
+        s.faults.held_arms);
+  }
+  if (!s.failure_causes.empty() && !quiet) {
+    std::printf("failure causes:\n");
+    for (const auto& [cause, count] : s.failure_causes)
+      std::printf("  %4d  %s\n", count, cause.c_str());
+  }
+  if (v.total() > 0) {
+    std::cerr << "vpc_campaign: " << v.total()
+              << " ground-truth violation(s), first: " << describe(*v.first) << "\n";
+    return 3;
+  }
+  if (s.runs_ok < s.runs) {
+    std::cerr << "vpc_campaign: " << s.runs - s.runs_ok << " run(s) failed with an error, e.g. "
+              << s.errors.begin()->first << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+/// --merge: the shards' outputs joined into out.
+int merge(const CliOptions& cli) {
+  vc::MergedCampaign m;
+  try {
+    m = vc::merge_campaigns(cli.merge);
+  } catch (const vc::MergeError& e) {
+    std::cerr << "vpc_campaign: --merge: " << e.what() << "\n";
+    return 2;
+  }
+  const fs::path out(cli.out);
+  if (!make_folder(out)) return 2;
+  const vc::CampaignRecord& r = m.record;
+  if (!write_file(out / "campaign.json", vc::campaign_json(r.summary, r.config, r.wall_time_s)) ||
+      !write_file(out / "runs.csv", m.runs_csv) ||
+      !write_file(out / "targets.csv", m.targets_csv)) {
+    return 2;
+  }
+  if (!cli.quiet) {
+    std::printf("vpc_campaign: merged %d shard(s), scenarios %s of seed %llu\n", r.summary.shards,
+                vc::ranges_text(r.summary.scenarios).c_str(),
+                static_cast<unsigned long long>(r.config.seed));
+  }
+  return report(r.summary, r.wall_time_s, out, cli.quiet);
+}
+
 int run(const CliOptions& cli) {
+  if (!cli.merge.empty()) return merge(cli);
   const std::string model =
       cli.model.empty() ? std::string(VPC_MODELS_DIR) + "/pr2_arms.urdf" : cli.model;
   vc::Robot robot;
@@ -216,25 +392,24 @@ int run(const CliOptions& cli) {
     return 2;
   }
   const fs::path out(cli.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) {
-    std::cerr << "vpc_campaign: --out: " << out.string()
-              << ": cannot create the folder: " << ec.message() << "\n";
-    return 2;
-  }
+  if (!make_folder(out)) return 2;
   vc::CampaignConfig c;
+  c.first = cli.first;
   c.n = cli.n;
   c.seed = cli.seed;
   c.jobs = cli.jobs;
-  c.run.duration = cli.duration;
-  if (cli.target_motion) c.run.controller.target_motion = vpc::TargetMotion{};
+  c.run = cli.run;
   if (cli.only >= 0) return replay(robot, c, cli.only, out);
 
   if (!cli.quiet) {
-    std::printf("vpc_campaign: %d runs, seed %llu, %d thread(s), %g s per target -> %s\n", c.n,
-                static_cast<unsigned long long>(c.seed), c.jobs, c.run.duration,
-                out.string().c_str());
+    const std::string range = c.first == 0 ? std::string()
+                                           : " (scenarios " + std::to_string(c.first) + " .. " +
+                                                 std::to_string(c.first + c.n - 1) + ")";
+    std::printf(
+        "vpc_campaign: %d runs%s, seed %llu, %d thread(s), %g s per target, deadline %g s%s "
+        "-> %s\n",
+        c.n, range.c_str(), static_cast<unsigned long long>(c.seed), c.jobs, c.run.duration,
+        c.run.controller.max_time_s, c.run.faults.any() ? ", faults on" : "", out.string().c_str());
     std::fflush(stdout);
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -253,34 +428,12 @@ int run(const CliOptions& cli) {
   const std::vector<vc::RunResult> results = vc::run_campaign(robot, c, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const vc::Summary s = vc::summarize(results);
-  const vpc::app::Violations& v = s.truth.violations;
   if (!write_file(out / "campaign.json", vc::campaign_json(s, c, wall)) ||
       !write_file(out / "runs.csv", vc::runs_csv(results)) ||
       !write_file(out / "targets.csv", vc::targets_csv(results))) {
     return 2;
   }
-  std::printf(
-      "vpc_campaign: %d runs, %ld steps, %d/%d targets reached (%.1f %%), %d runs fully "
-      "succeeded; ground-truth violations: d_min %ld, joint limits %ld, velocity bound %ld; "
-      "%.0f s wall -> %s\n",
-      s.runs, s.steps, s.targets_reached, s.targets, 100.0 * s.success_rate(), s.runs_succeeded,
-      v.d_min(), v.joint_limits, v.velocity_bound, wall, (out / "campaign.json").string().c_str());
-  if (!s.failure_causes.empty() && !cli.quiet) {
-    std::printf("failure causes:\n");
-    for (const auto& [cause, count] : s.failure_causes)
-      std::printf("  %4d  %s\n", count, cause.c_str());
-  }
-  if (v.total() > 0) {
-    std::cerr << "vpc_campaign: " << v.total()
-              << " ground-truth violation(s), first: " << describe(*v.first) << "\n";
-    return 3;
-  }
-  if (s.runs_ok < s.runs) {
-    std::cerr << "vpc_campaign: " << s.runs - s.runs_ok << " run(s) failed with an error, e.g. "
-              << s.errors.begin()->first << "\n";
-    return 1;
-  }
-  return 0;
+  return report(s, wall, out, cli.quiet);
 }
 
 }  // namespace
@@ -296,7 +449,7 @@ int main(int argc, char** argv) {
   }
   const CliOptions& cli = command_line.options;
   if (cli.help) {
-    std::cout << kUsage << "\n";
+    std::cout << kUsage << "\n" << kHelp << "\nFault keys: " << vc::fault_key_list() << "\n";
     return 0;
   }
   try {

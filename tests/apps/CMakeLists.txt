@@ -141,7 +141,7 @@ endif()
 # The campaign of vpc_campaign (apps/campaign.hpp) and the ground-truth checker it shares with
 # vpc_run (apps/ground_truth.hpp): the generator, the ground-truth counters, reproducible runs.
 if(TARGET vpc_app)
-  vpc_add_test(test_campaign test_campaign.cpp)
+  vpc_add_test(test_campaign test_campaign.cpp test_campaign_merge.cpp)
   target_link_libraries(test_campaign PRIVATE vpc_app)
   target_compile_definitions(test_campaign
                              PRIVATE VPC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
@@ -166,7 +166,7 @@ if(TARGET vpc_campaign)
   set(_out ${CMAKE_CURRENT_BINARY_DIR}/campaign-options)
   vpc_campaign_test(reads_options 0
                     "--n;2;--seed;5;--jobs;3;--duration;0.1;--model;${_pr2};--out;${_out}"
-                    "vpc_campaign: 2 runs, seed 5, 3 thread(s), 0.1 s per target -> ${_out}"
+                    "vpc_campaign: 2 runs, seed 5, 3 thread(s), 0.1 s per target, deadline 1 s -> ${_out}"
                     ${_out}/campaign.json ${_out}/runs.csv ${_out}/targets.csv)
   vpc_campaign_test(replays_one_run 0
                     "--only;4;--seed;18446744073709551615;--duration;0.1;--quiet;--out;${_out}"
@@ -192,4 +192,36 @@ if(TARGET vpc_campaign)
   vpc_campaign_test(bad_out 2 "--out;--quiet" "vpc_campaign: --out: expected a path")
   vpc_campaign_test(bad_unknown 2 "--frobnicate" "vpc_campaign: unknown option '--frobnicate'")
   vpc_campaign_test(bad_extra 2 "extra" "vpc_campaign: unknown option 'extra'")
+  # Faults, deadline, sharding and merge (docs/robustness.md): bad values are named, and two
+  # faulted shards merge into one campaign.
+  vpc_campaign_test(bad_seed_range 2 "--seed-range;5:5"
+                    "vpc_campaign: --seed-range: expected A:B, scenarios A .. B-1 with 0 <= A < B")
+  vpc_campaign_test(bad_n_and_seed_range 2 "--n;4;--seed-range;0:4"
+                    "vpc_campaign: --n and --seed-range both given")
+  vpc_campaign_test(bad_deadline 2 "--deadline;0"
+                    "vpc_campaign: --deadline: expected seconds per controller step in (0, 60]")
+  vpc_campaign_test(bad_fault_key 2 "--faults;--set;faults.occlusion=0.1"
+                    "vpc_campaign: --set: unknown key 'faults.occlusion';occlusion_rate, occlusion_max_periods")
+  vpc_campaign_test(bad_fault_value 2 "--set;faults.loss_rate=2"
+                    "loss_rate = 2;expected a probability in [0, 1]")
+  vpc_campaign_test(bad_set 2 "--set;controller.horizon=3" "vpc_campaign: --set: expected faults.KEY=VALUE")
+  vpc_campaign_test(bad_merge_options 2 "--merge;a;b;--n;3"
+                    "vpc_campaign: --merge takes the shards' folders, --out and --quiet only; got --n")
+  vpc_campaign_test(bad_merge_missing 2 "--merge;${CMAKE_CURRENT_BINARY_DIR}/no-such-shard"
+                    "no-such-shard/campaign.json: cannot read the file")
+  set(_shards ${CMAKE_CURRENT_BINARY_DIR}/campaign-shards)
+  vpc_campaign_test(faults_shard_a 0
+                    "--seed-range;0:1;--faults;--duration;0.3;--jobs;1;--out;${_shards}/a"
+                    "vpc_campaign: 1 runs, seed 1, 1 thread(s), 0.3 s per target, deadline 1 s, faults on"
+                    ${_shards}/a/campaign.json)
+  vpc_campaign_test(faults_shard_b 0
+                    "--seed-range;1:2;--faults;--duration;0.3;--jobs;1;--out;${_shards}/b"
+                    "(scenarios 1 .. 1)" ${_shards}/b/campaign.json)
+  set_tests_properties(vpc_campaign_faults_shard_a vpc_campaign_faults_shard_b
+                       PROPERTIES FIXTURES_SETUP campaign_shards)
+  vpc_campaign_test(merges_shards 0 "--merge;${_shards}/b;${_shards}/a;--out;${_shards}/merged"
+                    "vpc_campaign: merged 2 shard(s), scenarios [0, 2) of seed 1"
+                    ${_shards}/merged/campaign.json ${_shards}/merged/runs.csv
+                    ${_shards}/merged/targets.csv)
+  set_tests_properties(vpc_campaign_merges_shards PROPERTIES FIXTURES_REQUIRED campaign_shards)
 endif()
