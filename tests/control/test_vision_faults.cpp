@@ -226,6 +226,30 @@ TEST(VisionFaults, ASingleOutlierJumpIsGatedAndReported) {
       gated_change, raw_change, g.time_to_converge, clean.time_to_converge);
 }
 
+// A point whose measurement moves for good at step 15 (the detector locks on another blob, or
+// the prediction went wrong): the gate rejects it for max_lost_periods = 4 periods, then takes
+// it as measured again, so the outliers stop after 4 steps instead of lasting the run.
+TEST(VisionFaults, APointGatedOutForLongerThanTheLimitIsReacquired) {
+  const TwoPr2Arms s;
+  constexpr int kShift = 15;
+  const auto shift = [](std::size_t a, int k, vpc::ArmMeasurement& m) {
+    if (a == 0 && k >= kShift) m.s(4) += 0.1;
+  };
+  vpc::ControllerOptions gated = vision_fault_options();
+  gated.outlier_gate = 0.05;
+  gated.max_lost_periods = 4;
+  const VisionFaultRun g = vision_fault_loop(s, gated, shift, 3.0);
+  expect_vision_fault_run_safe(g);
+  ASSERT_GT(g.steps.size(), static_cast<std::size_t>(kShift + 10));
+  int outliers = 0;
+  for (const vpc::StepResult& r : g.steps) outliers += r.outliers;
+  EXPECT_EQ(outliers, 4);
+  for (int k = kShift; k < kShift + 4; ++k) EXPECT_EQ(g.steps[k].outliers, 1) << "step " << k;
+  for (std::size_t k = kShift + 4; k < g.steps.size(); ++k) {
+    EXPECT_EQ(g.steps[k].outliers, 0) << "step " << k;
+  }
+}
+
 // Arm 0's target hidden for 8 periods with max_lost_periods = 3: three periods on prediction,
 // then arm 0 holds (TargetLost, zero command) while arm 1 goes on; when the target is seen
 // again arm 0 resumes and both converge.

@@ -88,7 +88,8 @@ struct ControllerOptions {
   /// features then all predicted, >= 0; beyond them its arm holds (StepStatus::TargetLost).
   int max_lost_periods = 10;
   /// A seen point farther than this from its prediction (normalised units, Euclidean, > 0) is
-  /// an outlier, used as unseen; nullopt: no gate.
+  /// an outlier, used as unseen; nullopt: no gate. A point gated out for more than
+  /// max_lost_periods consecutive periods is used as measured again (re-acquired).
   std::optional<double> outlier_gate;
   SolverStrategy strategy;  ///< the levers.
   SolverOptions solver;     ///< NLopt algorithm, evaluation cap of each run, tolerances.

@@ -36,20 +36,25 @@ enum class HoldReason {
                  ///< that stopped before predicting).
 };
 
-/// @brief Per arm: the number of consecutive periods without any usable point, and whether the
-/// arm holds at this step. Sized at construction; a step allocates nothing.
+/// @brief Per arm: the number of consecutive periods without any usable point, whether the arm
+/// holds at this step, and per point the consecutive periods its measurement was gated out.
+/// Sized at construction and at an arm's first fill(); later steps allocate nothing.
 class VisionFaults {
  public:
   explicit VisionFaults(Index arms)
       : lost_(static_cast<std::size_t>(arms), 0),
-        reason_(static_cast<std::size_t>(arms), HoldReason::None) {}
+        reason_(static_cast<std::size_t>(arms), HoldReason::None),
+        gated_(static_cast<std::size_t>(arms)) {}
 
   /// @brief Arm k's features for this step into s from the seen ones, `measured` (m.s, or m.s
   /// brought forward to the step's time; same size): a seen point farther than
   /// `gate` (normalised units, Euclidean; nullopt: no gate) from its prediction is an outlier and
   /// counts as unseen; unseen points take their prediction. Without a prediction (`predicted`
   /// null) any unseen point holds the arm; so does a target none of whose points is usable for
-  /// more than `max_lost` consecutive periods. Adds to `predicted_points` and `outliers`.
+  /// more than `max_lost` consecutive periods. A point gated out for more than `max_lost`
+  /// consecutive periods is taken as measured again: its measurements agree with each other, so
+  /// the prediction is what went wrong (it re-acquires the point). Adds to `predicted_points`
+  /// and `outliers`.
   Sight fill(std::size_t k,
              const ArmMeasurement& m,
              const VecX& measured,
@@ -60,17 +65,25 @@ class VisionFaults {
              int& predicted_points,
              int& outliers) {
     const Index n = measured.size() / 2;
+    std::vector<int>& gated = gated_[k];
+    if (gated.size() != static_cast<std::size_t>(n)) gated.assign(static_cast<std::size_t>(n), 0);
     s = measured;
     int unseen = 0;
     for (Index i = 0; i < n; ++i) {
       bool use = point_seen(m, i);
+      int& run = gated[static_cast<std::size_t>(i)];
       if (use && predicted != nullptr && gate) {
         const double dx = measured(2 * i) - (*predicted)(2 * i);
         const double dy = measured(2 * i + 1) - (*predicted)(2 * i + 1);
-        if (std::hypot(dx, dy) > *gate) {
+        if (std::hypot(dx, dy) > *gate && run < max_lost) {
           use = false;
           ++outliers;
+          ++run;
+        } else {
+          run = 0;
         }
+      } else if (use) {
+        run = 0;
       }
       if (use) continue;
       ++unseen;
@@ -130,6 +143,7 @@ class VisionFaults {
  private:
   std::vector<int> lost_;
   std::vector<HoldReason> reason_;
+  std::vector<std::vector<int>> gated_;  // per arm, per point: consecutive periods gated out
 };
 
 }  // namespace vpc::detail
