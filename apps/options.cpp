@@ -222,13 +222,15 @@ ControllerOptions read_solver(const detail::Reader& r, const YAML::Node& n, Cont
   }
   const bool split_possible = st.precondition && st.screening;
   if (n["arms"].IsDefined()) {
-    const bool apart =
-        r.choice(n["arms"], child_path(p, "arms"), {"while_apart", "never"}) == "while_apart";
-    if (apart && !split_possible) {
+    const std::string arms =
+        r.choice(n["arms"], child_path(p, "arms"), {"in_turn", "while_apart", "never"});
+    if (arms != "never" && !split_possible) {
       r.fail(child_path(p, "arms"), n["arms"],
-             "arms = while_apart needs solver.precondition and solver.screening; set arms: never");
+             "arms = " + arms + " needs solver.precondition and solver.screening; set arms: never");
     }
-    st.arms = apart ? ArmSplit::WhileApart : ArmSplit::Never;
+    st.arms = arms == "in_turn"       ? ArmSplit::InTurn
+              : arms == "while_apart" ? ArmSplit::WhileApart
+                                      : ArmSplit::Never;
   } else if (!split_possible) {
     st.arms = ArmSplit::Never;
   }
@@ -348,7 +350,9 @@ void write_solver(JsonWriter& w, const std::string& key, const ControllerOptions
     w.member("screening_margin", st.screening->margin);
     w.member("screening_box", st.screening->box);
   }
-  w.member("arms", st.arms == ArmSplit::WhileApart ? "while_apart" : "never");
+  w.member("arms", st.arms == ArmSplit::InTurn       ? "in_turn"
+                   : st.arms == ArmSplit::WhileApart ? "while_apart"
+                                                     : "never");
   w.member("target_motion", s.target_motion.has_value());
   if (s.target_motion) w.member("target_motion_gain", s.target_motion->gain);
   w.end_object();

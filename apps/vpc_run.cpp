@@ -295,6 +295,7 @@ std::string summary_json(const vpc::app::Scenario& sc,
     w.member("screening_resolves", counters->screening_resolves);
     w.member("separated_solves", counters->separated_solves);
     w.member("separated_fallbacks", counters->separated_fallbacks);
+    w.member("in_turn_solves", counters->in_turn_solves);
     w.member("coupled_holds", counters->coupled_holds);
   }
   w.end_object();

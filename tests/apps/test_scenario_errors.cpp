@@ -126,6 +126,13 @@ TEST_F(ScenarioFiles, LeversPresetAndKindResolveToTheLibrarysOptions) {
   sc = load_scenario(write(base_yaml() + "solver: {screening: false}\n"));
   EXPECT_EQ(sc.solver.strategy.arms, vpc::ArmSplit::Never);
   EXPECT_NO_THROW(vpc::detail::validate(sc.solver));
+  EXPECT_EQ(load_scenario(write(base_yaml())).solver.strategy.arms, vpc::ArmSplit::InTurn);
+  sc = load_scenario(write(base_yaml() + "solver: {arms: while_apart}\n"));
+  EXPECT_EQ(sc.solver.strategy.arms, vpc::ArmSplit::WhileApart);
+  EXPECT_NE(vpc::app::to_json(sc).find("\"arms\": \"while_apart\""), std::string::npos);
+  sc = load_scenario(write(base_yaml() + "solver: {arms: in_turn}\n"));
+  EXPECT_EQ(sc.solver.strategy.arms, vpc::ArmSplit::InTurn);
+  EXPECT_NE(vpc::app::to_json(sc).find("\"arms\": \"in_turn\""), std::string::npos);
   sc = load_scenario(write(base_yaml() + "preset: paper_exact\n"));
   const vpc::VpcConfiguration paper = vpc::paper_exact();
   EXPECT_EQ(sc.preset, "paper_exact");
@@ -247,6 +254,8 @@ TEST_F(ScenarioFiles, OutOfRangeValuesAreNamed) {
                "solver.precondition_damping", "has no effect with solver.precondition = false");
   expect_error(base_yaml() + "solver: {precondition: false, arms: while_apart}\n", "solver.arms",
                "needs solver.precondition and solver.screening");
+  expect_error(base_yaml() + "solver: {screening: false, arms: in_turn}\n", "solver.arms",
+               "arms = in_turn needs solver.precondition and solver.screening");
   expect_error(base_yaml() + "solver: {warm_start: none, screening_box: true}\n",
                "solver.screening_box", "has no effect without solver.precondition and a warm");
   expect_error(base_yaml() + "solver: {target_motion_gain: 0.3}\n", "solver.target_motion_gain",

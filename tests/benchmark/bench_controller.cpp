@@ -75,7 +75,7 @@ struct Variant {
   std::optional<nlopt_algorithm> algorithm;  // none: the scenario's
   std::optional<bool> precondition;          // none: the scenario's
   std::optional<bool> screening;             // none: the scenario's
-  std::optional<bool> separate_arms;         // none: the scenario's
+  std::optional<vpc::ArmSplit> arms;         // none: the scenario's
   bool replay = false;                       // the loop's own step: check it
 };
 
@@ -96,7 +96,7 @@ void bm_controller_step(benchmark::State& state, const Variant& v) {
       st.screening.reset();
       st.arms = vpc::ArmSplit::Never;
     }
-    if (v.separate_arms && !*v.separate_arms) st.arms = vpc::ArmSplit::Never;
+    if (v.arms) st.arms = *v.arms;
     vpc::VpcController controller(rec.tasks, rec.scenario.obstacles, options, copt);
     const WarmStarts& warm = warm_starts(v.scenario, options.horizon);
     std::vector<std::vector<vpc::ArmMeasurement>> measurements;
@@ -109,7 +109,7 @@ void bm_controller_step(benchmark::State& state, const Variant& v) {
       if (v.cold || !warm[j]) {
         controller.reset();
       } else {
-        controller.set_warm_start(warm[j]->plan, warm[j]->coupled);
+        controller.set_warm_start(warm[j]->plan, warm[j]->coupled, warm[j]->stalled);
       }
       const auto start = std::chrono::steady_clock::now();
       const vpc::StepResult res = controller.step(measurements[j], rec.records[i].t);
@@ -166,12 +166,15 @@ const bool kRegistered = [] {
     v.screening = false;
     add(std::string("BM_ControllerStepUnscreened/") + kScenarios[s].tag, v);
   }
-  // Without the arms solved one by one (SolverStrategy::arms): every solve on the whole problem.
+  // Without the arms solved one by one (SolverStrategy::arms): every solve on the whole problem;
+  // and without their turns near an arm-arm row (ArmSplit::WhileApart): the whole problem there.
   for (std::size_t s = 0; s < kScenarioCount; ++s) {
     Variant v;
     v.scenario = s;
-    v.separate_arms = false;
+    v.arms = vpc::ArmSplit::Never;
     add(std::string("BM_ControllerStepCoupled/") + kScenarios[s].tag, v);
+    v.arms = vpc::ArmSplit::WhileApart;
+    add(std::string("BM_ControllerStepWhileApart/") + kScenarios[s].tag, v);
   }
   // The algorithms with the scenario's options (preconditioned variables: the box bounds of eq. 13
   // are rows, the variables are free), and in the problem's own variables with the box bounds as

@@ -223,7 +223,7 @@ std::vector<double> controller_costs(const vpc::bench::Recording& rec,
   std::vector<double> costs;
   for (std::size_t j = 0; j < rec.kept.size(); ++j) {
     if (warm[j]) {
-      controller.set_warm_start(warm[j]->plan, warm[j]->coupled);
+      controller.set_warm_start(warm[j]->plan, warm[j]->coupled, warm[j]->stalled);
     } else {
       controller.reset();
     }

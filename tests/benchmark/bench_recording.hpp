@@ -122,11 +122,12 @@ inline vpc::VecX resize_plan(const vpc::VecX& plan,
   return out;
 }
 
-// A previous step's plan and its StepResult::coupled, so that the replayed step takes the path
-// the loop took (VpcController::set_warm_start).
+// A previous step's plan and its StepResult::coupled and stalled, so that the replayed step takes
+// the path the loop took (VpcController::set_warm_start).
 struct WarmStart {
   vpc::VecX plan;
   bool coupled = false;
+  bool stalled = false;
 };
 using WarmStarts = std::vector<std::optional<WarmStart>>;  // one per kept state; none: cold
 
@@ -151,7 +152,7 @@ inline const WarmStarts& warm_starts(std::size_t scenario, int np) {
   auto recorded_plan = [&rec](std::size_t i) -> std::optional<WarmStart> {
     const vpc::LoopRecord& r = rec.records[i];
     if (r.source == vpc::CommandSource::Zero || r.plan.size() == 0) return std::nullopt;
-    return WarmStart{r.plan, r.coupled};
+    return WarmStart{r.plan, r.coupled, r.stalled};
   };
   if (np == np0) {
     for (const std::size_t i : rec.kept) {
@@ -169,14 +170,15 @@ inline const WarmStarts& warm_starts(std::size_t scenario, int np) {
       const std::size_t p = i - 1;
       const std::optional<WarmStart> before = p == 0 ? std::nullopt : recorded_plan(p - 1);
       if (before) {
-        controller.set_warm_start(resize_plan(before->plan, rec.tasks, np0, np), before->coupled);
+        controller.set_warm_start(resize_plan(before->plan, rec.tasks, np0, np), before->coupled,
+                                  before->stalled);
       } else {
         controller.reset();
       }
       const vpc::StepResult res = controller.step(measurement(rec.records[p]), rec.records[p].t);
       warm.push_back(res.source == vpc::CommandSource::Zero
                          ? std::nullopt
-                         : std::optional<WarmStart>(WarmStart{res.plan, res.coupled}));
+                         : std::optional<WarmStart>(WarmStart{res.plan, res.coupled, res.stalled}));
     }
   }
   return cache.emplace(key, std::move(warm)).first->second;

@@ -229,7 +229,7 @@ void bm_scaling(benchmark::State& state, int arms, int np, int nc) {
           before->plan.size() == 0) {
         controller.reset();
       } else {
-        controller.set_warm_start(before->plan, before->coupled);
+        controller.set_warm_start(before->plan, before->coupled, before->stalled);
       }
       const std::vector<vpc::ArmMeasurement> m = vpc::bench::measurement(rec.records[i]);
       const auto start = std::chrono::steady_clock::now();

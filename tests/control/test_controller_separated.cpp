@@ -1,6 +1,7 @@
-// The arms solved one by one while they are apart (ControllerStrategy::arms =
-// ArmSplit::WhileApart): as good as the coupled solve, sent to it when a row coupling the arms is
-// violated at the joined point, and held coupled after a solution near such a row.
+// The arms solved one by one while they are apart (SolverStrategy::arms = ArmSplit::WhileApart):
+// as good as the coupled solve, sent to it when a row coupling the arms is violated at the joined
+// point, and held coupled after a solution near such a row. (The arms in turn near such a row,
+// ArmSplit::InTurn: test_controller_in_turn.cpp.)
 #include <algorithm>
 #include <limits>
 #include <string>
@@ -57,11 +58,13 @@ TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
 
 // Section 5.3 drives the arms towards each other. While they are apart each step is separated;
 // when the arms' plans, each solved alone, come closer than d_min at the joined point, the
-// controller solves the whole problem instead, and every applied plan keeps every row.
+// controller (ArmSplit::WhileApart) solves the whole problem instead, and every applied plan keeps
+// every row.
 TEST(ControllerSeparated, ACouplingRowViolatedAtTheJoinedPointSendsTheStepToTheCoupledSolve) {
   TwoPr2Arms s(vpc::pr2_paper_q_star_5_3());
   const vpc::VpcOptions o = rate_options();
-  const vpc::ControllerOptions co = screened_options(60);
+  vpc::ControllerOptions co = screened_options(60);
+  co.strategy.arms = vpc::ArmSplit::WhileApart;
   vpc::VpcController c(s.tasks, {}, o, co);
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
@@ -107,7 +110,8 @@ double coupling_max_scaled(vpc::VpcController& c, const vpc::VecX& x) {
 TEST(ControllerSeparated, ACoupledSolutionNearACouplingRowHoldsTheNextStepCoupled) {
   TwoPr2Arms s(vpc::pr2_paper_q_star_5_3());
   const vpc::VpcOptions o = rate_options();
-  const vpc::ControllerOptions co = screened_options(60);
+  vpc::ControllerOptions co = screened_options(60);
+  co.strategy.arms = vpc::ArmSplit::WhileApart;
   vpc::VpcController c(s.tasks, {}, o, co), replay(s.tasks, {}, o, co),
       unflagged(s.tasks, {}, o, co);
   vpc::Simulator sim(s.models, s.targets);

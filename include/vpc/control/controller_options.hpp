@@ -57,6 +57,12 @@ enum class ArmSplit {
   WhileApart,  ///< where no arm-arm row is near active, each arm alone on its own rows, the
                ///< arm-arm rows checked at the joined point (the whole problem if one fails).
                ///< Needs preconditioning and screening.
+  InTurn,      ///< WhileApart, and where an arm-arm row is near active (or the joined point
+               ///< breaks one), the arms in turn: each on its own rows and the arm-arm rows, the
+               ///< other arms held at their latest inputs, so that the joined point meets every
+               ///< row. A step whose plan costs less than 1 % below the last step's
+               ///< (StepResult::stalled) has the next one solve the whole problem instead: arms
+               ///< pressed against each other may each be unable to progress alone.
 };
 
 /// How the controller solves its problem: each lever, with the options only it has.
@@ -65,7 +71,7 @@ struct SolverStrategy {
   WarmStart warm_start = WarmStart::ShiftedOrUnshifted;  ///< start from the previous plan.
   std::optional<Preconditioning> precondition = Preconditioning{};  ///< nullopt: own variables.
   std::optional<Screening> screening = Screening{};  ///< nullopt: the solver gets every row.
-  ArmSplit arms = ArmSplit::WhileApart;              ///< with two arms or more.
+  ArmSplit arms = ArmSplit::InTurn;                  ///< with two arms or more.
 };
 
 /// Estimating each target's own image motion (a swaying fruit) for the predictions: after each
@@ -116,6 +122,9 @@ inline VpcConfiguration paper_exact() {
 
 namespace detail {
 
+/// ArmSplit::InTurn: a plan whose cost is not below (1 - this) times the last step's has stalled.
+inline constexpr double kInTurnMinDecrease = 0.01;
+
 /// @throws vpc::InvalidArgument naming the first option out of range, or a combination of
 /// levers of which one has no effect.
 inline void validate(const ControllerOptions& o) {
@@ -161,9 +170,11 @@ inline void validate(const ControllerOptions& o) {
               "rows are left out only from a warm start); set it to false");
   }
   VPC_CHECK(s.arms == ArmSplit::Never || (s.precondition && s.screening), w,
-            "strategy.arms = WhileApart needs strategy.precondition and strategy.screening (each "
-            "arm's solve is its block of the preconditioner, on its own screened rows); set "
-            "strategy.arms = ArmSplit::Never");
+            std::string("strategy.arms = ") +
+                (s.arms == ArmSplit::InTurn ? "InTurn" : "WhileApart") +
+                " needs strategy.precondition and strategy.screening (each arm's solve is its "
+                "block of the preconditioner, on its own screened rows); set strategy.arms = "
+                "ArmSplit::Never");
 }
 
 }  // namespace detail

@@ -27,6 +27,7 @@
 #include <vpc/detail/admissible.hpp>
 #include <vpc/detail/latency.hpp>
 #include <vpc/detail/measurement_check.hpp>
+#include <vpc/detail/recheck.hpp>
 #include <vpc/detail/step_solver.hpp>
 #include <vpc/detail/vision_faults.hpp>
 
@@ -36,12 +37,12 @@ namespace vpc {
 /// state and applies only the first input of its solution.
 ///
 /// State kept between steps: the last feasible plan (the warm start, and the fallback when a
-/// solve fails), whether it was a coupled solution near an arm-arm row (the next step then solves
-/// the whole problem at once), which arms have a new target since it was made (they start cold),
-/// the strategy's counters, the features the model predicts for the next period (for unseen
-/// points and the target-motion estimate), each target's periods without a usable point and the
-/// last commands (for late measurements). Everything else is work space, sized at construction,
-/// so that a step after the first allocates nothing in vpc.
+/// solve fails), its cost and whether it was a coupled solution near an arm-arm row or a stalled
+/// one (which route the next step takes, detail/step_solver.hpp), which arms have a new target
+/// since it was made (they start cold), the strategy's counters, the features the model predicts
+/// for the next period (for unseen points and the target-motion estimate), each target's periods
+/// without a usable point and the last commands (for late measurements). Everything else is work
+/// space, sized at construction, so that a step after the first allocates nothing in vpc.
 class VpcController {
  public:
   /// @throws vpc::InvalidArgument for bad options or tasks, naming the field.
@@ -96,7 +97,8 @@ class VpcController {
   /// Forgets the last feasible plan: the next step starts cold.
   void reset() {
     have_plan_ = false;
-    couple_next_ = false;
+    hint_ = {};
+    last_cost_ = kNoCost;
   }
 
   /// @brief Gives arm a (0-based) a new target, with as many points as the old one. The other
@@ -107,6 +109,7 @@ class VpcController {
     problem_.set_target(a, s_star, z_star);
     fresh_[static_cast<std::size_t>(a)] = 1;    // a new fruit: its motion is estimated afresh
     trusted_[static_cast<std::size_t>(a)] = 0;  // and its points were never predicted
+    last_cost_ = kNoCost;                       // and the plan's cost is not comparable
   }
 
   /// Arm a's estimate of its target's image velocity (ControllerOptions::target_motion; zero
@@ -119,22 +122,26 @@ class VpcController {
   void set_obstacles(std::vector<Obstacle> obstacles) {
     problem_.set_obstacles(std::move(obstacles));
     solver_ = std::make_unique<detail::StepSolver>(problem_, options_, counters_);
-    couple_next_ = false;
+    hint_ = {};
   }
 
   /// @brief Sets the last feasible plan (x layout of VpcProblem), as if the previous step had
-  /// returned it, with that step's StepResult::coupled: the next step warm-starts from it and
-  /// may fall back on it, taking the path the loop took (replays, benchmarks).
+  /// returned it, with that step's StepResult::coupled and stalled: the next step warm-starts
+  /// from it and may fall back on it, taking the path the loop took (replays, benchmarks); its
+  /// own `stalled` is false (the cost before it is not known).
   /// @throws vpc::InvalidArgument if the size differs from problem().variables() or a value is
   /// not finite.
-  void set_warm_start(const Eigen::Ref<const VecX>& plan, bool coupled = false) {
+  void set_warm_start(const Eigen::Ref<const VecX>& plan,
+                      bool coupled = false,
+                      bool stalled = false) {
     VPC_CHECK_SIZE("VpcController::set_warm_start", "plan (problem().variables())", n_,
                    plan.size());
     VPC_CHECK(plan.allFinite(), "VpcController::set_warm_start",
               "plan has a non-finite value; expected the finite plan of an earlier step");
     plan_ = plan;
     have_plan_ = true;
-    couple_next_ = coupled;
+    hint_ = {coupled, stalled};
+    last_cost_ = kNoCost;
     std::fill(fresh_.begin(), fresh_.end(), 0);
   }
 
@@ -168,7 +175,7 @@ class VpcController {
       Candidate c = solve(warm, deadline);
       if (res.held_arms > 0) {
         vision_.hold(problem_, x_);
-        recheck(x_, c);
+        c.check = detail::recheck(problem_, x_);
       }
       choose_command(c, res);
       if (res.held_arms > 0) vision_.report(options_.max_lost_periods, res);
@@ -187,12 +194,11 @@ class VpcController {
   }
 
  private:
-  // A solved point (x_) re-checked: its largest violation and row, its terminal violation,
-  // whether the terminal rows were dropped to reach it, and what the solver said.
+  // A solved point (x_) re-checked, whether the terminal rows were dropped to reach it, and what
+  // the solver said.
   struct Candidate {
     detail::SolveAttempt attempt;
-    Violation violation;
-    double terminal = 0.0;
+    detail::Recheck check;
     bool terminal_dropped = false;
   };
 
@@ -207,7 +213,7 @@ class VpcController {
     res.cost = res.max_violation = res.terminal_violation = 0.0;
     res.worst_constraint.clear();
     res.evaluations = 0;
-    res.coupled = false;
+    res.coupled = res.stalled = false;
     res.solver_status = SolverStatus::Failure;
     res.nlopt_code = 0;
     res.message.clear();
@@ -347,7 +353,9 @@ class VpcController {
     if (warm && mode == WarmStart::ShiftedOrUnshifted) {
       candidate_ = plan_;
       detail::make_admissible(problem_, candidate_);
-      const Verdict shifted = judge(x), unshifted = judge(candidate_);
+      const detail::Verdict shifted = detail::judge(problem_, x, options_.feasibility_tolerance),
+                            unshifted =
+                                detail::judge(problem_, candidate_, options_.feasibility_tolerance);
       if (unshifted.feasible && (!shifted.feasible || unshifted.cost < shifted.cost)) {
         x = candidate_;
         ++counters_.unshifted_starts;
@@ -390,7 +398,7 @@ class VpcController {
       return;  // no resolved rate here (a degenerate state): the cold arms start from zero
     }
     detail::make_admissible(problem_, candidate_);
-    if (arms > 0 && judge(candidate_).feasible) {
+    if (arms > 0 && detail::judge(problem_, candidate_, options_.feasibility_tolerance).feasible) {
       x = candidate_;
       counters_.resolved_rate_starts += arms;
     }
@@ -401,62 +409,31 @@ class VpcController {
     return have_plan_ && options_.strategy.warm_start != WarmStart::None && fresh_[k] == 0;
   }
 
-  struct Verdict {
-    bool feasible = false;
-    double cost = std::numeric_limits<double>::infinity();
-  };
-  // Whether x meets every row (terminal rows aside, as at the re-check), and its cost.
-  Verdict judge(const Eigen::Ref<const VecX>& x) {
-    Verdict v;
-    try {
-      const Violation viol = problem_.max_violation(x, false);
-      const double cost = problem_.evaluate(x, false).cost;
-      v.feasible = viol.value <= options_.feasibility_tolerance;
-      if (std::isfinite(viol.value) && std::isfinite(cost)) v.cost = cost;
-    } catch (const std::exception&) {
-    }
-    return v;
-  }
-
-  // Every row at x (terminal aside) and the terminal rows; inf where the rows cannot be evaluated.
-  void recheck(const Eigen::Ref<const VecX>& x, Candidate& c) {
-    try {
-      c.violation = problem_.max_violation(x, false);
-      c.terminal = 0.0;
-      if (!problem_.options().terminal || !problem_.terminal_active()) return;
-      const Evaluation& e = problem_.evaluate(x, false);
-      for (Index r = 0; r < problem_.rows(); ++r) {
-        if (problem_.row(r).kind == RowKind::Terminal) c.terminal = std::max(c.terminal, e.c(r));
-      }
-    } catch (const std::exception&) {
-      c.violation = {std::numeric_limits<double>::infinity(), Violation::kNone};
-    }
-  }
-
   // Solves from x0_ into x_ and re-checks; where the terminal constraint may be out of reach of
   // the horizon, solves again without it, so that the arms still make safe progress.
   Candidate solve(bool warm, detail::Clock::time_point deadline) {
     const double tol = options_.feasibility_tolerance;
     Candidate c;
     x_ = x0_;
-    c.attempt = solver_->solve(x_, warm, couple_next_, deadline);
-    recheck(x_, c);
+    c.attempt = solver_->solve(x_, warm, hint_, deadline);
+    c.check = detail::recheck(problem_, x_);
     if (!problem_.options().terminal || detail::is_broken(c.attempt.outcome.status) ||
-        (c.violation.value <= tol && c.terminal <= tol) ||
+        (c.check.violation.value <= tol && c.check.terminal <= tol) ||
         detail::seconds_until(deadline) <= kMinRetryS) {
       return c;
     }
     problem_.set_terminal_active(false);
     Candidate d;
     d.terminal_dropped = true;
-    x2_ = c.violation.value <= tol ? x_ : x0_;
-    d.attempt = solver_->solve(x2_, warm, couple_next_, deadline);
-    recheck(x2_, d);
+    x2_ = c.check.violation.value <= tol ? x_ : x0_;
+    d.attempt = solver_->solve(x2_, warm, hint_, deadline);
+    d.check = detail::recheck(problem_, x2_);
     problem_.set_terminal_active(true);
     d.attempt.outcome.evaluations += c.attempt.outcome.evaluations;
-    if (d.violation.value <= tol || d.violation.value < c.violation.value) {
+    if (d.check.violation.value <= tol || d.check.violation.value < c.check.violation.value) {
       x_ = x2_;
-      recheck(x_, d);  // the terminal violation, with the terminal rows back on
+      d.check =
+          detail::recheck(problem_, x_);  // the terminal violation, with the terminal rows back on
       d.terminal_dropped = true;
       return d;
     }
@@ -473,38 +450,43 @@ class VpcController {
     res.evaluations = out.evaluations;
     res.solver_status = out.status;
     res.nlopt_code = out.nlopt_code;
-    res.max_violation = c.violation.value;
-    res.terminal_violation = c.terminal;
+    res.max_violation = c.check.violation.value;
+    res.terminal_violation = c.check.terminal;
     double cost = std::numeric_limits<double>::infinity();
     try {
       cost = problem_.evaluate(x_, false).cost;
     } catch (const std::exception&) {
     }
     res.cost = cost;
-    if (c.violation.value > tol) res.worst_constraint = label(c.violation.row);
+    if (c.check.violation.value > tol) res.worst_constraint = label(c.check.violation.row);
     const bool capped =
         out.status == SolverStatus::MaxTime || out.status == SolverStatus::MaxEvaluations;
     const bool feasible =
-        c.violation.value <= tol && !detail::is_broken(out.status) && std::isfinite(cost);
-    couple_next_ = false;
+        c.check.violation.value <= tol && !detail::is_broken(out.status) && std::isfinite(cost);
+    hint_ = {};
+    const double last_cost = std::exchange(last_cost_, kNoCost);
     if (feasible) {
       res.source = CommandSource::Solution;
       plan_ = x_;
       have_plan_ = true;
       std::fill(fresh_.begin(), fresh_.end(), 0);
-      // Where the whole solve ends with an arm-arm row near active, the arms solved alone at the
-      // next step would cross it; a split solution may have one near active and the next split
-      // solve still succeed: no hold then.
-      res.coupled = couple_next_ =
-          solver_->splittable() && !c.attempt.separated && options_.strategy.screening &&
+      // Where a solve with the arm-arm rows ends with one near active, the arms solved alone at
+      // the next step would cross it; a split solution may have one near active and the next
+      // split solve still succeed: no hold then.
+      res.coupled = hint_.coupled =
+          solver_->splittable() && c.attempt.route != detail::SolveRoute::Apart &&
+          options_.strategy.screening &&
           detail::coupling_near_active(problem_, problem_.evaluate(x_, false),
                                        options_.strategy.screening->margin);
+      res.stalled = hint_.stalled =
+          solver_->in_turn() && !(cost < (1.0 - detail::kInTurnMinDecrease) * last_cost);
+      last_cost_ = cost;
       if (capped) {
         res.status = StepStatus::TimeBudgetHit;
         res.message.append("solver stopped by ")
             .append(to_string(out.status))
             .append("; its point is feasible and applied");
-      } else if (problem_.options().terminal && (c.terminal > tol || c.terminal_dropped)) {
+      } else if (problem_.options().terminal && (c.check.terminal > tol || c.terminal_dropped)) {
         res.status = StepStatus::TerminalInfeasible;
         res.message.append(
             "the terminal constraint (eq. 17) cannot be met within the horizon; applying the best "
@@ -523,7 +505,7 @@ class VpcController {
                                                            : StepStatus::SolverFailure;
       res.message.append("NLopt: ").append(to_string(out.status));
       if (!out.message.empty()) res.message.append(" (").append(out.message).append(")");
-      res.message.append("; largest violation ").append(detail::to_text(c.violation.value));
+      res.message.append("; largest violation ").append(detail::to_text(c.check.violation.value));
       if (!res.worst_constraint.empty()) res.message.append(" at ").append(res.worst_constraint);
       res.source = fallback();
     }
@@ -545,7 +527,7 @@ class VpcController {
                                 candidate_.segment(off, nb));
     }
     detail::make_admissible(problem_, candidate_);
-    if (judge(candidate_).feasible) {
+    if (detail::judge(problem_, candidate_, options_.feasibility_tolerance).feasible) {
       plan_ = candidate_;
       return CommandSource::PreviousPlan;
     }
@@ -562,6 +544,7 @@ class VpcController {
   }
 
   static constexpr double kMinRetryS = 1e-4;  // no terminal-free solve with less time left
+  static constexpr double kNoCost = std::numeric_limits<double>::infinity();
 
   VpcProblem problem_;
   ControllerOptions options_;
@@ -572,7 +555,8 @@ class VpcController {
   VecX plan_;         // the last feasible plan
   VecX candidate_;    // the unshifted start, the cold start, the fallback (work space)
   bool have_plan_ = false;
-  bool couple_next_ = false;     // the last plan was a coupled solution near an arm-arm row
+  detail::RouteHint hint_;       // what the last plan's step found: coupled, stalled
+  double last_cost_ = kNoCost;   // the last plan's cost (kNoCost: none comparable)
   std::vector<char> fresh_;      // 1 for an arm whose target changed since the plan was made
   std::vector<char> trusted_;    // 1 for an arm whose expected_ predicts its current target
   detail::VisionFaults vision_;  // unseen points, outliers, lost targets

@@ -20,8 +20,8 @@ namespace vpc::detail {
 /// range) and the solver's own bounds are infinite; otherwise u = x and the box goes to the
 /// solver as bounds. Restricted to arm a, the variables are arm a's inputs alone (x = x0 with
 /// arm a's inputs x0_a + P_aa u_a), the objective is arm a's share of the cost and the rows are
-/// arm a's: the cost is a sum of the arms' shares and the Gauss-Newton Hessian is block diagonal,
-/// so P_aa is arm a's block of P and the arms' solves are independent.
+/// arm a's (and the arm-arm rows, in arm a's columns, if asked): the cost is a sum of the arms'
+/// shares and the Gauss-Newton Hessian is block diagonal, so P_aa is arm a's block of P.
 class SolverView {
  public:
   SolverView(VpcProblem& p, WorkingSet& w)
@@ -37,10 +37,11 @@ class SolverView {
         count_(n_) {}
 
   /// @brief Starts a solve from x0 with P (preconditioned; P must outlive the solve) or in the
-  /// problem's own variables (P null), over every arm (arm = -1) or arm `arm` alone. Sets the
+  /// problem's own variables (P null), over every arm (arm = -1) or arm `arm` alone, on its own
+  /// rows or, with `coupling`, on the arm-arm rows too (the other arms held at x0). Sets the
   /// working set's box rows and restriction to match.
   /// @throws vpc::InvalidArgument for an arm out of range.
-  void reset(const Eigen::Ref<const VecX>& x0, const MatX* P, Index arm) {
+  void reset(const Eigen::Ref<const VecX>& x0, const MatX* P, Index arm, bool coupling = false) {
     VPC_CHECK(arm >= -1 && arm < p_.arms(), "SolverView::reset",
               "arm " + std::to_string(arm) + "; expected -1 (every arm) or 0 .. " +
                   std::to_string(p_.arms() - 1));
@@ -51,7 +52,7 @@ class SolverView {
     offset_ = arm < 0 ? 0 : p_.x_offset(arm);
     count_ = arm < 0 ? n_ : p_.arm_variables(arm);
     w_.set_box_rows(preconditioned_);
-    w_.restrict_to(arm);
+    w_.restrict_to(arm, coupling);
   }
 
   /// The solver's variables: every input, or those of the arm of the restriction.

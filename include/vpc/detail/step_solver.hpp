@@ -28,8 +28,11 @@ struct StrategyCounters {
   long unshifted_starts = 0;      ///< steps that started from the previous plan unshifted.
   long separated_solves = 0;      ///< solves done arm by arm and accepted.
   long separated_fallbacks = 0;   ///< arm-by-arm solves whose joined point broke an arm-arm row.
+  long in_turn_solves = 0;        ///< solves done arm after arm with the arm-arm rows
+                                  ///< (ArmSplit::InTurn).
   long coupled_holds = 0;         ///< whole solves without the arm-by-arm attempt (a coupled
-                                  ///< solution near an arm-arm row at the step before).
+                                  ///< solution near an arm-arm row at the step before, or, with
+                                  ///< ArmSplit::InTurn, a stalled plan near one).
   long resolved_rate_starts = 0;  ///< arms started cold from the resolved-rate command.
 };
 
@@ -56,15 +59,31 @@ inline bool coupling_near_active(const VpcProblem& p, const Evaluation& e, doubl
   return false;
 }
 
-/// What one solve returned: the outcome of its runs (the worst status, every evaluation) and
-/// whether its point is the joined point of the arms' own solves.
+/// How a solve reached its point.
+enum class SolveRoute {
+  Whole,   ///< one solve over every arm.
+  Apart,   ///< each arm alone on its own rows, the joined point accepted.
+  InTurn,  ///< the arms one after the other, each with the arm-arm rows.
+};
+
+/// What one solve returned: the outcome of its runs (the worst status, every evaluation) and its
+/// route.
 struct SolveAttempt {
   SolverOutcome outcome;
-  bool separated = false;
+  SolveRoute route = SolveRoute::Whole;
+};
+
+/// What the last step leaves the next one's choice of route (VpcController's state).
+struct RouteHint {
+  bool coupled = false;  ///< the last plan ended with an arm-arm row near active (no Apart).
+  bool stalled = false;  ///< its cost fell by less than kInTurnMinDecrease (no InTurn).
 };
 
 /// @brief Runs the strategy's solves. State: the solvers (one for the whole problem, one per arm
 /// when the arms may be split), the working set, preconditioner and view, work space, counters.
+/// With two arms or more the route is: Apart while no arm-arm row is near active; else, or where
+/// the joined point breaks one, InTurn (ArmSplit::InTurn) unless the last plan stalled; else
+/// Whole.
 class StepSolver {
  public:
   StepSolver(VpcProblem& p, const ControllerOptions& o, StrategyCounters& counters)
@@ -90,14 +109,16 @@ class StepSolver {
     }
   }
 
-  /// Whether solves may split the arms (ArmSplit::WhileApart and two arms or more).
-  bool splittable() const { return o_.strategy.arms == ArmSplit::WhileApart && p_.arms() > 1; }
+  /// Whether solves may split the arms (ArmSplit other than Never, and two arms or more).
+  bool splittable() const { return o_.strategy.arms != ArmSplit::Never && p_.arms() > 1; }
+  /// Whether they may take turns near an arm-arm row (ArmSplit::InTurn, two arms or more).
+  bool in_turn() const { return o_.strategy.arms == ArmSplit::InTurn && p_.arms() > 1; }
 
   /// @brief Solves from x, which becomes the solver's point (made admissible, detail/
   /// admissible.hpp), or stays the start if no run produced a finite point. `warm`: x is a
-  /// previous plan (box rows may be left out); `hold_coupled`: solve the whole problem without
-  /// the arm-by-arm attempt. Never throws.
-  SolveAttempt solve(VecX& x, bool warm, bool hold_coupled, Clock::time_point deadline) {
+  /// previous plan (box rows may be left out), and then `hint` says what its step found: a plan
+  /// near an arm-arm row makes no Apart attempt, a stalled one no InTurn solve. Never throws.
+  SolveAttempt solve(VecX& x, bool warm, RouteHint hint, Clock::time_point deadline) {
     SolveAttempt att;
     const bool box = o_.strategy.screening && o_.strategy.screening->box && warm;
     const MatX* P = nullptr;
@@ -114,14 +135,13 @@ class StepSolver {
       return att;
     }
     int evaluations = 0;
-    if (splittable() && !ws_.coupling_selected()) {
-      if (warm && hold_coupled) {
-        ++counters_.coupled_holds;
-      } else {
+    if (splittable()) {
+      const bool near = ws_.coupling_selected() || (warm && hint.coupled);
+      if (!near) {
         const SolveAttempt split = solve_split(x, P, deadline);
-        if (split.separated) return split;
+        if (split.route == SolveRoute::Apart) return split;
         evaluations = split.outcome.evaluations;
-        try {  // the whole problem, from the same start and its own selection
+        try {  // the in-turn or whole solve, from the same start and its own selection
           start(x, P, -1, box);
         } catch (const std::exception& e) {
           att.outcome.status = SolverStatus::CallbackError;
@@ -129,6 +149,12 @@ class StepSolver {
           return att;
         }
       }
+      if (in_turn() && !(warm && hint.stalled)) {
+        att = solve_in_turn(x, P, deadline);
+        att.outcome.evaluations += evaluations;
+        return att;
+      }
+      if (near && warm) ++counters_.coupled_holds;
     }
     if (P != nullptr) {
       std::fill(u_.begin(), u_.end(), 0.0);
@@ -177,20 +203,11 @@ class StepSolver {
       view_.reset(x, P, a);  // keeps the selection, restricted to arm a
       std::fill(arm_u_[k].begin(), arm_u_[k].end(), 0.0);
       arm_x_ = x;
-      const double share = seconds_until(deadline) / static_cast<double>(p_.arms() - a);
-      const auto arm_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                   std::chrono::duration<double>(share));
-      const SolverOutcome o =
-          solve_rounds(*arms_[k], arm_u_[k], arm_x_, arm_lower_[k], arm_upper_[k], arm_deadline);
+      const SolverOutcome o = solve_rounds(*arms_[k], arm_u_[k], arm_x_, arm_lower_[k],
+                                           arm_upper_[k], share_of(deadline, p_.arms() - a));
       const Index off = p_.x_offset(a), nb = p_.arm_variables(a);
       joined_.segment(off, nb) = arm_x_.segment(off, nb);
-      att.outcome.evaluations += o.evaluations;
-      att.outcome.f += o.f;
-      if (severity(o.status) > severity(att.outcome.status)) {
-        att.outcome.status = o.status;
-        att.outcome.nlopt_code = o.nlopt_code;
-        att.outcome.message = o.message;
-      }
+      merge(o, att.outcome);
       broken = is_broken(o.status);
     }
     view_.reset(x, P, -1);
@@ -210,9 +227,54 @@ class StepSolver {
       return att;
     }
     x = joined_;
-    att.separated = true;
+    att.route = SolveRoute::Apart;
     ++counters_.separated_solves;
     return att;
+  }
+
+  // The arms one after the other from x (block Gauss-Seidel), each with an equal share of the
+  // time left: arm a on its block of P, its own rows and the arm-arm rows, the other arms held
+  // at their latest inputs; x takes each arm's point. Every solve meets the arm-arm rows against
+  // the others' latest inputs, so the joined point meets every row (to the solver's tolerance;
+  // the step re-checks it). Where the arms press against each other each may be unable to
+  // progress alone; the controller then solves the whole problem (RouteHint::stalled).
+  SolveAttempt solve_in_turn(VecX& x, const MatX* P, Clock::time_point deadline) {
+    SolveAttempt att;
+    att.route = SolveRoute::InTurn;
+    att.outcome.status = SolverStatus::Converged;
+    for (Index a = 0; a < p_.arms(); ++a) {
+      const std::size_t k = static_cast<std::size_t>(a);
+      view_.reset(x, P, a, true);
+      std::fill(arm_u_[k].begin(), arm_u_[k].end(), 0.0);
+      arm_x_ = x;
+      const SolverOutcome o = solve_rounds(*arms_[k], arm_u_[k], arm_x_, arm_lower_[k],
+                                           arm_upper_[k], share_of(deadline, p_.arms() - a));
+      const Index off = p_.x_offset(a), nb = p_.arm_variables(a);
+      x.segment(off, nb) = arm_x_.segment(off, nb);
+      merge(o, att.outcome);
+      if (is_broken(o.status)) break;
+    }
+    view_.reset(x, P, -1);
+    ++counters_.in_turn_solves;
+    return att;
+  }
+
+  // The deadline of the next of `left` solves that share the time to `deadline` equally.
+  static Clock::time_point share_of(Clock::time_point deadline, Index left) {
+    const double share = seconds_until(deadline) / static_cast<double>(left);
+    return Clock::now() +
+           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(share));
+  }
+
+  // Adds one arm's run to the outcome of a split solve, which reports the worst status.
+  static void merge(const SolverOutcome& o, SolverOutcome& into) {
+    into.evaluations += o.evaluations;
+    into.f += o.f;
+    if (severity(o.status) > severity(into.status)) {
+      into.status = o.status;
+      into.nlopt_code = o.nlopt_code;
+      into.message = o.message;
+    }
   }
 
   // Which of two arms' outcomes the joined solve reports: the worse one.

@@ -23,8 +23,8 @@ namespace vpc::detail {
 
 /// @brief Which rows and box bounds a solve is given. State: the selection (rows kept, guarded
 /// or unreachable; box rows kept or left out), the margin it was made with, and the arm the
-/// solve is restricted to (-1: all). Box rows exist only when the box is given as rows
-/// (preconditioned variables); otherwise the box goes to the solver as bounds.
+/// solve is restricted to (-1: all), with or without the arm-arm rows. Box rows exist only when the
+/// box is given as rows (preconditioned variables); otherwise the box goes to the solver as bounds.
 class WorkingSet {
  public:
   explicit WorkingSet(const VpcProblem& p)
@@ -56,9 +56,11 @@ class WorkingSet {
   }
   bool box_rows() const { return box_rows_; }
 
-  /// Restricts the selection to arm a's rows and box (a >= 0), or lifts it (a = -1).
-  void restrict_to(Index a) {
+  /// Restricts the selection to arm a's rows and box (a >= 0), with the arm-arm rows too if
+  /// `coupling` (the other arms then held), or lifts it (a = -1).
+  void restrict_to(Index a, bool coupling = false) {
     arm_ = a;
+    coupling_ = a >= 0 && coupling;
     offset_ = a < 0 ? 0 : p_.x_offset(a);
     count_ = a < 0 ? p_.variables() : p_.arm_variables(a);
     rebuild();
@@ -229,7 +231,9 @@ class WorkingSet {
     rho_ = 2.0 * std::log(std::max<double>(static_cast<double>(left_out), 2.0)) / margin_;
   }
 
-  bool in_view(Index r) const { return arm_ < 0 || p_.row(r).arm == arm_; }
+  bool in_view(Index r) const {
+    return arm_ < 0 || p_.row(r).arm == arm_ || (coupling_ && p_.row(r).arm < 0);
+  }
   bool is_guarded(Index r) const { return guarded(r) && in_view(r); }
 
   // Scaled value of box row (i, upper or lower) at x.
@@ -269,7 +273,7 @@ class WorkingSet {
   std::vector<Index> selected_, selected_bounds_;
   VecX half_range_;
   VecX weight_;  // KS weights of the rows (work space)
-  bool guarded_ = false, box_rows_ = true;
+  bool guarded_ = false, box_rows_ = true, coupling_ = false;
   double margin_ = 0.5, rho_ = 1.0;
   Index arm_ = -1, offset_ = 0, count_ = 0;
 };

@@ -187,6 +187,7 @@ ClosedLoopResult run_closed_loop(Controller& controller,
     rec.solve_time_s = step.solve_time_s;
     rec.evaluations = step.evaluations;
     rec.coupled = step.coupled;
+    rec.stalled = step.stalled;
     result.records.push_back(rec);
     if (on_step) on_step(result.records.back());
     sim.step(step.command, dt);

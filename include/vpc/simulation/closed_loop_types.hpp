@@ -52,6 +52,7 @@ struct LoopRecord {
   double solve_time_s = 0.0;                       ///< controller step time.
   int evaluations = 0;                             ///< objective evaluations of the step.
   bool coupled = false;     ///< StepResult::coupled (replay with VpcController::set_warm_start).
+  bool stalled = false;     ///< StepResult::stalled (the same).
   std::vector<int> target;  ///< the index of every arm's current target in its sequence (0: the
                             ///< target it started with).
 };

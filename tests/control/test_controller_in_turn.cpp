@@ -1,0 +1,152 @@
+// The arms in turn near a row coupling them (SolverStrategy::arms = ArmSplit::InTurn, the
+// default): each arm's solve keeps the arm-arm rows against the other arm's latest inputs, so
+// every joined plan meets every row; a plan whose cost stalls sends the next step to the whole
+// problem; and section 5.3's loop, where the arms end pressed at d_min, converges as it does with
+// the whole problem solved there.
+#include <algorithm>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <vpc/vpc.hpp>
+
+#include "support/controller_setup.hpp"
+#include "support/pr2_setup.hpp"
+
+namespace {
+
+using vpc::test::expect_safe_command;
+using vpc::test::rate_options;
+using vpc::test::screened_options;
+using vpc::test::TwoPr2Arms;
+
+// Section 5.3 from the paper's start: the arms meet within the first seconds and stay at d_min.
+TwoPr2Arms crossing_arms() {
+  return TwoPr2Arms(vpc::pr2_paper_q_star_5_3(), vpc::pr2_paper_q_init());
+}
+
+// Largest scaled value of the arm-arm distance rows at plan x.
+double arm_arm_largest(vpc::VpcController& c, const vpc::VecX& x) {
+  const vpc::VpcProblem& p = c.problem();
+  const vpc::Evaluation& e = c.evaluate(x);
+  double worst = -std::numeric_limits<double>::infinity();
+  for (vpc::Index r = 0; r < p.rows(); ++r) {
+    if (p.row(r).arm < 0) worst = std::max(worst, p.row(r).scale * e.c(r));
+  }
+  return worst;
+}
+
+// Near each other the arms take turns, and each joined plan meets the arm-arm rows: the second
+// arm's solve kept them against the first arm's new inputs.
+TEST(ControllerInTurn, ArmsNearEachOtherTakeTurnsAndEveryJoinedPlanMeetsEveryRow) {
+  TwoPr2Arms s = crossing_arms();
+  const vpc::VpcOptions o = rate_options();
+  vpc::VpcController c(s.tasks, {}, o, screened_options(60));
+  ASSERT_EQ(c.options().strategy.arms, vpc::ArmSplit::InTurn) << "not the default";
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  int turns = 0, near = 0;
+  for (int k = 0; k < 80; ++k) {  // 4 s
+    SCOPED_TRACE("step " + std::to_string(k));
+    const long before = c.counters().in_turn_solves;
+    const vpc::StepResult r = c.step(s.measure(sim), sim.time());
+    ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+    expect_safe_command(r, o);
+    const double largest = arm_arm_largest(c, r.plan);
+    EXPECT_LE(largest, 1e-5);  // scaled by 1 / d_min: 1e-6 m
+    near += largest >= -c.options().strategy.screening->margin ? 1 : 0;
+    turns += c.counters().in_turn_solves > before ? 1 : 0;
+    sim.step(r.command, o.dt);
+  }
+  EXPECT_GT(near, 40) << "the arms never came near each other";
+  EXPECT_GT(turns, near / 2);
+}
+
+// StepResult::stalled is set exactly when the plan costs not less than 99 % of the last step's;
+// the next step then solves the whole problem where the arms are near each other (a coupled
+// hold), and takes turns there otherwise. A controller given each plan with its two flags
+// (set_warm_start) replays every step. Steps of section 5.3 to convergence.
+TEST(ControllerInTurn, AStalledPlanSendsTheNextStepNearTheOtherArmToTheWholeProblem) {
+  TwoPr2Arms s = crossing_arms();
+  const vpc::VpcOptions o = rate_options();
+  const vpc::ControllerOptions co = screened_options(60);
+  vpc::VpcController c(s.tasks, {}, o, co), replay(s.tasks, {}, o, co);
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  vpc::StepResult last;
+  int stalled = 0, holds_after_stall = 0, turns = 0;
+  for (int k = 0; k < 300; ++k) {
+    SCOPED_TRACE("step " + std::to_string(k));
+    const auto m = s.measure(sim);
+    double error = 0.0;
+    for (std::size_t a = 0; a < m.size(); ++a) {
+      error = std::max(error, (m[a].s - s.tasks[a].s_star).cwiseAbs().maxCoeff());
+    }
+    if (error <= 1e-4) break;
+    const long holds = c.counters().coupled_holds, in_turn = c.counters().in_turn_solves;
+    const vpc::StepResult r = c.step(m, sim.time());
+    ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
+    expect_safe_command(r, o);
+    if (k > 0) {
+      EXPECT_EQ(r.stalled, !(r.cost < 0.99 * last.cost)) << r.cost << " " << last.cost;
+    }
+    const bool held = c.counters().coupled_holds > holds;
+    const bool took_turns = c.counters().in_turn_solves > in_turn;
+    EXPECT_FALSE(held && took_turns);
+    if (k > 0) {
+      EXPECT_FALSE(last.stalled ? took_turns : held);
+    }
+    holds_after_stall += held ? 1 : 0;
+    turns += took_turns ? 1 : 0;
+    stalled += r.stalled ? 1 : 0;
+    if (k > 0) {
+      replay.set_warm_start(last.plan, last.coupled, last.stalled);
+      const vpc::StepResult a = replay.step(m, sim.time());
+      EXPECT_EQ(a.evaluations, r.evaluations);
+      EXPECT_LE((a.plan - r.plan).cwiseAbs().maxCoeff(), 1e-12);
+    }
+    sim.step(r.command, o.dt);
+    last = r;
+  }
+  EXPECT_GT(stalled, 0);
+  EXPECT_GT(holds_after_stall, 0);
+  EXPECT_GT(turns, holds_after_stall);
+}
+
+// Where the arms end pressed against each other, each alone can stall short of its target; the
+// whole solve after a stalled plan moves both. Section 5.3's loop converges, with every true
+// distance and joint limit kept, no later than with the whole problem at every step near the
+// other arm (ArmSplit::WhileApart) plus half a second.
+TEST(ControllerInTurn, SectionFiveThreeConvergesAsWithTheWholeProblemNearTheOtherArm) {
+  const vpc::VpcOptions o = rate_options();
+  auto run = [&o](vpc::ArmSplit arms) {
+    TwoPr2Arms s = crossing_arms();
+    vpc::ControllerOptions co = screened_options(60);
+    co.strategy.arms = arms;
+    vpc::VpcController c(s.tasks, {}, o, co);
+    vpc::Simulator sim(s.models, s.targets);
+    sim.reset(s.q0);
+    vpc::ClosedLoopOptions lo;
+    lo.duration = 25.0;
+    const vpc::ClosedLoopResult r = vpc::run_closed_loop(c, sim, lo);
+    for (const vpc::LoopRecord& rec : r.records) {
+      EXPECT_GE(rec.min_d_arms, o.d_min - 1e-6) << "t = " << rec.t;
+      for (std::size_t a = 0; a < rec.q.size(); ++a) {
+        const vpc::ArmModel<double>& m = s.tasks[a].model;
+        EXPECT_TRUE((rec.q[a].array() <= m.upper_limits().array() + 1e-9).all() &&
+                    (rec.q[a].array() >= m.lower_limits().array() - 1e-9).all())
+            << "t = " << rec.t;
+      }
+    }
+    return r;
+  };
+  const vpc::ClosedLoopResult in_turn = run(vpc::ArmSplit::InTurn);
+  const vpc::ClosedLoopResult whole = run(vpc::ArmSplit::WhileApart);
+  ASSERT_TRUE(whole.converged) << "final feature error " << whole.final_feature_error;
+  EXPECT_TRUE(in_turn.converged) << "final feature error " << in_turn.final_feature_error;
+  EXPECT_LE(in_turn.time_to_converge, whole.time_to_converge + 0.5);
+}
+
+}  // namespace
