@@ -8,6 +8,7 @@
 /// solver and come back as SolverStatus::CallbackError with their message.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -89,6 +90,7 @@ struct SolverOutcome {
 ///   `void constraints(const double* x, double* c, double* grad)`  (grad: m x n row-major, may be
 ///   null).
 /// Both may throw; the adapter catches, stops the run and reports SolverStatus::CallbackError.
+/// State between runs: the NLopt object and the last run's longest iteration (iteration_s()).
 class NloptSolver {
  public:
   /// @throws vpc::InvalidArgument for n = 0, or options out of range.
@@ -111,12 +113,18 @@ class NloptSolver {
 
   unsigned variables() const { return n_; }
   unsigned rows() const { return m_; }
+  /// The longest time between two evaluations of the last run that had two, seconds (0 before
+  /// one): one iteration, kept back from each run's time budget.
+  double iteration_s() const { return iteration_s_; }
   const SolverOptions& options() const { return options_; }
 
   /// @brief Runs the solver from x (overwritten with the returned point) within [lower, upper],
-  /// for at most max_time_s seconds (> 0; NLopt checks it between evaluations, so a run ends at
-  /// most one iteration after it). Never throws: every outcome is a status; a time budget that
-  /// is not > 0 returns x unchanged with MaxTime and no evaluation.
+  /// within max_time_s seconds. NLopt checks its time limit only after each evaluation, so a run
+  /// would end up to one iteration past it: NLopt is given max_time_s less the longest time
+  /// between two evaluations of the last run that had two (iteration_s()), and a run ends past
+  /// max_time_s only where an iteration takes longer than that. Never throws: every outcome is a
+  /// status; a budget not longer than that iteration returns x unchanged with MaxTime and no
+  /// evaluation.
   template <typename Problem>
   SolverOutcome solve(Problem& problem,
                       std::vector<double>& x,
@@ -124,14 +132,17 @@ class NloptSolver {
                       const std::vector<double>& upper,
                       double max_time_s) {
     SolverOutcome out;
-    if (!(max_time_s > 0)) {
+    const double budget = max_time_s - iteration_s_;
+    if (!(budget > 0)) {
       out.status = SolverStatus::MaxTime;
       out.nlopt_code = NLOPT_MAXTIME_REACHED;
       return out;
     }
-    Context<Problem> ctx{&problem, this, 0, {}};
+    Context<Problem> ctx;
+    ctx.problem = &problem;
+    ctx.solver = this;
     const auto start = std::chrono::steady_clock::now();
-    nlopt_result rc = configure(lower, upper, max_time_s);
+    nlopt_result rc = configure(lower, upper, budget);
     if (rc > 0) rc = nlopt_set_min_objective(opt_, &Context<Problem>::objective, &ctx);
     const unsigned m = static_cast<unsigned>(problem.rows());
     if (rc > 0 && m > m_) rc = NLOPT_INVALID_ARGS;  // more rows than the solver was built for
@@ -146,6 +157,7 @@ class NloptSolver {
     out.nlopt_code = static_cast<int>(rc);
     out.f = f;
     out.evaluations = ctx.evaluations;
+    if (ctx.evaluations >= 2) iteration_s_ = ctx.longest_gap_s;
     out.message = ctx.error;
     out.status = map(rc, !ctx.error.empty());
     return out;
@@ -154,10 +166,12 @@ class NloptSolver {
  private:
   template <typename Problem>
   struct Context {
-    Problem* problem;
-    NloptSolver* solver;
-    int evaluations;
+    Problem* problem = nullptr;
+    NloptSolver* solver = nullptr;
+    int evaluations = 0;
     std::string error;
+    std::chrono::steady_clock::time_point last;  // the last evaluation's start
+    double longest_gap_s = 0.0;                  // between two evaluations' starts
 
     void fail(const std::string& what) {
       if (error.empty()) error = what;
@@ -165,7 +179,12 @@ class NloptSolver {
     }
     static double objective(unsigned, const double* x, double* grad, void* data) {
       auto* self = static_cast<Context*>(data);
-      ++self->evaluations;
+      const auto now = std::chrono::steady_clock::now();
+      if (self->evaluations++ > 0) {
+        self->longest_gap_s =
+            std::max(self->longest_gap_s, std::chrono::duration<double>(now - self->last).count());
+      }
+      self->last = now;
       try {
         const double f = self->problem->objective(x, grad);
         if (!std::isfinite(f)) {
@@ -249,6 +268,7 @@ class NloptSolver {
   nlopt_opt opt_ = nullptr;
   SolverOptions options_;
   std::vector<double> tol_, lower_, upper_;
+  double iteration_s_ = 0.0;  // see iteration_s()
 };
 
 }  // namespace vpc
