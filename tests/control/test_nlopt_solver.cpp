@@ -1,7 +1,9 @@
 // The NLopt adapter maps every outcome to a status and never throws (small problems with known
 // answers).
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -157,6 +159,38 @@ TEST(NloptSolver, NoTimeLeftIsMaxTimeWithoutAnEvaluation) {
     EXPECT_EQ(out.evaluations, 0);
     EXPECT_EQ(x, (std::vector<double>{3, 4}));
   }
+}
+
+// Quadratic whose every evaluation takes at least `pause` (an expensive iteration).
+struct SlowQuadratic : Quadratic {
+  std::chrono::microseconds pause{2000};
+  double objective(const double* x, double* g) {
+    std::this_thread::sleep_for(pause);
+    return Quadratic::objective(x, g);
+  }
+};
+
+// NLopt checks its time limit only after an evaluation. The adapter keeps the last run's longest
+// iteration back from the next budget, at most half of it: with 2 ms per evaluation and a 3 ms
+// budget, NLopt gets 1.5 ms and stops after the first evaluation (given the whole 3 ms it would
+// start a second at 2 ms and end at 4 ms). Each run measures the iteration again.
+TEST(NloptSolver, EachRunKeepsTheLastRunsLongestIterationBack) {
+  SlowQuadratic p;
+  vpc::NloptSolver solver(2, 1, vpc::SolverOptions{});
+  EXPECT_EQ(solver.iteration_s(), 0.0);
+  std::vector<double> x = {0, 0};
+  const auto first = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
+  ASSERT_GE(first.evaluations, 2);
+  EXPECT_GE(solver.iteration_s(), 2e-3);
+  x = {0, 0};
+  const auto second = solver.solve(p, x, {-10, -10}, {10, 10}, 3e-3);
+  EXPECT_EQ(second.status, vpc::SolverStatus::MaxTime);
+  EXPECT_EQ(second.evaluations, 1);
+  p.pause = std::chrono::microseconds(0);
+  x = {0, 0};
+  const auto third = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
+  ASSERT_GE(third.evaluations, 2);
+  EXPECT_LT(solver.iteration_s(), 2e-3);
 }
 
 TEST(NloptSolver, BadOptionsThrowAtConstruction) {

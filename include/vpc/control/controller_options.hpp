@@ -85,8 +85,8 @@ struct TargetMotion {
 /// Options of VpcController beyond the problem's.
 struct ControllerOptions {
   double max_time_s = 0.02;  ///< deadline of one whole step (every solve, the re-check, the
-                             ///< fallback), seconds, > 0; a step ends within it plus about one
-                             ///< solver iteration.
+                             ///< fallback), seconds, > 0; each solver run keeps one iteration
+                             ///< back from it (NloptSolver::iteration_s()).
   double feasibility_tolerance = 1e-6;  ///< largest violation accepted at the re-check, natural
                                         ///< units, >= 0.
   std::optional<TargetMotion> target_motion;  ///< nullopt: the targets are taken as static.
@@ -94,9 +94,12 @@ struct ControllerOptions {
   /// features then all predicted, >= 0; beyond them its arm holds (StepStatus::TargetLost).
   int max_lost_periods = 10;
   /// A seen point farther than this from its prediction (normalised units, Euclidean, > 0) is
-  /// an outlier, used as unseen; nullopt: no gate. A point gated out for more than
-  /// max_lost_periods consecutive periods is used as measured again (re-acquired).
+  /// an outlier, used as unseen; nullopt: no gate.
   std::optional<double> outlier_gate;
+  /// With outlier_gate: a point gated out for more than this many consecutive periods (>= 1) is
+  /// used as measured again (re-acquired): its measurements agree with each other, so the
+  /// prediction is what went wrong.
+  int outlier_reacquire_periods = 10;
   SolverStrategy strategy;  ///< the levers.
   SolverOptions solver;     ///< NLopt algorithm, evaluation cap of each run, tolerances.
 };
@@ -148,6 +151,14 @@ inline void validate(const ControllerOptions& o) {
   VPC_CHECK(!o.outlier_gate || (std::isfinite(*o.outlier_gate) && *o.outlier_gate > 0), w,
             "outlier_gate = " + to_text(o.outlier_gate ? *o.outlier_gate : 0.0) +
                 "; expected a finite distance > 0 (normalised units), or nullopt for no gate");
+  VPC_CHECK(o.outlier_reacquire_periods >= 1, w,
+            "outlier_reacquire_periods = " + std::to_string(o.outlier_reacquire_periods) +
+                "; expected >= 1 periods (10 by default)");
+  VPC_CHECK(o.outlier_gate ||
+                o.outlier_reacquire_periods == ControllerOptions{}.outlier_reacquire_periods,
+            w,
+            "outlier_reacquire_periods = " + std::to_string(o.outlier_reacquire_periods) +
+                " has no effect without outlier_gate; set a gate or leave it at 10");
   const SolverStrategy& s = o.strategy;
   if (s.precondition) {
     VPC_CHECK(std::isfinite(s.precondition->regularization) && s.precondition->regularization > 0,

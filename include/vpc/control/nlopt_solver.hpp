@@ -121,10 +121,11 @@ class NloptSolver {
   /// @brief Runs the solver from x (overwritten with the returned point) within [lower, upper],
   /// within max_time_s seconds. NLopt checks its time limit only after each evaluation, so a run
   /// would end up to one iteration past it: NLopt is given max_time_s less the longest time
-  /// between two evaluations of the last run that had two (iteration_s()), and a run ends past
-  /// max_time_s only where an iteration takes longer than that. Never throws: every outcome is a
-  /// status; a budget not longer than that iteration returns x unchanged with MaxTime and no
-  /// evaluation.
+  /// between two evaluations of the last run that had two (iteration_s()), at most half of
+  /// max_time_s (an iteration stretched by the machine's load then costs a run half its time,
+  /// not all of it, and the next run measures again), and a run ends past max_time_s only where
+  /// an iteration takes longer than that. Never throws: every outcome is a status; a budget that
+  /// is not > 0 returns x unchanged with MaxTime and no evaluation.
   template <typename Problem>
   SolverOutcome solve(Problem& problem,
                       std::vector<double>& x,
@@ -132,8 +133,8 @@ class NloptSolver {
                       const std::vector<double>& upper,
                       double max_time_s) {
     SolverOutcome out;
-    const double budget = max_time_s - iteration_s_;
-    if (!(budget > 0)) {
+    const double budget = max_time_s - std::min(iteration_s_, 0.5 * max_time_s);
+    if (!(max_time_s > 0)) {
       out.status = SolverStatus::MaxTime;
       out.nlopt_code = NLOPT_MAXTIME_REACHED;
       return out;
