@@ -227,8 +227,9 @@ TEST(VisionFaults, ASingleOutlierJumpIsGatedAndReported) {
 }
 
 // A point whose measurement moves for good at step 15 (the detector locks on another blob, or
-// the prediction went wrong): the gate rejects it for max_lost_periods = 4 periods, then takes
-// it as measured again, so the outliers stop after 4 steps instead of lasting the run.
+// the prediction went wrong): the gate rejects it for outlier_reacquire_periods = 4 periods, then
+// takes it as measured again, so the outliers stop after 4 steps instead of lasting the run. It
+// does so whatever max_lost_periods is, 0 included.
 TEST(VisionFaults, APointGatedOutForLongerThanTheLimitIsReacquired) {
   const TwoPr2Arms s;
   constexpr int kShift = 15;
@@ -237,7 +238,8 @@ TEST(VisionFaults, APointGatedOutForLongerThanTheLimitIsReacquired) {
   };
   vpc::ControllerOptions gated = vision_fault_options();
   gated.outlier_gate = 0.05;
-  gated.max_lost_periods = 4;
+  gated.outlier_reacquire_periods = 4;
+  gated.max_lost_periods = 0;
   const VisionFaultRun g = vision_fault_loop(s, gated, shift, 3.0);
   expect_vision_fault_run_safe(g);
   ASSERT_GT(g.steps.size(), static_cast<std::size_t>(kShift + 10));
@@ -317,6 +319,13 @@ TEST(VisionFaults, OptionsAndMasksAreValidated) {
     co.outlier_gate = gate;
     rejects(co, "outlier_gate");
   }
+  co = vpc::ControllerOptions{};
+  co.outlier_reacquire_periods = 0;
+  co.outlier_gate = 0.1;
+  rejects(co, "outlier_reacquire_periods = 0; expected >= 1");
+  co.outlier_reacquire_periods = 5;
+  co.outlier_gate.reset();
+  rejects(co, "outlier_reacquire_periods = 5 has no effect without outlier_gate");
   co = vpc::ControllerOptions{};
   co.max_lost_periods = 0;
   co.outlier_gate = 0.1;

@@ -240,9 +240,10 @@ class VpcController {
       const ArmTask& task = problem_.task(static_cast<Index>(a));
       q_[a] = m[a].q;
       const VecX* predicted = follows && trusted_[a] != 0 ? &expected_[a] : nullptr;
-      const detail::Sight sight = vision_.fill(
-          a, m[a], m[a].captured_at ? late_[a] : m[a].s, predicted, options_.outlier_gate,
-          options_.max_lost_periods, s_[a], res.predicted_points, res.outliers);
+      const detail::Sight sight =
+          vision_.fill(a, m[a], m[a].captured_at ? late_[a] : m[a].s, predicted,
+                       options_.outlier_gate, options_.outlier_reacquire_periods,
+                       options_.max_lost_periods, s_[a], res.predicted_points, res.outliers);
       if (sight != detail::Sight::Held) continue;
       ++res.held_arms;
       s_[a] = task.s_star;  // no image error: the solver leaves the arm where it is

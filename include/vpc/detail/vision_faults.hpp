@@ -51,7 +51,7 @@ class VisionFaults {
   /// `gate` (normalised units, Euclidean; nullopt: no gate) from its prediction is an outlier and
   /// counts as unseen; unseen points take their prediction. Without a prediction (`predicted`
   /// null) any unseen point holds the arm; so does a target none of whose points is usable for
-  /// more than `max_lost` consecutive periods. A point gated out for more than `max_lost`
+  /// more than `max_lost` consecutive periods. A point gated out for more than `reacquire`
   /// consecutive periods is taken as measured again: its measurements agree with each other, so
   /// the prediction is what went wrong (it re-acquires the point). Adds to `predicted_points`
   /// and `outliers`.
@@ -60,6 +60,7 @@ class VisionFaults {
              const VecX& measured,
              const VecX* predicted,
              const std::optional<double>& gate,
+             int reacquire,
              int max_lost,
              VecX& s,
              int& predicted_points,
@@ -75,7 +76,7 @@ class VisionFaults {
       if (use && predicted != nullptr && gate) {
         const double dx = measured(2 * i) - (*predicted)(2 * i);
         const double dy = measured(2 * i + 1) - (*predicted)(2 * i + 1);
-        if (std::hypot(dx, dy) > *gate && run < max_lost) {
+        if (std::hypot(dx, dy) > *gate && run < reacquire) {
           use = false;
           ++outliers;
           ++run;
