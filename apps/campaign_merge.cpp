@@ -234,6 +234,7 @@ void read_summary(const JsonDoc& d, Summary& s) {
     s.step_times.us[t] = n;
   }
   s.deadline_overruns = d.integer("deadline_overruns");
+  s.deadline_overruns_cpu = d.integer("deadline_overruns_cpu");
   read_faults(d, s.faults);
   s.status_counts = by_enum<StepStatus>(d, "status_counts", d.counts<long>("status_counts"));
   s.source_counts = by_enum<CommandSource>(d, "source_counts", d.counts<long>("source_counts"));

@@ -213,6 +213,7 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
   }
   w.end_object();
   w.member("deadline_overruns", s.deadline_overruns);
+  w.member("deadline_overruns_cpu", s.deadline_overruns_cpu);
   faults(w, "faults", s, c);
   counts(w, "status_counts", every(s.status_counts));
   counts(w, "source_counts", every(s.source_counts));
@@ -229,7 +230,8 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
 std::string runs_csv_header() {
   return "run,completed,targets,reached,moving,obstacles,noise_std,steps,sim_time_s,wall_time_s,"
          "violations,v_d_min,v_joint_limits,v_velocity_bound,min_d_arms,min_d_obstacle,"
-         "min_joint_margin,max_abs_dq,zero_commands,deadline_overruns,occlusions,"
+         "min_joint_margin,max_abs_dq,zero_commands,deadline_overruns,deadline_overruns_cpu,"
+         "occlusions,"
          "occluded_point_periods,losses,lost_periods,outliers_injected,delayed_frames,"
          "steps_on_prediction,predicted_points,outliers_rejected,held_arms,target_lost_steps,"
          "statuses,first_failure,error\n";
@@ -268,9 +270,9 @@ std::string runs_csv(const std::vector<RunResult>& results) {
       << v.joint_limits << "," << v.velocity_bound << "," << num(r.truth.min_d_arms) << ","
       << num(r.truth.min_d_obstacle) << "," << num(r.truth.min_joint_margin) << ","
       << num(r.truth.max_abs_dq) << "," << (zero == r.source_counts.end() ? 0L : zero->second)
-      << "," << r.deadline_overruns << "," << fi.occlusions << "," << fi.occluded_point_periods
-      << "," << fi.losses << "," << fi.lost_periods << "," << fi.outliers << ","
-      << fi.delayed_frames << "," << r.faults.steps_on_prediction << ","
+      << "," << r.deadline_overruns << "," << r.deadline_overruns_cpu << "," << fi.occlusions << ","
+      << fi.occluded_point_periods << "," << fi.losses << "," << fi.lost_periods << ","
+      << fi.outliers << "," << fi.delayed_frames << "," << r.faults.steps_on_prediction << ","
       << r.faults.predicted_points << "," << r.faults.outliers_rejected << "," << r.faults.held_arms
       << "," << r.faults.target_lost_steps << ",\"" << statuses << "\",\"" << failure << "\",\""
       << err << "\"\n";

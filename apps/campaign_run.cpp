@@ -5,6 +5,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -19,6 +20,13 @@
 namespace vpc::campaign {
 
 namespace {
+
+/// CPU time of the calling thread, seconds (the wall time less the time it was not running).
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 /// The random streams of a scenario's fault injectors: stream kFaultStream + segment of
 /// Random(seed, index, .), apart from the simulators' noise streams 1 + segment.
@@ -87,21 +95,22 @@ class Run {
 
   /// Runs until every arm is through its sequence.
   RunResult result(const std::function<void(const StepLog&)>& on_step) {
-    build();
+    build_controller();
+    build_world();
     std::vector<ArmMeasurement> m(kArms);
     for (;;) {
       t_ = sim_->time();
       const app::TrueState truth = gt_.measure(*sim_);
       r_.truth.add(truth, gt_.check_state(truth));
       for (std::size_t a = 0; a < kArms; ++a) cm_[a] = sim_->measure(static_cast<Index>(a));
-      bool changed = false;
+      std::array<bool, kArms> changed{};
       std::array<double, kArms> err{};
       for (std::size_t a = 0; a < kArms; ++a) {
         err[a] = error_of(a);
-        changed = track(a, err[a], truth) || changed;
+        changed[a] = track(a, err[a], truth);
       }
       if (std::all_of(st_.begin(), st_.end(), [](const ArmState& s) { return s.done; })) break;
-      if (changed) err = restart();
+      if (std::find(changed.begin(), changed.end(), true) != changed.end()) err = restart(changed);
       for (std::size_t a = 0; a < kArms; ++a) {
         const Index ai = static_cast<Index>(a);
         if (faults_) {
@@ -112,8 +121,9 @@ class Run {
           m[a].z = cm_[a].z;
         }
       }
+      const double cpu0 = thread_cpu_s();
       const StepResult step = controller_->step(m, t_);
-      count(step);
+      count(step, thread_cpu_s() - cpu0);
       const app::CommandCheck command = gt_.check_command(step.command, t_);
       r_.truth.add(command);
       if (on_step) on_step(step_log(err, truth, step, command));
@@ -131,15 +141,21 @@ class Run {
   /// time; the simulator's noise seed and the fault injector's are those of the segment (the
   /// injector starts afresh, as the controller does: a late frame is never older than the
   /// controller).
-  void build() {
+  /// A controller for the current targets.
+  void build_controller() {
     std::vector<ArmTask> tasks;
-    std::vector<SimulatedTarget> targets;
     for (std::size_t a = 0; a < kArms; ++a) {
       const TargetSpec& tg = target(a);
       tasks.push_back({arms_[a], tg.s_star, tg.z_star()});
-      targets.push_back(tg.simulated());
     }
     controller_ = std::make_unique<VpcController>(tasks, sc_.obstacles, ro_.vpc, ro_.controller);
+  }
+
+  /// A simulator of the current targets from the current joints and time (its own noise stream
+  /// per segment), and the fault injector of the segment.
+  void build_world() {
+    std::vector<SimulatedTarget> targets;
+    for (std::size_t a = 0; a < kArms; ++a) targets.push_back(target(a).simulated());
     SimulatorOptions so;
     so.feature_noise_std = sc_.noise_std;
     Random seeds(sc_.seed, static_cast<std::uint64_t>(sc_.index),
@@ -267,13 +283,26 @@ class Run {
     return "stalled away from the constraints (local minimum)";
   }
 
-  /// After an arm changed target: a new controller and simulator, what the cameras see now, and
-  /// the true feature errors on the current targets.
-  std::array<double, kArms> restart() {
+  /// After the arms with `changed` set moved on to a new target: the new targets given to the
+  /// controller between two steps (VpcController::set_target; the other arms keep their warm
+  /// start), a new simulator and fault injector, what the cameras see now, and the true feature
+  /// errors on the current targets. A target with another number of points gets a new controller.
+  std::array<double, kArms> restart(const std::array<bool, kArms>& changed) {
     for (std::size_t a = 0; a < kArms; ++a) q_[a] = sim_->q(static_cast<Index>(a));
     if (faults_) r_.faults.injected += faults_->counts();
     ++segment_;
-    build();
+    bool same_points = true;
+    for (std::size_t a = 0; a < kArms; ++a) {
+      same_points = same_points && target(a).s_star.size() ==
+                                       controller_->task(static_cast<Index>(a)).s_star.size();
+    }
+    for (std::size_t a = 0; a < kArms && same_points; ++a) {
+      if (changed[a]) {
+        controller_->set_target(static_cast<Index>(a), target(a).s_star, target(a).z_star());
+      }
+    }
+    if (!same_points) build_controller();
+    build_world();
     std::array<double, kArms> err{};
     for (std::size_t a = 0; a < kArms; ++a) {
       cm_[a] = sim_->measure(static_cast<Index>(a));
@@ -286,14 +315,19 @@ class Run {
     return err;
   }
 
-  /// Counts a controller step, in the run and for each arm still working.
-  void count(const StepResult& step) {
+  /// Counts a controller step (its thread CPU time cpu_s), in the run and for each arm still
+  /// working.
+  void count(const StepResult& step, double cpu_s) {
     ++r_.steps;
     ++r_.status_counts[step.status];
     ++r_.source_counts[step.source];
     if (step.source == CommandSource::Zero) ++r_.zero_reasons[message_kind(step.message)];
     r_.step_times.add(step.solve_time_s);
-    if (step.solve_time_s > ro_.controller.max_time_s + ro_.overrun_margin) ++r_.deadline_overruns;
+    const double late = ro_.controller.max_time_s + ro_.overrun_margin;
+    if (step.solve_time_s > late) {
+      ++r_.deadline_overruns;
+      if (cpu_s > late) ++r_.deadline_overruns_cpu;
+    }
     r_.faults.add(step);
     for (std::size_t a = 0; a < kArms; ++a) {
       ArmState& s = st_[a];

@@ -117,8 +117,11 @@ struct RunResult {
   SourceCounts source_counts;
   std::map<std::string, long> zero_reasons;  ///< steps with a zero command, by controller message.
   StepTimes step_times;                      ///< wall time of every step.
-  long deadline_overruns = 0;  ///< steps longer than the deadline + RunOptions::overrun_margin.
-  FaultTally faults;           ///< the faults injected and what the controller did with them.
+  long deadline_overruns = 0;      ///< steps longer than the deadline + RunOptions::overrun_margin.
+  long deadline_overruns_cpu = 0;  ///< of those, the steps whose thread CPU time was longer too:
+                                   ///< the controller's own overruns; in the others the process
+                                   ///< was not running (other work on the machine).
+  FaultTally faults;               ///< the faults injected and what the controller did with them.
 
   int reached() const;
   bool succeeded() const { return ok && reached() == static_cast<int>(targets.size()); }
@@ -130,10 +133,10 @@ std::string message_kind(const std::string& message);
 
 /// @brief Runs a scenario in closed loop: at every period, measure, check the ground truth, step
 /// the controller, apply its command. Each arm works through its sequence: when its target is
-/// reached (or its time is up) the next one is set, by building a new controller and simulator
-/// from the current joints and time. The run ends when every arm is through its sequence, so it
-/// lasts at most (longest sequence) x duration of simulated time, and each step at most the
-/// solver's budget of wall time.
+/// reached (or its time is up) the next one is given to the controller (VpcController::
+/// set_target) and a new simulator is built from the current joints and time. The run ends when
+/// every arm is through its sequence, so it lasts at most (longest sequence) x duration of
+/// simulated time, and each step at most the solver's budget of wall time.
 /// @param[in] on_step  optional, called after every controller step.
 RunResult run_scenario(const Robot& robot,
                        const Scenario& sc,

@@ -26,6 +26,7 @@ Summary& Summary::operator+=(const Summary& o) {
                           o.time_to_converge.end());
   step_times += o.step_times;
   deadline_overruns += o.deadline_overruns;
+  deadline_overruns_cpu += o.deadline_overruns_cpu;
   faults += o.faults;
   for (const auto& [k, v] : o.status_counts) status_counts[k] += v;
   for (const auto& [k, v] : o.source_counts) source_counts[k] += v;
@@ -69,6 +70,7 @@ Summary summarize(const std::vector<RunResult>& results) {
     }
     s.step_times += r.step_times;
     s.deadline_overruns += r.deadline_overruns;
+    s.deadline_overruns_cpu += r.deadline_overruns_cpu;
     s.faults += r.faults;
     for (const auto& [k, v] : r.status_counts) s.status_counts[k] += v;
     for (const auto& [k, v] : r.source_counts) s.source_counts[k] += v;

@@ -38,6 +38,7 @@ struct Summary {
   std::vector<double> time_to_converge;  ///< per reached target, in the order of the runs.
   StepTimes step_times;
   long deadline_overruns = 0;
+  long deadline_overruns_cpu = 0;
   FaultTally faults;
   StatusCounts status_counts;
   SourceCounts source_counts;

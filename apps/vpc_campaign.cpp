@@ -324,10 +324,10 @@ int report(const vc::Summary& s, double wall, const fs::path& out, bool quiet) {
   std::printf(
       "vpc_campaign: %d runs, %ld steps, %d/%d targets reached (%.1f %%), %d runs fully "
       "succeeded; ground-truth violations: d_min %ld, joint limits %ld, velocity bound %ld; "
-      "%ld deadline overrun(s); %.0f s wall -> %s\n",
+      "%ld deadline overrun(s), %ld of them in CPU time; %.0f s wall -> %s\n",
       s.runs, s.steps, s.targets_reached, s.targets, 100.0 * s.success_rate(), s.runs_succeeded,
-      v.d_min(), v.joint_limits, v.velocity_bound, s.deadline_overruns, wall,
-      (out / "campaign.json").string().c_str());
+      v.d_min(), v.joint_limits, v.velocity_bound, s.deadline_overruns, s.deadline_overruns_cpu,
+      wall, (out / "campaign.json").string().c_str());
   const vpc::FaultCounts& f = s.faults.injected;
   if (f.occlusions + f.losses + f.outliers + f.delayed_frames > 0 && !quiet) {
     std::printf(

@@ -58,8 +58,9 @@ std::string deterministic_lines(const std::string& json) {
   std::string line, out;
   while (std::getline(in, line)) {
     bool keep = true;
-    for (const char* key : {"\"shards\"", "\"step_time_ms\"", "\"step_time_us\"",
-                            "\"deadline_overruns\"", "\"wall_time_s\""}) {
+    for (const char* key :
+         {"\"shards\"", "\"step_time_ms\"", "\"step_time_us\"", "\"deadline_overruns\"",
+          "\"deadline_overruns_cpu\"", "\"wall_time_s\""}) {
       keep = keep && line.find(key) == std::string::npos;
     }
     if (keep) out += line + "\n";
@@ -152,6 +153,7 @@ TEST(CampaignMerge, ShardsReproduceTheSingleProcessCampaign) {
   EXPECT_EQ(deterministic_lines(merged_json), deterministic_lines(single_json));
   EXPECT_THAT(single_json, HasSubstr("\"faults\": {"));
   EXPECT_THAT(single_json, HasSubstr("\"deadline_overruns\": "));
+  EXPECT_THAT(single_json, HasSubstr("\"deadline_overruns_cpu\": "));
   EXPECT_EQ(m.targets_csv, read_text(single / "targets.csv"));
   EXPECT_EQ(without_wall_time(m.runs_csv), without_wall_time(read_text(single / "runs.csv")));
 
