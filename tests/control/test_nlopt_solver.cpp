@@ -171,9 +171,10 @@ struct SlowQuadratic : Quadratic {
 };
 
 // NLopt checks its time limit only after an evaluation. The adapter keeps the last run's longest
-// iteration back from the next budget, at most half of it: with 2 ms per evaluation and a 3 ms
-// budget, NLopt gets 1.5 ms and stops after the first evaluation (given the whole 3 ms it would
-// start a second at 2 ms and end at 4 ms). Each run measures the iteration again.
+// iteration back from the next budget: with 2 ms per evaluation and a 3 ms budget, NLopt gets
+// 1 ms and stops after the first evaluation (given the whole 3 ms it would start a second at
+// 2 ms and end at 4 ms). A budget shorter than that iteration does not start, and halves it (an
+// iteration stretched by the machine's load is soon forgotten); each run measures it again.
 TEST(NloptSolver, EachRunKeepsTheLastRunsLongestIterationBack) {
   SlowQuadratic p;
   vpc::NloptSolver solver(2, 1, vpc::SolverOptions{});
@@ -181,16 +182,23 @@ TEST(NloptSolver, EachRunKeepsTheLastRunsLongestIterationBack) {
   std::vector<double> x = {0, 0};
   const auto first = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
   ASSERT_GE(first.evaluations, 2);
-  EXPECT_GE(solver.iteration_s(), 2e-3);
+  const double iteration = solver.iteration_s();
+  EXPECT_GE(iteration, 2e-3);
   x = {0, 0};
   const auto second = solver.solve(p, x, {-10, -10}, {10, 10}, 3e-3);
   EXPECT_EQ(second.status, vpc::SolverStatus::MaxTime);
   EXPECT_EQ(second.evaluations, 1);
+  const auto skipped = solver.solve(p, x, {-10, -10}, {10, 10}, 0.5 * solver.iteration_s());
+  EXPECT_EQ(skipped.status, vpc::SolverStatus::MaxTime);
+  EXPECT_EQ(skipped.evaluations, 0);
+  EXPECT_LT(solver.iteration_s(), 0.75 * iteration);
+  EXPECT_TRUE(solver.fits(3 * solver.iteration_s(), 3));  // a caller's check before a run
+  EXPECT_FALSE(solver.fits(0.5 * solver.iteration_s(), 1));
   p.pause = std::chrono::microseconds(0);
   x = {0, 0};
   const auto third = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
   ASSERT_GE(third.evaluations, 2);
-  EXPECT_LT(solver.iteration_s(), 2e-3);
+  EXPECT_LT(solver.iteration_s(), 1e-3);
 }
 
 TEST(NloptSolver, BadOptionsThrowAtConstruction) {

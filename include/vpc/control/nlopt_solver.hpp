@@ -113,19 +113,22 @@ class NloptSolver {
 
   unsigned variables() const { return n_; }
   unsigned rows() const { return m_; }
-  /// The longest time between two evaluations of the last run that had two, seconds (0 before
-  /// one): one iteration, kept back from each run's time budget.
+  /// One iteration's time, kept back from each run's budget, seconds: the longest time between
+  /// two evaluations of the last run that had two (0 before one), halved at each run that did
+  /// not start for it (an iteration stretched by the machine's load is soon forgotten).
   double iteration_s() const { return iteration_s_; }
+  /// Whether `iterations` iterations of iteration_s() fit in `seconds`.
+  bool fits(double seconds, int iterations) const {
+    return static_cast<double>(iterations) * iteration_s_ <= seconds;
+  }
   const SolverOptions& options() const { return options_; }
 
   /// @brief Runs the solver from x (overwritten with the returned point) within [lower, upper],
   /// within max_time_s seconds. NLopt checks its time limit only after each evaluation, so a run
-  /// would end up to one iteration past it: NLopt is given max_time_s less the longest time
-  /// between two evaluations of the last run that had two (iteration_s()), at most half of
-  /// max_time_s (an iteration stretched by the machine's load then costs a run half its time,
-  /// not all of it, and the next run measures again), and a run ends past max_time_s only where
-  /// an iteration takes longer than that. Never throws: every outcome is a status; a budget that
-  /// is not > 0 returns x unchanged with MaxTime and no evaluation.
+  /// would end up to one iteration past it: NLopt is given max_time_s less iteration_s(), and a
+  /// run ends past max_time_s only where an iteration takes longer than that. Never throws:
+  /// every outcome is a status; a budget not longer than iteration_s() (or not > 0) returns x
+  /// unchanged with MaxTime and no evaluation, and halves iteration_s().
   template <typename Problem>
   SolverOutcome solve(Problem& problem,
                       std::vector<double>& x,
@@ -133,8 +136,9 @@ class NloptSolver {
                       const std::vector<double>& upper,
                       double max_time_s) {
     SolverOutcome out;
-    const double budget = max_time_s - std::min(iteration_s_, 0.5 * max_time_s);
-    if (!(max_time_s > 0)) {
+    const double budget = max_time_s - iteration_s_;
+    if (!(budget > 0)) {
+      iteration_s_ *= 0.5;
       out.status = SolverStatus::MaxTime;
       out.nlopt_code = NLOPT_MAXTIME_REACHED;
       return out;

@@ -82,8 +82,8 @@ struct RouteHint {
 /// @brief Runs the strategy's solves. State: the solvers (one for the whole problem, one per arm
 /// when the arms may be split), the working set, preconditioner and view, work space, counters.
 /// With two arms or more the route is: Apart while no arm-arm row is near active; else, or where
-/// the joined point breaks one, InTurn (ArmSplit::InTurn) unless the last plan stalled; else
-/// Whole.
+/// the joined point breaks one, InTurn (ArmSplit::InTurn) unless the last plan stalled and the
+/// whole problem has time for a few iterations; else Whole.
 class StepSolver {
  public:
   StepSolver(VpcProblem& p, const ControllerOptions& o, StrategyCounters& counters)
@@ -149,7 +149,7 @@ class StepSolver {
           return att;
         }
       }
-      if (in_turn() && !(warm && hint.stalled)) {
+      if (in_turn() && !(warm && hint.stalled && whole_fits(deadline))) {
         att = solve_in_turn(x, P, deadline);
         att.outcome.evaluations += evaluations;
         return att;
@@ -172,6 +172,23 @@ class StepSolver {
   static constexpr int kScreeningRounds = 3;
   static constexpr double kGuardSlack = 0.1;  // guard within 10 % of the margin (or 1e-6): binds
   static constexpr double kMinRunS = 1e-4;    // no screening round with less time left
+
+  // Whether one iteration of the whole problem fits before the deadline: its solver's last
+  // measured iteration, or before its first run the arms' longest scaled by the cube of the
+  // variables (SLSQP's dense algebra). Under a deadline too short for it, a stalled plan near the
+  // other arm takes turns again.
+  bool whole_fits(Clock::time_point deadline) const {
+    const double left = seconds_until(deadline);
+    if (whole_.iteration_s() > 0) return whole_.fits(left, 1);
+    double guess = 0.0;
+    for (Index a = 0; a < p_.arms(); ++a) {
+      const double ratio =
+          static_cast<double>(p_.variables()) / static_cast<double>(p_.arm_variables(a));
+      guess = std::max(guess,
+                       arms_[static_cast<std::size_t>(a)]->iteration_s() * ratio * ratio * ratio);
+    }
+    return guess <= left;
+  }
 
   static unsigned max_rows(const VpcProblem& p) {
     return static_cast<unsigned>(p.rows() + 2 * p.variables() + 1);
