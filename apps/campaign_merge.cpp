@@ -131,6 +131,7 @@ void read_config(const JsonDoc& d, CampaignConfig& c) {
   ro.tolerance = d.real("tolerance");
   ro.tracking_tolerance = d.real("tracking_tolerance");
   if (d.as<bool>("target_motion", "true or false")) ro.controller.target_motion = TargetMotion{};
+  if (d.as<bool>("arms_in_turn", "true or false")) ro.controller.strategy.arms = ArmSplit::InTurn;
   ro.controller.max_time_s = d.real("deadline_s");
   for (const std::string& key : fault_keys()) {
     const std::string path = "faults.options." + key;
@@ -286,6 +287,9 @@ std::string config_difference(const CampaignConfig& a, const CampaignConfig& b) 
       {"deadline_s", {a.run.controller.max_time_s, b.run.controller.max_time_s}},
       {"target_motion",
        {a.run.controller.target_motion ? 1.0 : 0.0, b.run.controller.target_motion ? 1.0 : 0.0}},
+      {"arms_in_turn",
+       {a.run.controller.strategy.arms == ArmSplit::InTurn ? 1.0 : 0.0,
+        b.run.controller.strategy.arms == ArmSplit::InTurn ? 1.0 : 0.0}},
   };
   for (const auto& [key, v] : reals) {
     if (v.first != v.second)

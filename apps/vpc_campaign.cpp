@@ -5,7 +5,7 @@
 //
 // Usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] [--duration T]
 //                     [--deadline S] [--faults] [--set faults.KEY=VALUE ...] [--only I]
-//                     [--model URDF] [--target-motion] [--quiet]
+//                     [--model URDF] [--target-motion] [--in-turn] [--quiet]
 //        vpc_campaign --merge DIR1 DIR2 ... [--out DIR] [--quiet]
 // Writes DIR/campaign.json, DIR/runs.csv and DIR/targets.csv for scenarios 0 .. N-1 (or A .. B-1).
 // --faults injects vision faults at the preset rates (apps/campaign_faults.cpp), which
@@ -64,7 +64,8 @@ struct CliOptions {
 constexpr const char* kUsage =
     "usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] "
     "[--duration T] [--deadline S] [--faults] [--set faults.KEY=VALUE] [--only I] "
-    "[--model URDF] [--target-motion] [--quiet]; or: vpc_campaign --merge DIR... [--out DIR] "
+    "[--model URDF] [--target-motion] [--in-turn] [--quiet]; or: vpc_campaign --merge DIR... "
+    "[--out DIR] "
     "[--quiet]";
 
 /// What --help prints after the usage line.
@@ -82,6 +83,7 @@ constexpr const char* kHelp =
     "  --only I           replay run I alone and write its step log\n"
     "  --model URDF       the robot description (models/pr2_arms.urdf)\n"
     "  --target-motion    the controller estimates each target's own motion\n"
+    "  --in-turn          the arms take turns near each other (ArmSplit::InTurn)\n"
     "  --quiet            no line per run\n"
     "  --merge DIR...     merge the outputs of shards (run with --seed-range) into --out\n"
     "Writes DIR/campaign.json, runs.csv and targets.csv (docs/robustness.md). Exit codes: 0 no\n"
@@ -140,6 +142,10 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
     }
     if (a == "--target-motion") {  // the controller estimates each target's own motion
       o->run.controller.target_motion = vpc::TargetMotion{};
+      continue;
+    }
+    if (a == "--in-turn") {
+      o->run.controller.strategy.arms = vpc::ArmSplit::InTurn;
       continue;
     }
     if (a == "--faults") {

@@ -1,8 +1,8 @@
-// The arms in turn near a row coupling them (SolverStrategy::arms = ArmSplit::InTurn, the
-// default): each arm's solve keeps the arm-arm rows against the other arm's latest inputs, so
-// every joined plan meets every row; a plan whose cost stalls sends the next step to the whole
-// problem; and section 5.3's loop, where the arms end pressed at d_min, converges as it does with
-// the whole problem solved there.
+// The arms in turn near a row coupling them (SolverStrategy::arms = ArmSplit::InTurn): each arm's
+// solve keeps the arm-arm rows against the other arm's latest inputs, so every joined plan meets
+// every row; a plan whose cost stalls sends the next step to the whole problem; and section 5.3's
+// loop, where the arms end pressed at d_min, converges as it does with the whole problem solved
+// there.
 #include <algorithm>
 #include <limits>
 #include <string>
@@ -27,6 +27,13 @@ TwoPr2Arms crossing_arms() {
   return TwoPr2Arms(vpc::pr2_paper_q_star_5_3(), vpc::pr2_paper_q_init());
 }
 
+// The default strategy with the arms in turn near each other, capped as screened_options(60).
+vpc::ControllerOptions in_turn_options() {
+  vpc::ControllerOptions co = screened_options(60);
+  co.strategy.arms = vpc::ArmSplit::InTurn;
+  return co;
+}
+
 // Largest scaled value of the arm-arm distance rows at plan x.
 double arm_arm_largest(vpc::VpcController& c, const vpc::VecX& x) {
   const vpc::VpcProblem& p = c.problem();
@@ -43,8 +50,7 @@ double arm_arm_largest(vpc::VpcController& c, const vpc::VecX& x) {
 TEST(ControllerInTurn, ArmsNearEachOtherTakeTurnsAndEveryJoinedPlanMeetsEveryRow) {
   TwoPr2Arms s = crossing_arms();
   const vpc::VpcOptions o = rate_options();
-  vpc::VpcController c(s.tasks, {}, o, screened_options(60));
-  ASSERT_EQ(c.options().strategy.arms, vpc::ArmSplit::InTurn) << "not the default";
+  vpc::VpcController c(s.tasks, {}, o, in_turn_options());
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   int turns = 0, near = 0;
@@ -71,7 +77,7 @@ TEST(ControllerInTurn, ArmsNearEachOtherTakeTurnsAndEveryJoinedPlanMeetsEveryRow
 TEST(ControllerInTurn, AStalledPlanSendsTheNextStepNearTheOtherArmToTheWholeProblem) {
   TwoPr2Arms s = crossing_arms();
   const vpc::VpcOptions o = rate_options();
-  const vpc::ControllerOptions co = screened_options(60);
+  const vpc::ControllerOptions co = in_turn_options();
   vpc::VpcController c(s.tasks, {}, o, co), replay(s.tasks, {}, o, co);
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);

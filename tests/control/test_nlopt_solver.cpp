@@ -171,10 +171,11 @@ struct SlowQuadratic : Quadratic {
 };
 
 // NLopt checks its time limit only after an evaluation. The adapter keeps the last run's longest
-// iteration back from the next budget: with 2 ms per evaluation and a 3 ms budget, NLopt gets
-// 1 ms and stops after the first evaluation (given the whole 3 ms it would start a second at
-// 2 ms and end at 4 ms). A budget shorter than that iteration does not start, and halves it (an
-// iteration stretched by the machine's load is soon forgotten); each run measures it again.
+// iteration back from the next budget: with 2 ms or more per evaluation and a budget of that
+// iteration + 1 ms, NLopt gets 1 ms and stops after the first evaluation (given the whole budget
+// it would start a second one at 2 ms). A budget shorter than that iteration does not start, and
+// halves it (an iteration stretched by the machine's load is soon forgotten); each run measures it
+// again.
 TEST(NloptSolver, EachRunKeepsTheLastRunsLongestIterationBack) {
   SlowQuadratic p;
   vpc::NloptSolver solver(2, 1, vpc::SolverOptions{});
@@ -185,7 +186,7 @@ TEST(NloptSolver, EachRunKeepsTheLastRunsLongestIterationBack) {
   const double iteration = solver.iteration_s();
   EXPECT_GE(iteration, 2e-3);
   x = {0, 0};
-  const auto second = solver.solve(p, x, {-10, -10}, {10, 10}, 3e-3);
+  const auto second = solver.solve(p, x, {-10, -10}, {10, 10}, iteration + 1e-3);
   EXPECT_EQ(second.status, vpc::SolverStatus::MaxTime);
   EXPECT_EQ(second.evaluations, 1);
   const auto skipped = solver.solve(p, x, {-10, -10}, {10, 10}, 0.5 * solver.iteration_s());

@@ -62,7 +62,9 @@ enum class ArmSplit {
                ///< other arms held at their latest inputs, so that the joined point meets every
                ///< row. A step whose plan costs less than 1 % below the last step's
                ///< (StepResult::stalled) has the next one solve the whole problem instead: arms
-               ///< pressed against each other may each be unable to progress alone.
+               ///< pressed against each other may each be unable to progress alone. Faster
+               ///< where the arms stay near each other (section 5.3), slower where one must
+               ///< give way to the other (docs/design.md).
 };
 
 /// How the controller solves its problem: each lever, with the options only it has.
@@ -71,7 +73,7 @@ struct SolverStrategy {
   WarmStart warm_start = WarmStart::ShiftedOrUnshifted;  ///< start from the previous plan.
   std::optional<Preconditioning> precondition = Preconditioning{};  ///< nullopt: own variables.
   std::optional<Screening> screening = Screening{};  ///< nullopt: the solver gets every row.
-  ArmSplit arms = ArmSplit::InTurn;                  ///< with two arms or more.
+  ArmSplit arms = ArmSplit::WhileApart;              ///< with two arms or more.
 };
 
 /// Estimating each target's own image motion (a swaying fruit) for the predictions: after each

@@ -82,8 +82,8 @@ struct RouteHint {
 /// @brief Runs the strategy's solves. State: the solvers (one for the whole problem, one per arm
 /// when the arms may be split), the working set, preconditioner and view, work space, counters.
 /// With two arms or more the route is: Apart while no arm-arm row is near active; else, or where
-/// the joined point breaks one, InTurn (ArmSplit::InTurn) unless the last plan stalled and the
-/// whole problem has time for a few iterations; else Whole.
+/// the joined point breaks one, InTurn (ArmSplit::InTurn) unless the last plan stalled and one
+/// iteration of the whole problem fits in the time left; else Whole.
 class StepSolver {
  public:
   StepSolver(VpcProblem& p, const ControllerOptions& o, StrategyCounters& counters)
