@@ -137,10 +137,6 @@ class Run {
   }
 
  private:
-  /// A new controller and simulator for the arms' current targets, from the current joints and
-  /// time; the simulator's noise seed and the fault injector's are those of the segment (the
-  /// injector starts afresh, as the controller does: a late frame is never older than the
-  /// controller).
   /// A controller for the current targets.
   void build_controller() {
     std::vector<ArmTask> tasks;
@@ -151,8 +147,9 @@ class Run {
     controller_ = std::make_unique<VpcController>(tasks, sc_.obstacles, ro_.vpc, ro_.controller);
   }
 
-  /// A simulator of the current targets from the current joints and time (its own noise stream
-  /// per segment), and the fault injector of the segment.
+  /// A simulator of the current targets from the current joints and time, and a fault injector;
+  /// their seeds are those of the segment. The injector starts afresh, so a late frame is never
+  /// older than the segment (the controller keeps the commands since, CommandHistory).
   void build_world() {
     std::vector<SimulatedTarget> targets;
     for (std::size_t a = 0; a < kArms; ++a) targets.push_back(target(a).simulated());
