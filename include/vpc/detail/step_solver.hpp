@@ -216,12 +216,7 @@ class StepSolver {
     joined_ = x;
     bool broken = false;
     for (Index a = 0; a < p_.arms() && !broken; ++a) {
-      const std::size_t k = static_cast<std::size_t>(a);
-      view_.reset(x, P, a);  // keeps the selection, restricted to arm a
-      std::fill(arm_u_[k].begin(), arm_u_[k].end(), 0.0);
-      arm_x_ = x;
-      const SolverOutcome o = solve_rounds(*arms_[k], arm_u_[k], arm_x_, arm_lower_[k],
-                                           arm_upper_[k], share_of(deadline, p_.arms() - a));
+      const SolverOutcome o = solve_arm(x, P, a, false, deadline);
       const Index off = p_.x_offset(a), nb = p_.arm_variables(a);
       joined_.segment(off, nb) = arm_x_.segment(off, nb);
       merge(o, att.outcome);
@@ -260,12 +255,7 @@ class StepSolver {
     att.route = SolveRoute::InTurn;
     att.outcome.status = SolverStatus::Converged;
     for (Index a = 0; a < p_.arms(); ++a) {
-      const std::size_t k = static_cast<std::size_t>(a);
-      view_.reset(x, P, a, true);
-      std::fill(arm_u_[k].begin(), arm_u_[k].end(), 0.0);
-      arm_x_ = x;
-      const SolverOutcome o = solve_rounds(*arms_[k], arm_u_[k], arm_x_, arm_lower_[k],
-                                           arm_upper_[k], share_of(deadline, p_.arms() - a));
+      const SolverOutcome o = solve_arm(x, P, a, true, deadline);
       const Index off = p_.x_offset(a), nb = p_.arm_variables(a);
       x.segment(off, nb) = arm_x_.segment(off, nb);
       merge(o, att.outcome);
@@ -274,6 +264,20 @@ class StepSolver {
     view_.reset(x, P, -1);
     ++counters_.in_turn_solves;
     return att;
+  }
+
+  // Arm a alone from x, as arm a of the arms solved one after the other: its block of P, its own
+  // rows (the selection kept, restricted to arm a) and, with `coupling`, the arm-arm rows against
+  // the other arms' inputs in x; an equal share of the time left among it and the arms after it.
+  // Its point goes to arm_x_ (x outside arm a's inputs).
+  SolverOutcome solve_arm(
+      const VecX& x, const MatX* P, Index a, bool coupling, Clock::time_point deadline) {
+    const std::size_t k = static_cast<std::size_t>(a);
+    view_.reset(x, P, a, coupling);
+    std::fill(arm_u_[k].begin(), arm_u_[k].end(), 0.0);
+    arm_x_ = x;
+    return solve_rounds(*arms_[k], arm_u_[k], arm_x_, arm_lower_[k], arm_upper_[k],
+                        share_of(deadline, p_.arms() - a));
   }
 
   // The deadline of the next of `left` solves that share the time to `deadline` equally.
