@@ -232,9 +232,9 @@ TEST(ControllerFaults, BadOptionsThrowNamingTheField) {
   // Combinations in which one lever has no effect, or cannot work, are refused too.
   bad_co = co;
   bad_co.strategy.screening.reset();
-  expect_throw(o, bad_co, "strategy.arms = WhileApart needs strategy.precondition and");
-  bad_co.strategy.arms = vpc::ArmSplit::InTurn;
   expect_throw(o, bad_co, "strategy.arms = InTurn needs strategy.precondition and");
+  bad_co.strategy.arms = vpc::ArmSplit::WhileApart;
+  expect_throw(o, bad_co, "strategy.arms = WhileApart needs strategy.precondition and");
   bad_co = co;
   bad_co.strategy.precondition.reset();
   expect_throw(o, bad_co, "strategy.screening.box = true has no effect without");

@@ -1,8 +1,9 @@
-// The arms in turn near a row coupling them (SolverStrategy::arms = ArmSplit::InTurn): each arm's
-// solve keeps the arm-arm rows against the other arm's latest inputs, so every joined plan meets
-// every row; a plan whose cost stalls sends the next step to the whole problem; and section 5.3's
-// loop, where the arms end pressed at d_min, converges as it does with the whole problem solved
-// there.
+// The arms in turn near a row coupling them (SolverStrategy::arms = ArmSplit::InTurn, the
+// default): each arm's solve keeps the arm-arm rows against the other arm's latest inputs, so
+// every joined plan meets every row; a plan whose cost stalls, or that has an arm idle at its goal
+// near the other, sends the next step to the whole problem; section 5.3's loop, where the arms
+// end pressed at d_min, converges as it does with the whole problem solved there; and an arm
+// waiting at its goal gives way to the other.
 #include <algorithm>
 #include <limits>
 #include <string>
@@ -18,6 +19,7 @@
 namespace {
 
 using vpc::test::expect_safe_command;
+using vpc::test::expect_safe_loop;
 using vpc::test::rate_options;
 using vpc::test::screened_options;
 using vpc::test::TwoPr2Arms;
@@ -32,6 +34,29 @@ vpc::ControllerOptions in_turn_options() {
   vpc::ControllerOptions co = screened_options(60);
   co.strategy.arms = vpc::ArmSplit::InTurn;
   return co;
+}
+
+// Whether one arm's cost at plan x is under 1 % of the other's (an arm idle at its goal).
+bool one_arm_idle(vpc::VpcController& c, const vpc::VecX& x) {
+  const vpc::VecX& share = c.evaluate(x).arm_cost;
+  return share.minCoeff() < 0.01 * share.maxCoeff();
+}
+
+// Section 5.3's loop to convergence (25 s at most) with the arms split as given, from q_init.
+vpc::ClosedLoopResult run_5_3(vpc::ArmSplit arms,
+                              const vpc::VecX& q_init,
+                              long* in_turn = nullptr) {
+  TwoPr2Arms s(vpc::pr2_paper_q_star_5_3(), q_init);
+  vpc::ControllerOptions co = screened_options(60);
+  co.strategy.arms = arms;
+  vpc::VpcController c(s.tasks, {}, rate_options(), co);
+  vpc::Simulator sim(s.models, s.targets);
+  sim.reset(s.q0);
+  vpc::ClosedLoopOptions lo;
+  lo.duration = 25.0;
+  vpc::ClosedLoopResult r = vpc::run_closed_loop(c, sim, lo);
+  if (in_turn != nullptr) *in_turn = c.counters().in_turn_solves;
+  return r;
 }
 
 // Largest scaled value of the arm-arm distance rows at plan x.
@@ -70,10 +95,11 @@ TEST(ControllerInTurn, ArmsNearEachOtherTakeTurnsAndEveryJoinedPlanMeetsEveryRow
   EXPECT_GT(turns, near / 2);
 }
 
-// StepResult::stalled is set exactly when the plan costs not less than 99 % of the last step's;
-// the next step then solves the whole problem where the arms are near each other (a coupled
-// hold), and takes turns there otherwise. A controller given each plan with its two flags
-// (set_warm_start) replays every step. Steps of section 5.3 to convergence.
+// StepResult::stalled is set exactly when the plan costs not less than 99 % of the last step's,
+// or is coupled with one arm's cost under 1 % of the other's; the next step then solves the whole
+// problem where the arms are near each other (a coupled hold), and takes turns there otherwise. A
+// controller given each plan with its two flags (set_warm_start) replays every step. Steps of
+// section 5.3 to convergence.
 TEST(ControllerInTurn, AStalledPlanSendsTheNextStepNearTheOtherArmToTheWholeProblem) {
   TwoPr2Arms s = crossing_arms();
   const vpc::VpcOptions o = rate_options();
@@ -95,9 +121,9 @@ TEST(ControllerInTurn, AStalledPlanSendsTheNextStepNearTheOtherArmToTheWholeProb
     const vpc::StepResult r = c.step(m, sim.time());
     ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
     expect_safe_command(r, o);
-    if (k > 0) {
-      EXPECT_EQ(r.stalled, !(r.cost < 0.99 * last.cost)) << r.cost << " " << last.cost;
-    }
+    const bool idle = r.coupled && one_arm_idle(c, r.plan);
+    EXPECT_EQ(r.stalled, (k > 0 && !(r.cost < 0.99 * last.cost)) || idle)
+        << r.cost << " " << last.cost;
     const bool held = c.counters().coupled_holds > holds;
     const bool took_turns = c.counters().in_turn_solves > in_turn;
     EXPECT_FALSE(held && took_turns);
@@ -126,33 +152,34 @@ TEST(ControllerInTurn, AStalledPlanSendsTheNextStepNearTheOtherArmToTheWholeProb
 // distance and joint limit kept, no later than with the whole problem at every step near the
 // other arm (ArmSplit::WhileApart) plus half a second.
 TEST(ControllerInTurn, SectionFiveThreeConvergesAsWithTheWholeProblemNearTheOtherArm) {
-  const vpc::VpcOptions o = rate_options();
-  auto run = [&o](vpc::ArmSplit arms) {
-    TwoPr2Arms s = crossing_arms();
-    vpc::ControllerOptions co = screened_options(60);
-    co.strategy.arms = arms;
-    vpc::VpcController c(s.tasks, {}, o, co);
-    vpc::Simulator sim(s.models, s.targets);
-    sim.reset(s.q0);
-    vpc::ClosedLoopOptions lo;
-    lo.duration = 25.0;
-    const vpc::ClosedLoopResult r = vpc::run_closed_loop(c, sim, lo);
-    for (const vpc::LoopRecord& rec : r.records) {
-      EXPECT_GE(rec.min_d_arms, o.d_min - 1e-6) << "t = " << rec.t;
-      for (std::size_t a = 0; a < rec.q.size(); ++a) {
-        const vpc::ArmModel<double>& m = s.tasks[a].model;
-        EXPECT_TRUE((rec.q[a].array() <= m.upper_limits().array() + 1e-9).all() &&
-                    (rec.q[a].array() >= m.lower_limits().array() - 1e-9).all())
-            << "t = " << rec.t;
-      }
-    }
-    return r;
-  };
-  const vpc::ClosedLoopResult in_turn = run(vpc::ArmSplit::InTurn);
-  const vpc::ClosedLoopResult whole = run(vpc::ArmSplit::WhileApart);
+  const vpc::ClosedLoopResult in_turn = run_5_3(vpc::ArmSplit::InTurn, vpc::pr2_paper_q_init());
+  const vpc::ClosedLoopResult whole = run_5_3(vpc::ArmSplit::WhileApart, vpc::pr2_paper_q_init());
+  expect_safe_loop(in_turn, rate_options());
   ASSERT_TRUE(whole.converged) << "final feature error " << whole.final_feature_error;
   EXPECT_TRUE(in_turn.converged) << "final feature error " << in_turn.final_feature_error;
   EXPECT_LE(in_turn.time_to_converge, whole.time_to_converge + 0.5);
+}
+
+// The left arm starts at its goal of section 5.3, where the right arm's path to its own passes
+// it at d_min. The left arm's own solve never moves it (its cost is already near zero), so the
+// arms in turn alone leave the right arm short of its target after 25 s; the idle rule sends
+// those steps to the whole problem, which moves the left arm out of the way and back. The loop
+// converges, safely, within a second of the whole problem solved at every step near the other arm,
+// with turns taken where no arm is idle.
+TEST(ControllerInTurn, AnArmIdleAtItsGoalGivesWayToTheOther) {
+  vpc::VecX q_init = vpc::pr2_paper_q_init();
+  q_init.tail(7) = vpc::pr2_paper_q_star_5_3().tail(7);  // the left arm, in the paper's order
+  long turns = 0;
+  const vpc::ClosedLoopResult in_turn = run_5_3(vpc::ArmSplit::InTurn, q_init, &turns);
+  const vpc::ClosedLoopResult whole = run_5_3(vpc::ArmSplit::WhileApart, q_init);
+  expect_safe_loop(in_turn, rate_options());
+  const long stalled = std::count_if(in_turn.records.begin(), in_turn.records.end(),
+                                     [](const vpc::LoopRecord& r) { return r.stalled; });
+  ASSERT_TRUE(whole.converged) << "final feature error " << whole.final_feature_error;
+  EXPECT_TRUE(in_turn.converged) << "final feature error " << in_turn.final_feature_error;
+  EXPECT_LE(in_turn.time_to_converge, whole.time_to_converge + 1.0);
+  EXPECT_GT(stalled, 0);
+  EXPECT_GT(turns, stalled);
 }
 
 }  // namespace

@@ -9,31 +9,17 @@
 
 #include <vpc/vpc.hpp>
 
+#include "support/controller_setup.hpp"
 #include "support/pr2_setup.hpp"
 
 namespace {
 
 using vpc::test::ArmScene;
+using vpc::test::expect_safe_loop;
 using vpc::test::pr2_arm;
 using vpc::test::pr2_urdf;
 using vpc::test::target_at;
 using vpc::test::TwoPr2Arms;
-
-// Checks every constraint of the options on the ground-truth records of a run.
-void expect_safe(const vpc::ClosedLoopResult& r, const vpc::VpcOptions& o, const ArmScene& s) {
-  ASSERT_FALSE(r.records.empty());
-  for (const vpc::LoopRecord& rec : r.records) {
-    for (std::size_t a = 0; a < rec.dq.size(); ++a) {
-      EXPECT_LE(rec.dq[a].cwiseAbs().maxCoeff(), o.velocity_bound_first + 1e-9) << "t=" << rec.t;
-      EXPECT_GE(rec.s[a].minCoeff(), o.image_min.minCoeff()) << "t=" << rec.t;
-      EXPECT_LE(rec.s[a].maxCoeff(), o.image_max.maxCoeff()) << "t=" << rec.t;
-      (void)s;
-    }
-    EXPECT_GE(rec.min_joint_margin, -1e-9) << "t=" << rec.t;
-    EXPECT_GE(rec.min_d_arms, o.d_min - 1e-6) << "t=" << rec.t;
-    EXPECT_GE(rec.min_d_obstacle, o.d_min - 1e-6) << "t=" << rec.t;
-  }
-}
 
 // Deterministic solver budget: an evaluation cap, not wall time, so that the runs do not depend
 // on the machine's speed (sanitizers, a loaded CI machine).
@@ -64,7 +50,7 @@ TEST(VpcController, OneArmConvergesFromADistantPose) {
   const auto r = run(s, {}, o, 8.0);
   EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
   EXPECT_LE(r.final_feature_error, 1e-4);
-  expect_safe(r, o, s);
+  expect_safe_loop(r, o);
 }
 
 TEST(VpcController, TwoPr2ArmsConvergeSafelyInSection52) {
@@ -72,7 +58,7 @@ TEST(VpcController, TwoPr2ArmsConvergeSafelyInSection52) {
   vpc::VpcOptions o;
   const auto r = run(s, {}, o, 12.0);
   EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
-  expect_safe(r, o, s);
+  expect_safe_loop(r, o);
 }
 
 // While the arms catch up with their plans (first input 0.2 rad/s, later ones 5 rad/s), the
@@ -93,7 +79,7 @@ TEST(VpcController, UnshiftedWarmStartShortensTheApproachSolves) {
     vpc::ClosedLoopOptions lo;
     lo.duration = 1.0;
     const vpc::ClosedLoopResult r = vpc::run_closed_loop(controller, sim, lo);
-    expect_safe(r, o, s);
+    expect_safe_loop(r, o);
     *starts = controller.counters().unshifted_starts;
     long evaluations = 0;
     for (const vpc::LoopRecord& rec : r.records) evaluations += rec.evaluations;
@@ -137,7 +123,7 @@ TEST(VpcController, GoesAroundAnObstacleOnThePath) {
   }
   const auto r = run(s, obstacles, o, 10.0);
   EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
-  expect_safe(r, o, s);
+  expect_safe_loop(r, o);
 }
 
 // With the later steps bounded like the first one, the terminal constraint cannot be met from
@@ -159,7 +145,7 @@ TEST(VpcController, UnreachableTerminalConstraintIsReported) {
     terminal_infeasible += r.records[k].status == vpc::StepStatus::TerminalInfeasible;
   }
   EXPECT_EQ(terminal_infeasible, static_cast<int>(r.records.size()) - 1);
-  expect_safe(r, o, s);
+  expect_safe_loop(r, o);
   // The arm still makes progress towards its goal.
   EXPECT_LT(r.records.back().feature_error, r.records.front().feature_error);
 }
@@ -264,7 +250,7 @@ TEST(VpcController, ThreeArmsShareTheWorkspace) {
   vpc::VpcOptions o;
   const auto r = run(s, {}, o, 12.0);
   EXPECT_TRUE(r.converged) << "final feature error " << r.final_feature_error;
-  expect_safe(r, o, s);
+  expect_safe_loop(r, o);
 }
 
 // The cold start: the first step of each section 5.2-5.5 loop starts from the resolved-rate
@@ -423,7 +409,7 @@ TEST(VpcController, ThePaperExactPresetSolvesTheLiteralProblem) {
   vpc::ClosedLoopOptions lo;
   lo.duration = 1.0;
   const auto r = vpc::run_closed_loop(controller, sim, lo);
-  expect_safe(r, paper.problem, s);
+  expect_safe_loop(r, paper.problem);
   EXPECT_LT(r.records.back().feature_error, 0.5 * r.records.front().feature_error);
   EXPECT_EQ(controller.counters().separated_solves, 0);
   EXPECT_EQ(controller.counters().box_screened_solves, 0);
@@ -471,7 +457,7 @@ TEST(ClosedLoop, TargetSequencesArePickedInOrderAfterTheDwell) {
       EXPECT_TRUE(d == 0 || d == 1) << "t = " << r.records[k].t;
     }
   }
-  expect_safe(r, vpc::VpcOptions{}, s);
+  expect_safe_loop(r, vpc::VpcOptions{});
   EXPECT_THROW(vpc::run_closed_loop(controller, sim, lo, {},
                                     std::vector<std::vector<vpc::SequenceTarget>>(3)),
                vpc::InvalidArgument);

@@ -1,7 +1,7 @@
 /// @file
-/// @brief Controller options and the check of a step's command shared by the controller tests
-/// (tests/control/test_controller_*.cpp): evaluation caps with a deadline no step comes near, so
-/// that a step takes the same path on any machine.
+/// @brief Controller options, the check of a step's command and that of a closed loop's records,
+/// shared by the controller tests (tests/control/test_controller_*.cpp): evaluation caps with a
+/// deadline no step comes near, so that a step takes the same path on any machine.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -42,6 +42,23 @@ inline void expect_safe_command(const StepResult& r, const VpcOptions& o) {
   }
   if (r.source == CommandSource::Solution) {
     EXPECT_LE(r.max_violation, 1e-6);
+  }
+}
+
+/// Every constraint of the options holds on the ground-truth records of a closed-loop run: the
+/// first-input bound, the image bounds, the joint limits and d_min to the other arm and the
+/// obstacles.
+inline void expect_safe_loop(const ClosedLoopResult& r, const VpcOptions& o) {
+  ASSERT_FALSE(r.records.empty());
+  for (const LoopRecord& rec : r.records) {
+    for (std::size_t a = 0; a < rec.dq.size(); ++a) {
+      EXPECT_LE(rec.dq[a].cwiseAbs().maxCoeff(), o.velocity_bound_first + 1e-9) << "t=" << rec.t;
+      EXPECT_GE(rec.s[a].minCoeff(), o.image_min.minCoeff()) << "t=" << rec.t;
+      EXPECT_LE(rec.s[a].maxCoeff(), o.image_max.maxCoeff()) << "t=" << rec.t;
+    }
+    EXPECT_GE(rec.min_joint_margin, -1e-9) << "t=" << rec.t;
+    EXPECT_GE(rec.min_d_arms, o.d_min - 1e-6) << "t=" << rec.t;
+    EXPECT_GE(rec.min_d_obstacle, o.d_min - 1e-6) << "t=" << rec.t;
   }
 }
 

@@ -60,11 +60,12 @@ enum class ArmSplit {
   InTurn,      ///< WhileApart, and where an arm-arm row is near active (or the joined point
                ///< breaks one), the arms in turn: each on its own rows and the arm-arm rows, the
                ///< other arms held at their latest inputs, so that the joined point meets every
-               ///< row. A step whose plan costs less than 1 % below the last step's
-               ///< (StepResult::stalled) has the next one solve the whole problem instead: arms
-               ///< pressed against each other may each be unable to progress alone. Faster
-               ///< where the arms stay near each other (section 5.3), slower where one must
-               ///< give way to the other (docs/design.md).
+               ///< row. A step whose plan stalled (StepResult::stalled: it costs less than
+               ///< 1 % below the last step's, or one arm near the other has under 1 % of its
+               ///< cost) has the next one solve the whole problem instead: arms pressed against
+               ///< each other may each be unable to progress alone, and an arm at its goal has
+               ///< no reason of its own to give way. The default: faster where the arms stay
+               ///< near each other (section 5.3), as fast elsewhere (docs/design.md).
 };
 
 /// How the controller solves its problem: each lever, with the options only it has.
@@ -73,7 +74,7 @@ struct SolverStrategy {
   WarmStart warm_start = WarmStart::ShiftedOrUnshifted;  ///< start from the previous plan.
   std::optional<Preconditioning> precondition = Preconditioning{};  ///< nullopt: own variables.
   std::optional<Screening> screening = Screening{};  ///< nullopt: the solver gets every row.
-  ArmSplit arms = ArmSplit::WhileApart;              ///< with two arms or more.
+  ArmSplit arms = ArmSplit::InTurn;                  ///< with two arms or more.
 };
 
 /// Estimating each target's own image motion (a swaying fruit) for the predictions: after each
@@ -129,6 +130,10 @@ namespace detail {
 
 /// ArmSplit::InTurn: a plan whose cost is not below (1 - this) times the last step's has stalled.
 inline constexpr double kInTurnMinDecrease = 0.01;
+/// ArmSplit::InTurn: near an arm-arm row, an arm whose cost is below this times another arm's is
+/// idle (at or near its goal): its own solve gives it no reason to move out of the other's way,
+/// so the plan has stalled too.
+inline constexpr double kInTurnIdleShare = 0.01;
 
 /// @throws vpc::InvalidArgument naming the first option out of range, or a combination of
 /// levers of which one has no effect.

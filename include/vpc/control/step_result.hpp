@@ -103,8 +103,10 @@ struct StepResult {
   bool coupled = false;  ///< the plan is a solution with a row coupling two arms within the
                          ///< screening margin of active: the next step makes no attempt with
                          ///< each arm alone on its own rows (ArmSplit::WhileApart, InTurn).
-  bool stalled = false;  ///< the plan costs less than 1 % below the last step's: the next step
-                         ///< solves the whole problem, not the arms in turn (ArmSplit::InTurn).
+  bool stalled = false;  ///< the plan costs less than 1 % below the last step's, or it is
+                         ///< `coupled` with one arm's cost under 1 % of another's (an arm idle
+                         ///< at its goal): the next step solves the whole problem, not the arms
+                         ///< in turn (ArmSplit::InTurn).
   double solve_time_s = 0.0;                           ///< wall time of the step.
   SolverStatus solver_status = SolverStatus::Failure;  ///< the last NLopt run's status.
   int nlopt_code = 0;                                  ///< its raw return code.

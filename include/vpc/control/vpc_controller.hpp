@@ -479,8 +479,12 @@ class VpcController {
           options_.strategy.screening &&
           detail::coupling_near_active(problem_, problem_.evaluate(x_, false),
                                        options_.strategy.screening->margin);
+      // With the arms in turn, a plan whose cost barely fell, or one near the other arm with an
+      // arm idle at its goal (which its own solve never moves out of the way), stalled.
       res.stalled = hint_.stalled =
-          solver_->in_turn() && !(cost < (1.0 - detail::kInTurnMinDecrease) * last_cost);
+          solver_->in_turn() &&
+          (!(cost < (1.0 - detail::kInTurnMinDecrease) * last_cost) ||
+           (res.coupled && detail::one_arm_idle(problem_.evaluate(x_, false))));
       last_cost_ = cost;
       if (capped) {
         res.status = StepStatus::TimeBudgetHit;

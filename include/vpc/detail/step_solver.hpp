@@ -59,6 +59,11 @@ inline bool coupling_near_active(const VpcProblem& p, const Evaluation& e, doubl
   return false;
 }
 
+/// Whether one arm's share of the cost in e is below kInTurnIdleShare times another's.
+inline bool one_arm_idle(const Evaluation& e) {
+  return e.arm_cost.size() > 1 && e.arm_cost.minCoeff() < kInTurnIdleShare * e.arm_cost.maxCoeff();
+}
+
 /// How a solve reached its point.
 enum class SolveRoute {
   Whole,   ///< one solve over every arm.
@@ -76,7 +81,8 @@ struct SolveAttempt {
 /// What the last step leaves the next one's choice of route (VpcController's state).
 struct RouteHint {
   bool coupled = false;  ///< the last plan ended with an arm-arm row near active (no Apart).
-  bool stalled = false;  ///< its cost fell by less than kInTurnMinDecrease (no InTurn).
+  bool stalled = false;  ///< its cost fell by less than kInTurnMinDecrease, or it was coupled
+                         ///< with one arm idle (one_arm_idle): no InTurn.
 };
 
 /// @brief Runs the strategy's solves. State: the solvers (one for the whole problem, one per arm
