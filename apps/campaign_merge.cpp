@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -131,7 +132,10 @@ void read_config(const JsonDoc& d, CampaignConfig& c) {
   ro.tolerance = d.real("tolerance");
   ro.tracking_tolerance = d.real("tracking_tolerance");
   if (d.as<bool>("target_motion", "true or false")) ro.controller.target_motion = TargetMotion{};
-  if (d.as<bool>("arms_in_turn", "true or false")) ro.controller.strategy.arms = ArmSplit::InTurn;
+  const std::string arms = d.as<std::string>("arms", "in_turn, while_apart or never");
+  const std::optional<ArmSplit> split = app::arms_from_name(arms);
+  if (!split) d.fail("arms", "'" + arms + "'; expected in_turn, while_apart or never");
+  ro.controller.strategy.arms = *split;
   ro.controller.max_time_s = d.real("deadline_s");
   for (const std::string& key : fault_keys()) {
     const std::string path = "faults.options." + key;
@@ -287,10 +291,11 @@ std::string config_difference(const CampaignConfig& a, const CampaignConfig& b) 
       {"deadline_s", {a.run.controller.max_time_s, b.run.controller.max_time_s}},
       {"target_motion",
        {a.run.controller.target_motion ? 1.0 : 0.0, b.run.controller.target_motion ? 1.0 : 0.0}},
-      {"arms_in_turn",
-       {a.run.controller.strategy.arms == ArmSplit::InTurn ? 1.0 : 0.0,
-        b.run.controller.strategy.arms == ArmSplit::InTurn ? 1.0 : 0.0}},
   };
+  if (a.run.controller.strategy.arms != b.run.controller.strategy.arms) {
+    return differs("arms", app::arms_name(a.run.controller.strategy.arms),
+                   app::arms_name(b.run.controller.strategy.arms));
+  }
   for (const auto& [key, v] : reals) {
     if (v.first != v.second)
       return differs(key, app::format_exact(v.first), app::format_exact(v.second));

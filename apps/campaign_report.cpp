@@ -159,7 +159,7 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
   w.member("tolerance", c.run.tolerance);
   w.member("tracking_tolerance", c.run.tracking_tolerance);
   w.member("target_motion", c.run.controller.target_motion.has_value());
-  w.member("arms_in_turn", c.run.controller.strategy.arms == ArmSplit::InTurn);
+  w.member("arms", app::arms_name(c.run.controller.strategy.arms));
   w.member("deadline_s", c.run.controller.max_time_s);
   w.set_numbers(was);
   w.member("runs", s.runs);

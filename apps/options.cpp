@@ -228,9 +228,7 @@ ControllerOptions read_solver(const detail::Reader& r, const YAML::Node& n, Cont
       r.fail(child_path(p, "arms"), n["arms"],
              "arms = " + arms + " needs solver.precondition and solver.screening; set arms: never");
     }
-    st.arms = arms == "in_turn"       ? ArmSplit::InTurn
-              : arms == "while_apart" ? ArmSplit::WhileApart
-                                      : ArmSplit::Never;
+    st.arms = *arms_from_name(arms);
   } else if (!split_possible) {
     st.arms = ArmSplit::Never;
   }
@@ -350,9 +348,7 @@ void write_solver(JsonWriter& w, const std::string& key, const ControllerOptions
     w.member("screening_margin", st.screening->margin);
     w.member("screening_box", st.screening->box);
   }
-  w.member("arms", st.arms == ArmSplit::InTurn       ? "in_turn"
-                   : st.arms == ArmSplit::WhileApart ? "while_apart"
-                                                     : "never");
+  w.member("arms", arms_name(st.arms));
   w.member("target_motion", s.target_motion.has_value());
   if (s.target_motion) w.member("target_motion_gain", s.target_motion->gain);
   w.end_object();
@@ -368,6 +364,25 @@ void write_simulation(JsonWriter& w, const std::string& key, const SimulationCon
   w.member("feature_noise_std", s.feature_noise_std);
   w.member("seed", s.seed);
   w.end_object();
+}
+
+std::string arms_name(ArmSplit a) {
+  switch (a) {
+    case ArmSplit::InTurn:
+      return "in_turn";
+    case ArmSplit::WhileApart:
+      return "while_apart";
+    case ArmSplit::Never:
+      break;
+  }
+  return "never";
+}
+
+std::optional<ArmSplit> arms_from_name(const std::string& name) {
+  for (const ArmSplit a : {ArmSplit::InTurn, ArmSplit::WhileApart, ArmSplit::Never}) {
+    if (name == arms_name(a)) return a;
+  }
+  return std::nullopt;
 }
 
 std::string algorithm_name(nlopt_algorithm a) {

@@ -7,6 +7,7 @@
 /// docs/scenarios.md).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,12 @@ void write_controller(JsonWriter& w, const std::string& key, const Scenario& sc)
 void write_solver(JsonWriter& w, const std::string& key, const ControllerOptions& s);
 void write_simulation(JsonWriter& w, const std::string& key, const SimulationConfig& s);
 /// @}
+
+/// Name of an ArmSplit as written in the files and on the command line: "in_turn",
+/// "while_apart" or "never".
+std::string arms_name(ArmSplit a);
+/// The ArmSplit of a name arms_name() gives; nullopt for any other text.
+std::optional<ArmSplit> arms_from_name(const std::string& name);
 
 /// Name of the NLopt algorithm as written in the file ("slsqp", "mma", "ccsaq"), or its NLopt name.
 std::string algorithm_name(nlopt_algorithm a);

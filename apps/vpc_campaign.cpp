@@ -5,7 +5,7 @@
 //
 // Usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] [--duration T]
 //                     [--deadline S] [--faults] [--set faults.KEY=VALUE ...] [--only I]
-//                     [--model URDF] [--target-motion] [--in-turn] [--quiet]
+//                     [--model URDF] [--target-motion] [--arms MODE] [--quiet]
 //        vpc_campaign --merge DIR1 DIR2 ... [--out DIR] [--quiet]
 // Writes DIR/campaign.json, DIR/runs.csv and DIR/targets.csv for scenarios 0 .. N-1 (or A .. B-1).
 // --faults injects vision faults at the preset rates (apps/campaign_faults.cpp), which
@@ -64,7 +64,7 @@ struct CliOptions {
 constexpr const char* kUsage =
     "usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] "
     "[--duration T] [--deadline S] [--faults] [--set faults.KEY=VALUE] [--only I] "
-    "[--model URDF] [--target-motion] [--in-turn] [--quiet]; or: vpc_campaign --merge DIR... "
+    "[--model URDF] [--target-motion] [--arms MODE] [--quiet]; or: vpc_campaign --merge DIR... "
     "[--out DIR] "
     "[--quiet]";
 
@@ -83,7 +83,7 @@ constexpr const char* kHelp =
     "  --only I           replay run I alone and write its step log\n"
     "  --model URDF       the robot description (models/pr2_arms.urdf)\n"
     "  --target-motion    the controller estimates each target's own motion\n"
-    "  --in-turn          the arms take turns near each other (ArmSplit::InTurn)\n"
+    "  --arms MODE        how the arms are split: in_turn (the default), while_apart or never\n"
     "  --quiet            no line per run\n"
     "  --merge DIR...     merge the outputs of shards (run with --seed-range) into --out\n"
     "Writes DIR/campaign.json, runs.csv and targets.csv (docs/robustness.md). Exit codes: 0 no\n"
@@ -144,10 +144,6 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
       o->run.controller.target_motion = vpc::TargetMotion{};
       continue;
     }
-    if (a == "--in-turn") {
-      o->run.controller.strategy.arms = vpc::ArmSplit::InTurn;
-      continue;
-    }
     if (a == "--faults") {
       faults = true;
       continue;
@@ -165,7 +161,8 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
     }
     const bool takes_value = a == "--n" || a == "--seed" || a == "--jobs" || a == "--out" ||
                              a == "--duration" || a == "--only" || a == "--model" ||
-                             a == "--deadline" || a == "--seed-range" || a == "--set";
+                             a == "--deadline" || a == "--seed-range" || a == "--set" ||
+                             a == "--arms";
     if (!takes_value) return fail("unknown option '" + a + "'");
     if (i + 1 >= args.size()) return fail(a + " needs a value");
     const std::string& v = args[++i];
@@ -197,6 +194,10 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
                     ", got '" + v + "'");
       }
       sets.emplace_back(v.substr(7, eq - 7), v.substr(eq + 1));
+    } else if (a == "--arms") {
+      const std::optional<vpc::ArmSplit> split = vpc::app::arms_from_name(v);
+      if (!split) return fail("--arms: expected in_turn, while_apart or never, got '" + v + "'");
+      o->run.controller.strategy.arms = *split;
     } else if (a == "--deadline") {
       const std::optional<double> d = parse_real(v);
       if (!d || !(*d > 0.0 && *d <= 60.0)) {

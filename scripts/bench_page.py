@@ -120,10 +120,11 @@ def strategies(results):
     if r:
         out.append("**Arms solved apart** (`SolverStrategy::arms`): every solve on the whole "
                    f"problem (`ArmSplit::Never`) takes {r} the default step.")
-    r = ratio_range(pair("BM_ControllerStepInTurn"))
+    r = ratio_range(pair("BM_ControllerStepWhileApart"))
     if r:
-        out.append("**Arms in turn** (`ArmSplit::InTurn`): the arms in turn wherever an arm-arm "
-                   f"row is near active take {r} the default step (the whole problem there).")
+        out.append("**Arms in turn** (`ArmSplit::InTurn`, the default): the whole problem wherever "
+                   "an arm-arm row is near active (`ArmSplit::WhileApart`) takes "
+                   f"{r} the default step, which takes the arms in turn there.")
     sweep = {(a, n, c): x for a, n, c, x in scaling_entries(results)}
     mb = []
     for arms in (1, 2, 3):
@@ -192,7 +193,7 @@ the ratios of one table are the meaningful figures.
 - **Controller step per scenario** (`BM_ControllerStep/<scenario>`): `VpcController::step()` at
   16 states of the first 4 s of each paper loop (§5.2-5.5, `examples/scenarios`), warm-started
   with the plan the loop had: the replay is the loop's own step (`replay = loop`). `Cold`: the same
-  states without a plan. `Unscreened`, `Coupled`, `InTurn`, `Algorithm`: one lever of the
+  states without a plan. `Unscreened`, `Coupled`, `WhileApart`, `Algorithm`: one lever of the
   strategy changed.
 - **Scaling sweep** (`BM_ControllerStepScaling/arms:<a>/Np:<n>/Nc:<c>`): the step against the
   horizon Np, the free inputs Nc (move blocking) and the number of arms. Two arms: §5.2; one arm:

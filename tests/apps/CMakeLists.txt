@@ -200,6 +200,8 @@ if(TARGET vpc_campaign)
                     "vpc_campaign: --n and --seed-range both given")
   vpc_campaign_test(bad_deadline 2 "--deadline;0"
                     "vpc_campaign: --deadline: expected seconds per controller step in (0, 60]")
+  vpc_campaign_test(bad_arms 2 "--arms;in-turn"
+                    "vpc_campaign: --arms: expected in_turn, while_apart or never, got 'in-turn'")
   vpc_campaign_test(bad_fault_key 2 "--faults;--set;faults.occlusion=0.1"
                     "vpc_campaign: --set: unknown key 'faults.occlusion';occlusion_rate, occlusion_max_periods")
   vpc_campaign_test(bad_fault_value 2 "--set;faults.loss_rate=2"

@@ -258,6 +258,10 @@ TEST(CampaignMerge, RefusesShardsOfAnotherCampaignOrOverlapping) {
   other.run.tolerance = 2e-3;
   expect_merge_error({a, fake_shard("tolerance", other, {{2, 4}})}, {"tolerance = 0.002"});
   other = c;
+  other.run.controller.strategy.arms = vpc::ArmSplit::WhileApart;
+  expect_merge_error({a, fake_shard("arms", other, {{2, 4}})},
+                     {"arms = while_apart differs from in_turn"});
+  other = c;
   other.run.controller.target_motion = vpc::TargetMotion{};
   expect_merge_error({a, fake_shard("motion", other, {{2, 4}})}, {"target_motion = 1"});
   expect_merge_error({a, fake_shard("overlap", c, {{1, 3}})},

@@ -126,7 +126,7 @@ TEST_F(ScenarioFiles, LeversPresetAndKindResolveToTheLibrarysOptions) {
   sc = load_scenario(write(base_yaml() + "solver: {screening: false}\n"));
   EXPECT_EQ(sc.solver.strategy.arms, vpc::ArmSplit::Never);
   EXPECT_NO_THROW(vpc::detail::validate(sc.solver));
-  EXPECT_EQ(load_scenario(write(base_yaml())).solver.strategy.arms, vpc::ArmSplit::WhileApart);
+  EXPECT_EQ(load_scenario(write(base_yaml())).solver.strategy.arms, vpc::ArmSplit::InTurn);
   sc = load_scenario(write(base_yaml() + "solver: {arms: while_apart}\n"));
   EXPECT_EQ(sc.solver.strategy.arms, vpc::ArmSplit::WhileApart);
   EXPECT_NE(vpc::app::to_json(sc).find("\"arms\": \"while_apart\""), std::string::npos);

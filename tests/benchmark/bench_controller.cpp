@@ -167,14 +167,14 @@ const bool kRegistered = [] {
     add(std::string("BM_ControllerStepUnscreened/") + kScenarios[s].tag, v);
   }
   // Without the arms solved one by one (SolverStrategy::arms): every solve on the whole problem;
-  // and with their turns near an arm-arm row (ArmSplit::InTurn) instead of the whole problem.
+  // and without their turns near an arm-arm row: the whole problem there (ArmSplit::WhileApart).
   for (std::size_t s = 0; s < kScenarioCount; ++s) {
     Variant v;
     v.scenario = s;
     v.arms = vpc::ArmSplit::Never;
     add(std::string("BM_ControllerStepCoupled/") + kScenarios[s].tag, v);
-    v.arms = vpc::ArmSplit::InTurn;
-    add(std::string("BM_ControllerStepInTurn/") + kScenarios[s].tag, v);
+    v.arms = vpc::ArmSplit::WhileApart;
+    add(std::string("BM_ControllerStepWhileApart/") + kScenarios[s].tag, v);
   }
   // The algorithms with the scenario's options (preconditioned variables: the box bounds of eq. 13
   // are rows, the variables are free), and in the problem's own variables with the box bounds as
