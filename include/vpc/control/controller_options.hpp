@@ -60,12 +60,12 @@ enum class ArmSplit {
   InTurn,      ///< WhileApart, and where an arm-arm row is near active (or the joined point
                ///< breaks one), the arms in turn: each on its own rows and the arm-arm rows, the
                ///< other arms held at their latest inputs, so that the joined point meets every
-               ///< row. A step whose plan stalled (StepResult::stalled: it costs less than
-               ///< 1 % below the last step's, or one arm near the other has under 1 % of its
-               ///< cost) has the next one solve the whole problem instead: arms pressed against
-               ///< each other may each be unable to progress alone, and an arm at its goal has
-               ///< no reason of its own to give way. The default: faster where the arms stay
-               ///< near each other (section 5.3), as fast elsewhere (docs/design.md).
+               ///< row. A step whose plan stalled (StepResult::stalled: it costs less than 1 %
+               ///< below the last step's, or, near the other arm, one arm's cost is under 1 % of
+               ///< another's) has the next one solve the whole problem instead: arms pressed
+               ///< against each other may each be unable to progress alone, and an arm at its
+               ///< goal has no reason of its own to give way. The default: faster where the
+               ///< arms stay near each other (section 5.3), as fast elsewhere (docs/design.md).
 };
 
 /// How the controller solves its problem: each lever, with the options only it has.
