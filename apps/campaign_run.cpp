@@ -32,11 +32,9 @@ double thread_cpu_s() {
 /// Random(seed, index, .), apart from the simulators' noise streams 1 + segment.
 constexpr std::uint64_t kFaultStream = std::uint64_t{1} << 32;
 
-/// Whether arm a (0-based) holds at this step: VpcController names each held arm in the
-/// message of a TargetLost step ("arm 1 holds: ...").
+/// Whether arm a (0-based) holds at this step.
 bool arm_held(const StepResult& step, std::size_t a) {
-  return step.held_arms > 0 &&
-         step.message.find("arm " + std::to_string(a + 1) + " holds:") != std::string::npos;
+  return a < step.held.size() && step.held[a];
 }
 
 /// Largest |s - s*| of a camera (noise-free), +inf if a point has no image.

@@ -275,6 +275,7 @@ TEST(VisionFaults, ATargetLostBeyondTheLimitHoldsItsArmAndTheOtherGoesOn) {
     const vpc::StepResult& st = r.steps[k];
     EXPECT_EQ(st.status, vpc::StepStatus::TargetLost) << "k = " << k;
     EXPECT_EQ(st.held_arms, 1);
+    EXPECT_EQ(st.held, (std::vector<bool>{true, false}));
     EXPECT_THAT(st.message, HasSubstr("arm 1"));
     EXPECT_THAT(st.message, HasSubstr("max_lost_periods"));
     EXPECT_EQ(st.command[0].norm(), 0.0) << "k = " << k;
@@ -282,6 +283,7 @@ TEST(VisionFaults, ATargetLostBeyondTheLimitHoldsItsArmAndTheOtherGoesOn) {
     EXPECT_GT(st.command[1].norm(), 1e-3) << "k = " << k << ": arm 1 goes on";
   }
   EXPECT_NE(r.steps[28].status, vpc::StepStatus::TargetLost) << r.steps[28].message;
+  EXPECT_EQ(r.steps[28].held, (std::vector<bool>{false, false}));
   EXPECT_STREQ(vpc::to_string(vpc::StepStatus::TargetLost), "target lost");
 }
 
@@ -296,6 +298,7 @@ TEST(VisionFaults, AnUnseenPointWithoutAPredictionHoldsItsArm) {
   const vpc::StepResult r = controller.step(m, 0.0);
   EXPECT_EQ(r.status, vpc::StepStatus::TargetLost) << r.message;
   EXPECT_THAT(r.message, HasSubstr("arm 2"));
+  EXPECT_EQ(r.held, (std::vector<bool>{false, true}));
   EXPECT_THAT(r.message, HasSubstr("no prediction"));
   EXPECT_EQ(r.command[1].norm(), 0.0);
   EXPECT_GT(r.command[0].norm(), 1e-3);

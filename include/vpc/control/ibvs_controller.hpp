@@ -73,6 +73,7 @@ class IbvsController {
     const auto start = std::chrono::steady_clock::now();
     res = StepResult{};
     res.command.resize(tasks_.size());
+    res.held.assign(tasks_.size(), false);  // IBVS holds no arm
     Index n = 0;
     for (std::size_t a = 0; a < tasks_.size(); ++a) {
       res.command[a].setZero(tasks_[a].model.dof());

@@ -114,6 +114,7 @@ struct StepResult {
   int predicted_points = 0;  ///< points taken from the prediction (unseen or outliers).
   int outliers = 0;          ///< seen points beyond ControllerOptions::outlier_gate.
   int held_arms = 0;         ///< arms held for a lost target (StepStatus::TargetLost).
+  std::vector<bool> held;    ///< per arm: whether it is one of them (the message says why).
   /// Whether the step ran partly on predicted features.
   bool on_prediction() const { return predicted_points > 0; }
 };

@@ -218,6 +218,7 @@ class VpcController {
     res.nlopt_code = 0;
     res.message.clear();
     res.predicted_points = res.outliers = res.held_arms = 0;
+    res.held.assign(static_cast<std::size_t>(problem_.arms()), false);
   }
 
   // Validates the measurement and the measured state; false (with the status, a zero command and
@@ -246,6 +247,7 @@ class VpcController {
                        options_.max_lost_periods, s_[a], res.predicted_points, res.outliers);
       if (sight != detail::Sight::Held) continue;
       ++res.held_arms;
+      res.held[a] = true;
       s_[a] = task.s_star;  // no image error: the solver leaves the arm where it is
     }
     if (res.held_arms > 0 && have_plan_) vision_.hold(problem_, plan_);
