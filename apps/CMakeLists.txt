@@ -21,3 +21,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vpc_campaign.cpp)
   target_link_libraries(vpc_campaign PRIVATE vpc_app vpc_warnings)
   target_compile_definitions(vpc_campaign PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")
 endif()
+
+# vpc_stall_probe: whether the machine gives a busy thread its CPU (docs/robustness.md).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vpc_stall_probe.cpp)
+  add_executable(vpc_stall_probe vpc_stall_probe.cpp)
+  target_link_libraries(vpc_stall_probe PRIVATE vpc_warnings)
+endif()

@@ -227,3 +227,19 @@ if(TARGET vpc_campaign)
                     ${_shards}/merged/targets.csv)
   set_tests_properties(vpc_campaign_merges_shards PROPERTIES FIXTURES_REQUIRED campaign_shards)
 endif()
+# vpc_stall_probe spins for the time asked and reports its stalls of both kinds; a bad command
+# line is one line naming the option and the expected range, exit code 2.
+if(TARGET vpc_stall_probe)
+  function(vpc_stall_probe_test name rc args expect)
+    add_test(NAME vpc_stall_probe_${name}
+             COMMAND ${CMAKE_COMMAND} -DVPC_RUN=$<TARGET_FILE:vpc_stall_probe> "-DARGS=${args}"
+                     -DRC=${rc} "-DEXPECT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_vpc_run.cmake)
+  endfunction()
+  vpc_stall_probe_test(spins 0 "--seconds;0.3;--threshold;0.5"
+                       "vpc_stall_probe: 0.3 s spun; ;stall(s) > 0.5 ms: ;with the thread's CPU time running")
+  vpc_stall_probe_test(bad_seconds 2 "--seconds;0"
+                       "vpc_stall_probe: --seconds: expected seconds in (0, 3600], got '0'")
+  vpc_stall_probe_test(bad_threshold 2 "--threshold;x"
+                       "vpc_stall_probe: --threshold: expected milliseconds in (0, 1000], got 'x'")
+  vpc_stall_probe_test(bad_option 2 "--jobs;2" "vpc_stall_probe: unknown option '--jobs'")
+endif()
