@@ -193,13 +193,55 @@ TEST(NloptSolver, EachRunKeepsTheLastRunsLongestIterationBack) {
   EXPECT_EQ(skipped.status, vpc::SolverStatus::MaxTime);
   EXPECT_EQ(skipped.evaluations, 0);
   EXPECT_LT(solver.iteration_s(), 0.75 * iteration);
-  EXPECT_TRUE(solver.fits(3 * solver.iteration_s(), 3));  // a caller's check before a run
+  EXPECT_TRUE(solver.fits(solver.iteration_s(), 1));  // a caller's check before a run
   EXPECT_FALSE(solver.fits(0.5 * solver.iteration_s(), 1));
   p.pause = std::chrono::microseconds(0);
   x = {0, 0};
   const auto third = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
   ASSERT_GE(third.evaluations, 2);
   EXPECT_LT(solver.iteration_s(), 1e-3);
+}
+
+// Quadratic's row repeated `k` times: the same problem, with more rows.
+struct RepeatedRows : Quadratic {
+  int k = 1;
+  vpc::Index rows() const { return k; }
+  void constraints(const double* x, double* c, double* g) {
+    for (int r = 0; r < k; ++r)
+      Quadratic::constraints(x, c + r, g == nullptr ? nullptr : g + 2 * r);
+  }
+};
+
+// The iteration kept back grows with the rows of SLSQP's least-squares subproblem (the rows and
+// the 2n bound rows), never shrinks below the measured one; an iteration assumed before the
+// first run counts like a measured one (so that run keeps it back too) and is ignored once one
+// is measured; a run a caller does not start halves it.
+TEST(NloptSolver, TheIterationKeptBackGrowsWithTheRowsAndAnAssumedOneCountsBeforeTheFirstRun) {
+  vpc::NloptSolver solver(2, 16, vpc::SolverOptions{});
+  solver.assume_iteration(1e-3, 1);  // n = 2: 1 + 4 rows in the subproblem
+  EXPECT_EQ(solver.iteration_s(), 1e-3);
+  EXPECT_DOUBLE_EQ(solver.iteration_s(1), 1e-3);
+  EXPECT_DOUBLE_EQ(solver.iteration_s(0), 1e-3);
+  EXPECT_DOUBLE_EQ(solver.iteration_s(6), 2e-3);  // 6 + 4 rows
+  EXPECT_TRUE(solver.fits(1.5e-3, 1));
+  EXPECT_FALSE(solver.fits(1.5e-3, 6));
+  RepeatedRows p;
+  p.k = 6;
+  std::vector<double> x = {0, 0};
+  const auto skipped = solver.solve(p, x, {-10, -10}, {10, 10}, 1.5e-3);  // 1 row would start
+  EXPECT_EQ(skipped.status, vpc::SolverStatus::MaxTime);
+  EXPECT_EQ(skipped.evaluations, 0);
+  const auto run = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
+  ASSERT_EQ(run.status, vpc::SolverStatus::Converged) << run.nlopt_code;
+  EXPECT_NEAR(x[0], 0.5, 1e-6);
+  const double measured = solver.iteration_s();
+  EXPECT_GT(measured, 0.0);
+  solver.assume_iteration(1.0, 1);
+  EXPECT_EQ(solver.iteration_s(), measured);
+  EXPECT_DOUBLE_EQ(solver.iteration_s(6), measured);  // measured with 6 rows
+  EXPECT_DOUBLE_EQ(solver.iteration_s(16), measured * 20.0 / 10.0);
+  solver.skip();  // a caller's run that did not start: the estimate decays
+  EXPECT_DOUBLE_EQ(solver.iteration_s(), 0.5 * measured);
 }
 
 TEST(NloptSolver, BadOptionsThrowAtConstruction) {

@@ -90,7 +90,8 @@ struct SolverOutcome {
 ///   `void constraints(const double* x, double* c, double* grad)`  (grad: m x n row-major, may be
 ///   null).
 /// Both may throw; the adapter catches, stops the run and reports SolverStatus::CallbackError.
-/// State between runs: the NLopt object and the last run's longest iteration (iteration_s()).
+/// State between runs: the NLopt object, and the last run's longest iteration (iteration_s())
+/// with the rows it had.
 class NloptSolver {
  public:
   /// @throws vpc::InvalidArgument for n = 0, or options out of range.
@@ -113,22 +114,40 @@ class NloptSolver {
 
   unsigned variables() const { return n_; }
   unsigned rows() const { return m_; }
-  /// One iteration's time, kept back from each run's budget, seconds: the longest time between
-  /// two evaluations of the last run that had two (0 before one), halved at each run that did
-  /// not start for it (an iteration stretched by the machine's load is soon forgotten).
+  /// One iteration's time, seconds: the longest time between two evaluations of the last run
+  /// that had two (or the assumed one before, assume_iteration(); 0 without either), halved at
+  /// each run that did not start for it (skip()), so that an iteration stretched by the
+  /// machine's load is soon forgotten.
   double iteration_s() const { return iteration_s_; }
-  /// Whether `iterations` iterations of iteration_s() fit in `seconds`.
-  bool fits(double seconds, int iterations) const {
-    return static_cast<double>(iterations) * iteration_s_ <= seconds;
+  /// @brief The time of one iteration of a run with `rows` rows, kept back from its budget:
+  /// iteration_s() scaled by the rows of SLSQP's least-squares subproblem (the rows and the 2n
+  /// bound rows it keeps), whose dense algebra grows with them, where they are more than in
+  /// the run that measured it.
+  double iteration_s(unsigned rows) const {
+    const double now = rows + 2.0 * n_, then = iteration_rows_ + 2.0 * n_;
+    return iteration_s_ * std::max(1.0, now / then);
+  }
+  /// Whether one iteration of a run with `rows` rows fits in `seconds`.
+  bool fits(double seconds, unsigned rows) const { return iteration_s(rows) <= seconds; }
+  /// A run that does not start because its iteration does not fit (solve() with too short a
+  /// budget, or a caller's fits() check): halves iteration_s(), to be measured again.
+  void skip() { iteration_s_ *= 0.5; }
+  /// @brief Before any run has measured an iteration: one of `seconds` with `rows` rows, the
+  /// caller's estimate (from a smaller problem's solver, for instance), so that the first run
+  /// keeps it back too. Does nothing once an iteration is known.
+  void assume_iteration(double seconds, unsigned rows) {
+    if (iteration_s_ > 0 || !(seconds > 0)) return;
+    iteration_s_ = seconds;
+    iteration_rows_ = rows;
   }
   const SolverOptions& options() const { return options_; }
 
   /// @brief Runs the solver from x (overwritten with the returned point) within [lower, upper],
   /// within max_time_s seconds. NLopt checks its time limit only after each evaluation, so a run
-  /// would end up to one iteration past it: NLopt is given max_time_s less iteration_s(), and a
-  /// run ends past max_time_s only where an iteration takes longer than that. Never throws:
-  /// every outcome is a status; a budget not longer than iteration_s() (or not > 0) returns x
-  /// unchanged with MaxTime and no evaluation, and halves iteration_s().
+  /// would end up to one iteration past it: NLopt is given max_time_s less iteration_s(rows) for
+  /// the problem's rows, and a run ends past max_time_s only where an iteration takes longer
+  /// than that. Never throws: every outcome is a status; a budget not longer than that (or not
+  /// > 0) returns x unchanged with MaxTime and no evaluation, and halves iteration_s().
   template <typename Problem>
   SolverOutcome solve(Problem& problem,
                       std::vector<double>& x,
@@ -136,9 +155,10 @@ class NloptSolver {
                       const std::vector<double>& upper,
                       double max_time_s) {
     SolverOutcome out;
-    const double budget = max_time_s - iteration_s_;
+    const unsigned m = static_cast<unsigned>(problem.rows());
+    const double budget = max_time_s - iteration_s(m);
     if (!(budget > 0)) {
-      iteration_s_ *= 0.5;
+      skip();
       out.status = SolverStatus::MaxTime;
       out.nlopt_code = NLOPT_MAXTIME_REACHED;
       return out;
@@ -149,7 +169,6 @@ class NloptSolver {
     const auto start = std::chrono::steady_clock::now();
     nlopt_result rc = configure(lower, upper, budget);
     if (rc > 0) rc = nlopt_set_min_objective(opt_, &Context<Problem>::objective, &ctx);
-    const unsigned m = static_cast<unsigned>(problem.rows());
     if (rc > 0 && m > m_) rc = NLOPT_INVALID_ARGS;  // more rows than the solver was built for
     if (rc > 0 && m > 0) {
       rc = nlopt_add_inequality_mconstraint(opt_, m, &Context<Problem>::constraints, &ctx,
@@ -162,7 +181,10 @@ class NloptSolver {
     out.nlopt_code = static_cast<int>(rc);
     out.f = f;
     out.evaluations = ctx.evaluations;
-    if (ctx.evaluations >= 2) iteration_s_ = ctx.longest_gap_s;
+    if (ctx.evaluations >= 2) {
+      iteration_s_ = ctx.longest_gap_s;
+      iteration_rows_ = m;
+    }
     out.message = ctx.error;
     out.status = map(rc, !ctx.error.empty());
     return out;
@@ -273,7 +295,8 @@ class NloptSolver {
   nlopt_opt opt_ = nullptr;
   SolverOptions options_;
   std::vector<double> tol_, lower_, upper_;
-  double iteration_s_ = 0.0;  // see iteration_s()
+  double iteration_s_ = 0.0;     // see iteration_s()
+  unsigned iteration_rows_ = 0;  // the rows of the run that measured it (or assumed ones)
 };
 
 }  // namespace vpc

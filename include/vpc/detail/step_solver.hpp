@@ -155,7 +155,13 @@ class StepSolver {
           return att;
         }
       }
-      if (in_turn() && !(warm && hint.stalled && whole_fits(deadline))) {
+      // Before its first run, the whole problem's solver keeps back the arms' iteration scaled
+      // to its size (whole_guess_s()), the first run included.
+      whole_.assume_iteration(whole_guess_s(), static_cast<unsigned>(view_.rows()));
+      const bool stalled = in_turn() && warm && hint.stalled;
+      const bool whole = stalled && whole_fits(deadline);
+      if (stalled && !whole) whole_.skip();  // its estimate decays as if the run had not started
+      if (in_turn() && !whole) {
         att = solve_in_turn(x, P, deadline);
         att.outcome.evaluations += evaluations;
         return att;
@@ -179,13 +185,17 @@ class StepSolver {
   static constexpr double kGuardSlack = 0.1;  // guard within 10 % of the margin (or 1e-6): binds
   static constexpr double kMinRunS = 1e-4;    // no screening round with less time left
 
-  // Whether one iteration of the whole problem fits before the deadline: its solver's last
-  // measured iteration, or before its first run the arms' longest scaled by the cube of the
-  // variables (SLSQP's dense algebra). Under a deadline too short for it, a stalled plan near the
-  // other arm takes turns again.
+  // Whether one iteration of the whole problem, with the view's rows, fits before the deadline
+  // (NloptSolver::fits). Under a deadline too short for it, a stalled plan near the other arm
+  // takes turns again, and the estimate decays (NloptSolver::skip) until a run measures it.
   bool whole_fits(Clock::time_point deadline) const {
-    const double left = seconds_until(deadline);
-    if (whole_.iteration_s() > 0) return whole_.fits(left, 1);
+    return whole_.fits(seconds_until(deadline), static_cast<unsigned>(view_.rows()));
+  }
+
+  // One iteration of the whole problem estimated from the arms' solvers: the longest of their
+  // measured iterations scaled by the cube of the variables (SLSQP's dense algebra); 0 before
+  // any has one.
+  double whole_guess_s() const {
     double guess = 0.0;
     for (Index a = 0; a < p_.arms(); ++a) {
       const double ratio =
@@ -193,7 +203,7 @@ class StepSolver {
       guess = std::max(guess,
                        arms_[static_cast<std::size_t>(a)]->iteration_s() * ratio * ratio * ratio);
     }
-    return guess <= left;
+    return guess;
   }
 
   static unsigned max_rows(const VpcProblem& p) {
