@@ -2,9 +2,10 @@
 // needs (docs/robustness.md, "The deadline"). One thread spins, reading the monotonic clock and
 // its own CPU time; a gap longer than the threshold between two reads is a stall. Where the
 // thread's CPU time advanced through the gap as the clock did, the kernel counted the thread as
-// running: the virtual CPU itself was taken away (by a hypervisor or the firmware), which no
-// priority inside the machine prevents. Otherwise the kernel ran something else (another task,
-// an interrupt), which a core of the controller's own or a real-time priority prevents.
+// running while its code did not run: the virtual CPU was taken away (by the host or the
+// firmware), or interrupts were served on its time; no priority inside the machine prevents the
+// first. Otherwise the kernel ran another task, which a core of the controller's own or a
+// real-time priority prevents.
 //
 // Usage: vpc_stall_probe [--seconds S] [--threshold MS]
 // Spins S seconds in all (10, in (0, 3600]) in windows of 0.2 s, each followed by a 0.2 s pause
