@@ -157,7 +157,9 @@ class StepSolver {
       }
       // Before its first run, the whole problem's solver keeps back the arms' iteration scaled
       // to its size (whole_guess_s()), the first run included.
-      whole_.assume_iteration(whole_guess_s(), static_cast<unsigned>(view_.rows()));
+      if (!(whole_.iteration_s() > 0)) {
+        whole_.assume_iteration(whole_guess_s(), static_cast<unsigned>(view_.rows()));
+      }
       const bool stalled = in_turn() && warm && hint.stalled;
       const bool whole = stalled && whole_fits(deadline);
       if (stalled && !whole) whole_.skip();  // its estimate decays as if the run had not started
