@@ -34,6 +34,7 @@ const std::vector<FaultField>& fields() {
 }
 
 constexpr const char* kGate = "outlier_gate";
+constexpr const char* kPlanned = "planned_joint_noise_std";
 
 /// The number `text` if it is one (finite or not: the checks say which values are valid).
 bool parse_real(const std::string& text, double& v) {
@@ -53,6 +54,7 @@ const std::vector<std::string>& fault_keys() {
     std::vector<std::string> k;
     for (const FaultField& f : fields()) k.emplace_back(f.key);
     k.emplace_back(kGate);
+    k.emplace_back(kPlanned);
     return k;
   }();
   return keys;
@@ -75,17 +77,24 @@ void apply_fault_preset(RunOptions& ro) {
   f.outlier_max = 1.0;
   f.delay_rate = 0.1;  // per frame, 1 or 2 periods late
   f.delay_max_periods = 2;
-  // No joint noise: the controller plans to its limits from the measured joints without a
-  // margin, so any noise above the ground truth's tolerances (1e-9 rad, 1e-6 m) takes the true
-  // joints beyond their limits and the arms inside d_min at active constraints
-  // (docs/robustness.md); --set faults.joint_noise_std=1e-4 shows it.
-  f.joint_noise_std = 0.0;
+  f.joint_noise_std = 1e-4;          // rad, about one count of a 16-bit encoder
   ro.controller.outlier_gate = 0.2;  // normalised units, below outlier_min
+}
+
+void plan_for_joint_noise(RunOptions& ro, const std::vector<std::string>& keys_set) {
+  for (const std::string& k : keys_set) {
+    if (k == kPlanned) return;
+  }
+  ro.vpc.joint_noise_std = ro.faults.joint_noise_std;
 }
 
 std::string set_fault_key(RunOptions& ro, const std::string& key, const std::string& value) {
   double v = 0.0;
   if (!parse_real(value, v)) return "faults." + key + ": expected a number, got '" + value + "'";
+  if (key == kPlanned) {
+    ro.vpc.joint_noise_std = v;
+    return "";
+  }
   if (key == kGate) {
     if (v == 0.0) {
       ro.controller.outlier_gate.reset();
@@ -117,6 +126,7 @@ std::vector<std::pair<std::string, double>> fault_values(const RunOptions& ro) {
         f.key, f.real != nullptr ? ro.faults.*f.real : static_cast<double>(ro.faults.*f.periods));
   }
   out.emplace_back(kGate, ro.controller.outlier_gate.value_or(0.0));
+  out.emplace_back(kPlanned, ro.vpc.joint_noise_std);
   return out;
 }
 
@@ -130,6 +140,12 @@ std::string check_faults(const RunOptions& ro) {
   if (g && !(std::isfinite(*g) && *g > 0.0)) {
     return "faults.outlier_gate = " + vpc::detail::to_text(*g) +
            "; expected a finite distance > 0 (normalised units), or 0 for no gate";
+  }
+  const double planned = ro.vpc.joint_noise_std;
+  if (!(std::isfinite(planned) && planned >= 0.0)) {
+    return std::string("faults.") + kPlanned + " = " + vpc::detail::to_text(planned) +
+           "; expected a finite standard deviation >= 0 rad (0: the controller plans for exact "
+           "joints)";
   }
   return "";
 }

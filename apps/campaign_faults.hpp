@@ -12,17 +12,22 @@
 
 namespace vpc::campaign {
 
-/// The fault keys, in the order campaign.json writes them: the FaultOptions fields and
-/// `outlier_gate` (ControllerOptions::outlier_gate, normalised units; 0: no gate).
+/// The fault keys, in the order campaign.json writes them: the FaultOptions fields,
+/// `outlier_gate` (ControllerOptions::outlier_gate, normalised units; 0: no gate) and
+/// `planned_joint_noise_std` (VpcOptions::joint_noise_std, the noise the controller plans for).
 const std::vector<std::string>& fault_keys();
 
 /// "occlusion_rate, occlusion_max_periods, ..." for messages.
 std::string fault_key_list();
 
-/// @brief The `--faults` preset: occlusions, losses, outliers and late frames on, at rates at
-/// which a campaign meets plenty of each, and the controller's outlier gate; joint noise off
-/// (the controller has no margin for it: see the source).
+/// @brief The `--faults` preset: occlusions, losses, outliers, late frames and joint noise on, at
+/// rates at which a campaign meets plenty of each, and the controller's outlier gate.
 void apply_fault_preset(RunOptions& ro);
+
+/// @brief After the preset and the overrides: the controller plans for the injected joint noise
+/// (VpcOptions::joint_noise_std = faults joint_noise_std), unless `keys_set` (the keys given with
+/// --set) holds planned_joint_noise_std. The result does not depend on the order of the keys.
+void plan_for_joint_noise(RunOptions& ro, const std::vector<std::string>& keys_set);
 
 /// @brief Sets fault key `key` of ro to `value` (a number; an integer for the *_periods keys).
 /// @return "" on success, or why not (an unknown key naming the keys, or a value that is not a

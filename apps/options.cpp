@@ -29,6 +29,7 @@ const std::vector<std::string>& controller_keys() {
                                                 "d_min",
                                                 "terminal_tolerance",
                                                 "link_radius",
+                                                "joint_noise_std",
                                                 "input_weight",
                                                 "input_rate_weight",
                                                 "constraints",
@@ -130,6 +131,8 @@ VpcOptions read_controller(const detail::Reader& r, const YAML::Node& n, VpcOpti
   c.terminal_tolerance =
       r.number_or(n, p, "terminal_tolerance", c.terminal_tolerance, is_non_negative, ">= 0");
   c.link_radius = r.number_or(n, p, "link_radius", c.link_radius, is_non_negative, ">= 0 m");
+  c.joint_noise_std =
+      r.number_or(n, p, "joint_noise_std", c.joint_noise_std, is_non_negative, ">= 0 rad");
   c.input_weight = r.number_or(n, p, "input_weight", c.input_weight, is_non_negative, ">= 0");
   c.input_rate_weight =
       r.number_or(n, p, "input_rate_weight", c.input_rate_weight, is_non_negative, ">= 0");
@@ -307,6 +310,7 @@ void write_controller(JsonWriter& w, const std::string& key, const Scenario& sc)
   w.member("d_min", c.d_min);
   w.member("terminal_tolerance", c.terminal_tolerance);
   w.member("link_radius", c.link_radius);
+  w.member("joint_noise_std", c.joint_noise_std);
   w.member("input_weight", c.input_weight);
   w.member("input_rate_weight", c.input_rate_weight);
   w.key("constraints");

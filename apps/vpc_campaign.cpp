@@ -8,8 +8,9 @@
 //                     [--model URDF] [--target-motion] [--arms MODE] [--quiet]
 //        vpc_campaign --merge DIR1 DIR2 ... [--out DIR] [--quiet]
 // Writes DIR/campaign.json, DIR/runs.csv and DIR/targets.csv for scenarios 0 .. N-1 (or A .. B-1).
-// --faults injects vision faults at the preset rates (apps/campaign_faults.cpp), which
-// --set faults.KEY=VALUE overrides (joint noise too); --deadline S is the controller's deadline
+// --faults injects vision faults and joint noise at the preset rates (apps/campaign_faults.cpp),
+// which --set faults.KEY=VALUE overrides; the controller plans for the injected joint noise
+// unless faults.planned_joint_noise_std says otherwise. --deadline S is the controller's deadline
 // per step (1 s).
 // --only I replays run I alone, prints its scenario and outcome, and writes DIR/run-I.json and
 // DIR/run-I.csv (its step log). --merge joins the outputs of shards of one campaign (run with
@@ -77,8 +78,8 @@ constexpr const char* kHelp =
     "  --out DIR          output folder (results/campaign)\n"
     "  --duration T       simulated seconds per target, in (0, 600] (8)\n"
     "  --deadline S       the controller's deadline per step, seconds in (0, 60] (1)\n"
-    "  --faults           inject occlusions, lost targets, outliers and late frames at the\n"
-    "                     preset rates, with the controller's outlier gate (no joint noise)\n"
+    "  --faults           inject occlusions, lost targets, outliers, late frames and joint\n"
+    "                     noise at the preset rates, with the controller's outlier gate\n"
     "  --set faults.KEY=VALUE  one fault key, after the preset (the keys are below)\n"
     "  --only I           replay run I alone and write its step log\n"
     "  --model URDF       the robot description (models/pr2_arms.urdf)\n"
@@ -250,10 +251,13 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
     }
   }
   if (faults) vc::apply_fault_preset(o->run);  // the preset first, then the overrides
+  std::vector<std::string> keys_set;
   for (const auto& [key, value] : sets) {
     const std::string why = vc::set_fault_key(o->run, key, value);
     if (!why.empty()) return fail("--set: " + why);
+    keys_set.push_back(key);
   }
+  vc::plan_for_joint_noise(o->run, keys_set);
   const std::string why = vc::check_faults(o->run);
   if (!why.empty()) return fail("--set: " + why);
   return c;

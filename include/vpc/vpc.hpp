@@ -7,6 +7,7 @@
 #include <vpc/constraints/collision.hpp>
 #include <vpc/control/constraint_rows.hpp>
 #include <vpc/control/controller_options.hpp>
+#include <vpc/control/evaluation.hpp>
 #include <vpc/control/ibvs_controller.hpp>
 #include <vpc/control/move_blocking.hpp>
 #include <vpc/control/nlopt_solver.hpp>

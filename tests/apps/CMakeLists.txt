@@ -64,6 +64,8 @@ if(TARGET vpc_run)
            "image_bounds_reversed.yaml: controller.image_min[0]: image_min[0] = 4 must be < image_max[0] = -4")
   bad_case(terminal_tolerance_negative
            "terminal_tolerance_negative.yaml: controller.terminal_tolerance: value -0.5 is out of range; expected >= 0")
+  bad_case(joint_noise_negative
+           "joint_noise_negative.yaml: controller.joint_noise_std: value -0.0001 is out of range; expected >= 0 rad")
   bad_case(nan_value "nan_value.yaml: controller.d_min: expected a finite number, got '.nan'")
   bad_case(inf_value "inf_value.yaml: simulation.duration: expected a finite number, got '.inf'")
   bad_case(overflow_value "overflow_value.yaml: controller.link_radius: cannot evaluate '1e999': the result is not finite")

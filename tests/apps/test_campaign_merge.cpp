@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -316,7 +317,7 @@ TEST(CampaignFaults, KeysAreReadAndCheckedByName) {
   EXPECT_GT(ro.faults.loss_rate, 0.0);
   EXPECT_GT(ro.faults.outlier_rate, 0.0);
   EXPECT_GT(ro.faults.delay_rate, 0.0);
-  EXPECT_EQ(ro.faults.joint_noise_std, 0.0);  // the controller has no margin for it
+  EXPECT_GT(ro.faults.joint_noise_std, 0.0);
   EXPECT_GT(ro.faults.loss_max_periods, ro.controller.max_lost_periods);
   ASSERT_TRUE(ro.controller.outlier_gate.has_value());
   EXPECT_LT(*ro.controller.outlier_gate, ro.faults.outlier_min);
@@ -337,6 +338,44 @@ TEST(CampaignFaults, KeysAreReadAndCheckedByName) {
   ro.faults.loss_rate = 0.0;
   EXPECT_EQ(vc::set_fault_key(ro, "outlier_gate", "-1"), "");
   EXPECT_THAT(vc::check_faults(ro), HasSubstr("faults.outlier_gate = -1; expected a finite"));
+}
+
+// The controller plans for the injected joint noise, whatever the order of the keys, unless
+// planned_joint_noise_std is given; campaign.json writes both.
+TEST(CampaignFaults, TheControllerPlansForTheInjectedJointNoiseUnlessToldOtherwise) {
+  vc::RunOptions ro;
+  vc::apply_fault_preset(ro);
+  vc::plan_for_joint_noise(ro, {});
+  EXPECT_EQ(ro.vpc.joint_noise_std, ro.faults.joint_noise_std);
+  for (const bool planned_first : {true, false}) {
+    vc::RunOptions r;
+    std::vector<std::string> keys = {"planned_joint_noise_std", "joint_noise_std"};
+    std::vector<std::string> values = {"0", "2e-4"};
+    if (!planned_first) {
+      std::swap(keys[0], keys[1]);
+      std::swap(values[0], values[1]);
+    }
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      EXPECT_EQ(vc::set_fault_key(r, keys[i], values[i]), "");
+    }
+    vc::plan_for_joint_noise(r, keys);
+    EXPECT_EQ(r.faults.joint_noise_std, 2e-4);
+    EXPECT_EQ(r.vpc.joint_noise_std, 0.0) << "planned first: " << planned_first;
+    EXPECT_EQ(vc::check_faults(r), "");
+  }
+  vc::RunOptions r;
+  EXPECT_EQ(vc::set_fault_key(r, "joint_noise_std", "3e-4"), "");
+  vc::plan_for_joint_noise(r, {"joint_noise_std"});
+  EXPECT_EQ(r.vpc.joint_noise_std, 3e-4);
+  bool written = false;
+  for (const auto& [key, value] : vc::fault_values(r)) {
+    if (key == "planned_joint_noise_std") written = value == 3e-4;
+  }
+  EXPECT_TRUE(written);
+  EXPECT_EQ(vc::set_fault_key(r, "planned_joint_noise_std", "-1"), "");
+  EXPECT_THAT(vc::check_faults(r),
+              HasSubstr("faults.planned_joint_noise_std = -1; expected a finite standard "
+                        "deviation >= 0 rad"));
 }
 
 }  // namespace

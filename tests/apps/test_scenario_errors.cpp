@@ -74,7 +74,9 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
                                  "  target_motion: true\n"
                                  "  target_motion_gain: 0.3\n")),
                     {"controller.input_weight=0.01", "controller.link_radius=0.02",
-                     "controller.input_rate_weight=0.003", "controller.control_horizon=2"});
+                     "controller.input_rate_weight=0.003", "controller.control_horizon=2",
+                     "controller.joint_noise_std=2e-4"});
+  EXPECT_DOUBLE_EQ(sc.controller.joint_noise_std, 2e-4);
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, 0.01);
   EXPECT_DOUBLE_EQ(sc.controller.input_rate_weight, 0.003);
   EXPECT_DOUBLE_EQ(sc.controller.link_radius, 0.02);

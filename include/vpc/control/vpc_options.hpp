@@ -53,9 +53,20 @@ struct VpcOptions {
   bool obstacle_distances = true;  ///< eq. (16) between every link and every obstacle.
   bool terminal = true;            ///< eq. (17) on the last predicted state.
   double link_radius = 0.0;        ///< radius of every link capsule, metres (0: segments).
+  /// Standard deviation of the noise on each measured joint, rad, >= 0 (independent per joint
+  /// and per measurement). The rows then keep every predicted joint detail::kNoiseSigmas (5) of
+  /// it inside its limits and every distance 5 of its own deviation above d_min, so that the true
+  /// state meets eq. (14) and (16) although the plan starts from the noisy one; the check of the
+  /// measured state allows as much beyond (VpcProblem::joint_margin(), distance_margins()).
+  /// 0: exact joints, the paper's rows.
+  double joint_noise_std = 0.0;
 };
 
 namespace detail {
+
+/// VpcOptions::joint_noise_std: the margins are this many standard deviations (a true state
+/// beyond a limit then has a probability of about 3e-7 per row at a step where it is active).
+inline constexpr double kNoiseSigmas = 5.0;
 
 /// @throws vpc::InvalidArgument naming the first option out of its range.
 inline void validate(const VpcOptions& o) {
@@ -87,6 +98,9 @@ inline void validate(const VpcOptions& o) {
       "input_rate_weight = " + to_text(o.input_rate_weight) + "; expected a finite value >= 0");
   VPC_CHECK(std::isfinite(o.link_radius) && o.link_radius >= 0, w,
             "link_radius = " + to_text(o.link_radius) + "; expected a finite value >= 0");
+  VPC_CHECK(std::isfinite(o.joint_noise_std) && o.joint_noise_std >= 0, w,
+            "joint_noise_std = " + to_text(o.joint_noise_std) +
+                "; expected a finite standard deviation >= 0 rad (0: exact joints)");
 }
 
 /// @brief Checks one arm's target against the options (arm is 0-based, for the message).

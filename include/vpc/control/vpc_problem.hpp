@@ -24,43 +24,25 @@
 
 #include <vpc/constraints/collision.hpp>
 #include <vpc/control/constraint_rows.hpp>
+#include <vpc/control/evaluation.hpp>
 #include <vpc/control/move_blocking.hpp>
 #include <vpc/control/vpc_options.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/detail/problem_arm.hpp>
 #include <vpc/geometry/obstacle.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/prediction/feature_predictor.hpp>
 
 namespace vpc {
 
-/// The problem's values at one point x (VpcProblem::evaluate()).
-struct Evaluation {
-  bool valid = true;       ///< every prediction defined (no target point behind its camera).
-  double cost = 0.0;       ///< J(x), eq. (11) with the optional terms.
-  VecX arm_cost;           ///< each arm's share of `cost` (it depends on that arm's inputs only).
-  VecX cost_gradient;      ///< dJ/dx (with gradients).
-  VecX c;                  ///< every row c(x) in natural units (rad, normalised image units, m).
-  MatX J;                  ///< dc/dx, rows() x variables() (with gradients).
-  bool gradients = false;  ///< cost_gradient and J belong to this point.
-};
-
-/// A largest violation and where it is (VpcProblem::max_violation()).
-struct Violation {
-  static constexpr Index kNone = -2;        ///< nothing violated.
-  static constexpr Index kBox = -1;         ///< a velocity bound of eq. (13).
-  static constexpr Index kPrediction = -3;  ///< a predicted target point behind its camera.
-  double value = 0.0;                       ///< natural units; inf for kPrediction.
-  Index row = kNone;                        ///< a row, or kNone, kBox, kPrediction.
-};
-
 /// @brief The NLP of one control step: min J(x) s.t. c(x) <= 0, lower <= x <= upper.
 ///
 /// Invariants: at least one arm; every arm's base is the same frame F_b; variables() and the
 /// number of points of each target are fixed at construction; rows() changes only with
-/// set_obstacles(). State kept between calls: the measured state (set_state()), the targets and
-/// obstacles, and the evaluation at the last point (a cache: the cost and the rows at one point
-/// share one prediction; a new point always recomputes).
+/// set_obstacles(). State kept between calls: the measured state (set_state()) and the distance
+/// margins computed from it, the targets and obstacles, and the evaluation at the last point (a
+/// cache: the cost and the rows at one point share one prediction; a new point always recomputes).
 class VpcProblem {
  public:
   /// @throws vpc::InvalidArgument for bad options or inconsistent tasks, naming the field.
@@ -123,6 +105,15 @@ class VpcProblem {
   const std::vector<double>& upper_bounds() const { return upper_; }
   /// The measured joints of arm a (set_state()).
   const VecX& measured_joints(Index a) const { return slot("VpcProblem::measured_joints", a).q0; }
+  /// How far inside its limits every joint row keeps a predicted joint: detail::kNoiseSigmas
+  /// times VpcOptions::joint_noise_std (rad; 0 for exact joints).
+  double joint_margin() const { return detail::kNoiseSigmas * options_.joint_noise_std; }
+  /// How far above d_min each distance row keeps its pair of distance_set() (m): kNoiseSigmas
+  /// times joint_noise_std |dd/dq| at the measured state, once per set_state(); 0 for exact joints.
+  const VecX& distance_margins() {
+    if (!margins_current_) distances_at_state();
+    return distance_margin_;
+  }
 
   /// Human-readable label of a row, e.g. "distance r_upper_arm|l_forearm at step 3".
   std::string row_label(Index r) const {
@@ -151,6 +142,7 @@ class VpcProblem {
       slots_[a]->predicted = false;
     }
     t_ = t;
+    margins_current_ = options_.joint_noise_std == 0.0;  // the margins are zero then
     invalidate();
   }
 
@@ -199,6 +191,8 @@ class VpcProblem {
     rows_ = detail::constraint_rows(tasks, *distances_, options_);
     d_.setZero(distances_->size());
     J_d_q_.setZero(distances_->size(), nq_);
+    distance_margin_.setZero(distances_->size());
+    margins_current_ = options_.joint_noise_std == 0.0;
     eval_.c.setZero(rows());
     eval_.J.setZero(rows(), nx_);
     step_data_ptrs_.assign(slots_.size(), nullptr);
@@ -207,8 +201,9 @@ class VpcProblem {
 
   /// @brief Checks the measured state itself (set_state()) against the constraints it must
   /// already meet: joint limits (eq. 14), image bounds on the measured features (eq. 15) and
-  /// d_min on the current configuration (eq. 16), each to `tol`. The predictions cannot repair a
-  /// state that is already outside, so the controller stops instead of solving.
+  /// d_min on the current configuration (eq. 16), each to `tol` (joints and distances also to
+  /// their noise margins). The predictions cannot repair a state that is already outside, so the
+  /// controller stops instead of solving.
   /// @return true if the state is inside; otherwise false and `why` says which constraint, by how
   /// much, and what to do (building it allocates; the inside case does not).
   bool state_inside(double tol, std::string* why) {
@@ -218,12 +213,13 @@ class VpcProblem {
       const std::string arm = "arm " + std::to_string(a + 1) + ": ";
       for (Index i = 0; options_.joint_limits && i < model.dof(); ++i) {
         if (model.is_continuous(i)) continue;
-        const double q = s.q0(i);
-        if (q > model.upper_limits()(i) + tol || q < model.lower_limits()(i) - tol) {
+        const double q = s.q0(i), allowed = tol + joint_margin();
+        if (q > model.upper_limits()(i) + allowed || q < model.lower_limits()(i) - allowed) {
           *why = arm + "joint " + model.joint_name(i) + " = " + detail::to_text(q) +
                  " rad is outside its limits [" + detail::to_text(model.lower_limits()(i)) + ", " +
-                 detail::to_text(model.upper_limits()(i)) +
-                 "]; bring the arm back inside its limits before starting the controller";
+                 detail::to_text(model.upper_limits()(i)) + "] by more than " +
+                 detail::to_text(allowed) +
+                 " rad; bring the arm back inside its limits before starting the controller";
           return false;
         }
       }
@@ -240,14 +236,9 @@ class VpcProblem {
       }
     }
     if (distances_->size() == 0) return true;
-    for (std::size_t a = 0; a < slots_.size(); ++a) {
-      forward_kinematics(slots_[a]->task.model, slots_[a]->q0, slots_[a]->step_data);
-      step_data_ptrs_[a] = &slots_[a]->step_data;
-    }
-    distances_->compute(step_data_ptrs_, t_, d_, J_d_q_);
-    invalidate();  // d_ and the step data are work space of the evaluations
+    distances_at_state();
     for (Index p = 0; p < distances_->size(); ++p) {
-      if (d_(p) < options_.d_min - tol) {
+      if (d_(p) < options_.d_min - tol - distance_margin_(p)) {
         *why = "distance " + distances_->label(p) + " = " + detail::to_text(d_(p)) +
                " m is already below d_min = " + detail::to_text(options_.d_min) +
                " m; move the arms apart (or lower d_min) before starting the controller";
@@ -371,41 +362,24 @@ class VpcProblem {
     return std::isfinite(cost) ? cost + kInvalidPredictionPenalty : kInvalidPredictionPenalty;
   }
 
-  // One arm: its task, predictor and work space. The predictor integrates the Np applied inputs
-  // (`applied`); `jacobian()` is its sensitivity in the arm's Nc free inputs.
-  struct Slot {
-    Slot(ArmTask t, Index np, Index nc)
-        : task(std::move(t)),
-          predictor(task.model, task.s_star.size() / 2, np),
-          step_data(task.model),
-          q0(VecX::Zero(task.model.dof())),
-          s0(task.s_star),
-          z0(task.z_star),
-          e(task.s_star.size()),
-          applied(VecX::Zero(task.model.dof() * np)),
-          predicted_x(VecX::Zero(task.model.dof() * nc)),
-          J_free(nc < np ? MatX::Zero(task.s_star.size() * np, task.model.dof() * nc) : MatX()),
-          drift(VecX::Zero(task.s_star.size())),
-          blocked(nc < np) {}
-    const MatX& jacobian() const { return blocked ? J_free : predictor.jacobian(); }
-    ArmTask task;
-    FeaturePredictor<double> predictor;
-    ArmData<double> step_data;
-    Index x_offset = 0, q_offset = 0;
-    VecX q0, s0, z0;
-    VecX e;        // feature error of one predicted step (work space)
-    VecX applied;  // the Np applied inputs of the last prediction
-    // The last prediction: its free inputs, whether it has sensitivities, its status; invalid
-    // after set_state() and set_target().
-    VecX predicted_x;
-    MatX J_free;  // sensitivities in the free inputs (Nc < Np only)
-    VecX drift;   // the target's image velocity (set_feature_drift())
-    bool blocked, moving = false;
-    bool predicted = false, predicted_gradients = false;
-    PredictionStatus status = PredictionStatus::Ok;
-  };
+  using Slot = detail::ProblemArm;
 
   void invalidate() { cache_valid_ = false; }
+
+  // d_ and J_d_q_ at the measured state, and from them the distance margins.
+  void distances_at_state() {
+    for (std::size_t a = 0; a < slots_.size(); ++a) {
+      forward_kinematics(slots_[a]->task.model, slots_[a]->q0, slots_[a]->step_data);
+      step_data_ptrs_[a] = &slots_[a]->step_data;
+    }
+    distances_->compute(step_data_ptrs_, t_, d_, J_d_q_);
+    invalidate();  // d_ and the step data are work space of the evaluations
+    if (options_.joint_noise_std > 0.0) {
+      distance_margin_ =
+          (detail::kNoiseSigmas * options_.joint_noise_std) * J_d_q_.rowwise().norm();
+    }
+    margins_current_ = true;
+  }
 
   std::size_t checked_arm(const char* where, Index a) const {
     VPC_CHECK(a >= 0 && a < arms(), where,
@@ -499,7 +473,8 @@ class VpcProblem {
   void evaluate_rows(bool with_gradients) {
     Evaluation& ev = eval_;
     const Index np = options_.horizon, nc = blocking_.control_horizon();
-    const double dt = options_.dt;
+    const double dt = options_.dt, qm = joint_margin();
+    if (!margins_current_ && distances_->size() > 0) distances_at_state();
     Index r = 0;
     for (const auto& sp : slots_) {
       const Slot& s = *sp;
@@ -508,8 +483,8 @@ class VpcProblem {
       for (Index j = 0; options_.joint_limits && j < np; ++j) {
         for (Index i = 0; i < n; ++i) {
           if (s.task.model.is_continuous(i)) continue;
-          ev.c(r) = Q(j * n + i) - s.task.model.upper_limits()(i);
-          ev.c(r + 1) = s.task.model.lower_limits()(i) - Q(j * n + i);
+          ev.c(r) = Q(j * n + i) - (s.task.model.upper_limits()(i) - qm);
+          ev.c(r + 1) = (s.task.model.lower_limits()(i) + qm) - Q(j * n + i);
           for (Index b = 0; with_gradients && b < nc; ++b) {
             const double d = dt * static_cast<double>(blocking_.uses(b, j));
             ev.J(r, s.x_offset + b * n + i) = d;
@@ -540,7 +515,7 @@ class VpcProblem {
         step_data_ptrs_[a] = &s.step_data;
       }
       distances_->compute(step_data_ptrs_, t_ + static_cast<double>(j + 1) * dt, d_, J_d_q_);
-      ev.c.segment(r, nd) = (options_.d_min - d_.array()).matrix();
+      ev.c.segment(r, nd) = (options_.d_min + distance_margin_.array() - d_.array()).matrix();
       for (const auto& sp : slots_) {  // d q_a(k+j+1) / d u_a(b) = T_s uses(b, j) I
         const Index n = sp->task.model.dof();
         for (Index b = 0; with_gradients && b < nc; ++b) {
@@ -591,6 +566,9 @@ class VpcProblem {
   bool cache_valid_ = false;
   VecX d_;
   MatX J_d_q_;
+  // The distance margins at the measured state; stale after set_state() with joint noise.
+  VecX distance_margin_;
+  bool margins_current_ = true;
 };
 
 }  // namespace vpc
