@@ -145,6 +145,21 @@ TEST(JointNoise, ANegativeOrNonFiniteNoiseIsRefusedByName) {
   }
 }
 
+TEST(JointNoise, ANoiseWhoseMarginsLeaveNoRoomInsideAJointIsRefusedNamingTheJoint) {
+  const vpc::test::TwoPr2Arms s;
+  try {  // 5 x 0.5 rad inside each limit: more than the shoulder pan's range of 3 rad allows
+    vpc::VpcProblem p(s.tasks, {}, noisy(0.5));
+    ADD_FAILURE() << "accepted joint_noise_std = 0.5";
+  } catch (const vpc::InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("arm 1: joint_noise_std = 0.5"));
+    EXPECT_THAT(e.what(), HasSubstr("r_shoulder_pan_joint"));
+    EXPECT_THAT(e.what(), HasSubstr("expected a noise below 0.3 rad"));
+  }
+  vpc::VpcOptions o = noisy(0.5);
+  o.joint_limits = false;  // no joint rows: no margin to fit
+  EXPECT_NO_THROW(vpc::VpcProblem(s.tasks, {}, o));
+}
+
 // What a loop pressed against a joint limit did, in the simulator's ground truth.
 struct PressedRun {
   double min_true_margin = std::numeric_limits<double>::infinity();  // rad, every joint

@@ -144,6 +144,17 @@ inline void validate(const std::vector<ArmTask>& tasks, const VpcOptions& o) {
               "arm " + std::to_string(a + 1) + ": base link '" + t.model.base_link() +
                   "' differs from arm 1's '" + tasks[0].model.base_link() +
                   "'; expected one common base frame F_b");
+    const double margin = kNoiseSigmas * o.joint_noise_std;  // VpcProblem::joint_margin()
+    for (Index i = 0; o.joint_limits && margin > 0 && i < t.model.dof(); ++i) {
+      const double lo = t.model.lower_limits()(i), hi = t.model.upper_limits()(i);
+      VPC_CHECK(t.model.is_continuous(i) || 2.0 * margin < hi - lo, w,
+                "arm " + std::to_string(a + 1) +
+                    ": joint_noise_std = " + to_text(o.joint_noise_std) + " rad keeps " +
+                    to_text(margin) + " rad inside each limit, which leaves no " +
+                    "room inside joint " + t.model.joint_name(i) + "'s limits [" + to_text(lo) +
+                    ", " + to_text(hi) + "]; expected a noise below " +
+                    to_text((hi - lo) / (2.0 * kNoiseSigmas)) + " rad");
+    }
   }
 }
 
