@@ -173,9 +173,10 @@ struct SlowQuadratic : Quadratic {
 // NLopt checks its time limit only after an evaluation. The adapter keeps the last run's longest
 // iteration back from the next budget: with 2 ms or more per evaluation and a budget of that
 // iteration + 1 ms, NLopt gets 1 ms and stops after the first evaluation (given the whole budget
-// it would start a second one at 2 ms). A budget shorter than that iteration does not start, and
-// halves it (an iteration stretched by the machine's load is soon forgotten); each run measures it
-// again.
+// it would start a second one at 2 ms). A budget shorter than that iteration does not start; it
+// would halve a stretched iteration, but not this one, the only one measured (the floor,
+// IterationEstimate). A run measures it again, and one of two measurements, the lower, is the
+// floor.
 TEST(NloptSolver, EachRunKeepsTheLastRunsLongestIterationBack) {
   SlowQuadratic p;
   vpc::NloptSolver solver(2, 1, vpc::SolverOptions{});
@@ -189,10 +190,12 @@ TEST(NloptSolver, EachRunKeepsTheLastRunsLongestIterationBack) {
   const auto second = solver.solve(p, x, {-10, -10}, {10, 10}, iteration + 1e-3);
   EXPECT_EQ(second.status, vpc::SolverStatus::MaxTime);
   EXPECT_EQ(second.evaluations, 1);
-  const auto skipped = solver.solve(p, x, {-10, -10}, {10, 10}, 0.5 * solver.iteration_s());
-  EXPECT_EQ(skipped.status, vpc::SolverStatus::MaxTime);
-  EXPECT_EQ(skipped.evaluations, 0);
-  EXPECT_LT(solver.iteration_s(), 0.75 * iteration);
+  for (int i = 0; i < 3; ++i) {
+    const auto skipped = solver.solve(p, x, {-10, -10}, {10, 10}, 0.5 * solver.iteration_s());
+    EXPECT_EQ(skipped.status, vpc::SolverStatus::MaxTime);
+    EXPECT_EQ(skipped.evaluations, 0);
+  }
+  EXPECT_EQ(solver.iteration_s(), iteration);
   EXPECT_TRUE(solver.fits(solver.iteration_s(), 1));  // a caller's check before a run
   EXPECT_FALSE(solver.fits(0.5 * solver.iteration_s(), 1));
   p.pause = std::chrono::microseconds(0);
@@ -215,7 +218,7 @@ struct RepeatedRows : Quadratic {
 // The iteration kept back grows with the rows of SLSQP's least-squares subproblem (the rows and
 // the 2n bound rows), never shrinks below the measured one; an iteration assumed before the
 // first run counts like a measured one (so that run keeps it back too) and is ignored once one
-// is measured; a run a caller does not start halves it.
+// is measured; a run a caller does not start leaves the only measurement as it is.
 TEST(NloptSolver, TheIterationKeptBackGrowsWithTheRowsAndAnAssumedOneCountsBeforeTheFirstRun) {
   vpc::NloptSolver solver(2, 16, vpc::SolverOptions{});
   solver.assume_iteration(1e-3, 1);  // n = 2: 1 + 4 rows in the subproblem
@@ -240,8 +243,8 @@ TEST(NloptSolver, TheIterationKeptBackGrowsWithTheRowsAndAnAssumedOneCountsBefor
   EXPECT_EQ(solver.iteration_s(), measured);
   EXPECT_DOUBLE_EQ(solver.iteration_s(6), measured);  // measured with 6 rows
   EXPECT_DOUBLE_EQ(solver.iteration_s(16), measured * 20.0 / 10.0);
-  solver.skip();  // a caller's run that did not start: the estimate decays
-  EXPECT_DOUBLE_EQ(solver.iteration_s(), 0.5 * measured);
+  solver.skip();  // a caller's run that did not start: down to the floor, the measurement
+  EXPECT_DOUBLE_EQ(solver.iteration_s(), measured);
 }
 
 TEST(NloptSolver, BadOptionsThrowAtConstruction) {

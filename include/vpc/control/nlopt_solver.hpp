@@ -19,6 +19,7 @@
 
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/detail/iteration_estimate.hpp>
 
 namespace vpc {
 
@@ -90,12 +91,12 @@ struct SolverOutcome {
 ///   `void constraints(const double* x, double* c, double* grad)`  (grad: m x n row-major, may be
 ///   null).
 /// Both may throw; the adapter catches, stops the run and reports SolverStatus::CallbackError.
-/// State between runs: the NLopt object, and the last run's longest iteration (iteration_s())
-/// with the rows it had.
+/// State between runs: the NLopt object, and the iteration time measured by the runs
+/// (iteration_s(), detail::IterationEstimate).
 class NloptSolver {
  public:
   /// @throws vpc::InvalidArgument for n = 0, or options out of range.
-  NloptSolver(unsigned n, unsigned m, const SolverOptions& options) : n_(n), m_(m) {
+  NloptSolver(unsigned n, unsigned m, const SolverOptions& options) : n_(n), m_(m), iteration_(n) {
     VPC_CHECK(n > 0, "NloptSolver", "number of variables: expected > 0, got 0");
     VPC_CHECK(options.max_evaluations > 0, "NloptSolver",
               "max_evaluations = " + std::to_string(options.max_evaluations) + "; expected > 0");
@@ -114,32 +115,26 @@ class NloptSolver {
 
   unsigned variables() const { return n_; }
   unsigned rows() const { return m_; }
-  /// One iteration's time, seconds: the longest time between two evaluations of the last run
-  /// that had two (or the assumed one before, assume_iteration(); 0 without either), halved at
-  /// each run that did not start for it (skip()), so that an iteration stretched by the
-  /// machine's load is soon forgotten.
-  double iteration_s() const { return iteration_s_; }
-  /// @brief The time of one iteration of a run with `rows` rows, kept back from its budget:
-  /// iteration_s() scaled by the rows of SLSQP's least-squares subproblem (the rows and the 2n
-  /// bound rows it keeps), whose dense algebra grows with them, where they are more than in
-  /// the run that measured it.
-  double iteration_s(unsigned rows) const {
-    const double now = rows + 2.0 * n_, then = iteration_rows_ + 2.0 * n_;
-    return iteration_s_ * std::max(1.0, now / then);
-  }
+  /// One iteration's time, seconds, for the rows of the run that measured it: see
+  /// iteration_s(rows); 0 before any run has measured one and none was assumed.
+  double iteration_s() const { return iteration_.seconds(); }
+  /// @brief The time of one iteration of a run with `rows` rows, kept back from its budget
+  /// (detail::IterationEstimate): the last run's longest time between two evaluations, scaled
+  /// up by the rows of SLSQP's least-squares subproblem (the rows and the 2n bound rows it
+  /// keeps) where they are more, halved by each run that did not start since (skip()), and
+  /// never below the lower median of the last 8 runs' measurements.
+  double iteration_s(unsigned rows) const { return iteration_.seconds(rows); }
   /// Whether one iteration of a run with `rows` rows fits in `seconds`.
   bool fits(double seconds, unsigned rows) const { return iteration_s(rows) <= seconds; }
   /// A run that does not start because its iteration does not fit (solve() with too short a
-  /// budget, or a caller's fits() check): halves iteration_s(), to be measured again.
-  void skip() { iteration_s_ *= 0.5; }
+  /// budget, or a caller's fits() check): halves the last measurement, down to the median of
+  /// the recent ones, so that an iteration stretched by the machine's load is soon forgotten
+  /// while a run of skips does not wear the estimate away.
+  void skip() { iteration_.skip(); }
   /// @brief Before any run has measured an iteration: one of `seconds` with `rows` rows, the
   /// caller's estimate (from a smaller problem's solver, for instance), so that the first run
   /// keeps it back too. Does nothing once an iteration is known.
-  void assume_iteration(double seconds, unsigned rows) {
-    if (iteration_s_ > 0 || !(seconds > 0)) return;
-    iteration_s_ = seconds;
-    iteration_rows_ = rows;
-  }
+  void assume_iteration(double seconds, unsigned rows) { iteration_.assume(seconds, rows); }
   const SolverOptions& options() const { return options_; }
 
   /// @brief Runs the solver from x (overwritten with the returned point) within [lower, upper],
@@ -147,7 +142,7 @@ class NloptSolver {
   /// would end up to one iteration past it: NLopt is given max_time_s less iteration_s(rows) for
   /// the problem's rows, and a run ends past max_time_s only where an iteration takes longer
   /// than that. Never throws: every outcome is a status; a budget not longer than that (or not
-  /// > 0) returns x unchanged with MaxTime and no evaluation, and halves iteration_s().
+  /// > 0) returns x unchanged with MaxTime and no evaluation, and counts as a skip().
   template <typename Problem>
   SolverOutcome solve(Problem& problem,
                       std::vector<double>& x,
@@ -181,10 +176,7 @@ class NloptSolver {
     out.nlopt_code = static_cast<int>(rc);
     out.f = f;
     out.evaluations = ctx.evaluations;
-    if (ctx.evaluations >= 2) {
-      iteration_s_ = ctx.longest_gap_s;
-      iteration_rows_ = m;
-    }
+    if (ctx.evaluations >= 2) iteration_.measure(ctx.longest_gap_s, m);
     out.message = ctx.error;
     out.status = map(rc, !ctx.error.empty());
     return out;
@@ -295,8 +287,7 @@ class NloptSolver {
   nlopt_opt opt_ = nullptr;
   SolverOptions options_;
   std::vector<double> tol_, lower_, upper_;
-  double iteration_s_ = 0.0;     // see iteration_s()
-  unsigned iteration_rows_ = 0;  // the rows of the run that measured it (or assumed ones)
+  detail::IterationEstimate iteration_;  // see iteration_s()
 };
 
 }  // namespace vpc
