@@ -376,7 +376,7 @@ class VpcController {
     if (options_.strategy.cold_start != ColdStart::ResolvedRate) return;
     const VpcOptions& o = problem_.options();
     const Index nc = problem_.blocking().control_horizon();
-    const double span = static_cast<double>(o.horizon) * o.dt, qm = problem_.joint_margin();
+    const double span = static_cast<double>(o.horizon) * o.dt;
     candidate_ = x;
     long arms = 0;
     try {
@@ -390,8 +390,8 @@ class VpcController {
         for (Index i = 0; i < dof; ++i) {
           double u = dq(i);
           if (o.joint_limits && !t.model.is_continuous(i)) {  // q0 + Np T_s u inside the limits
-            u = std::min(std::max(u, (t.model.lower_limits()(i) + qm - q_[k](i)) / span),
-                         (t.model.upper_limits()(i) - qm - q_[k](i)) / span);
+            u = std::min(std::max(u, (problem_.joint_row_lower(a, i) - q_[k](i)) / span),
+                         (problem_.joint_row_upper(a, i) - q_[k](i)) / span);
           }
           for (Index b = 0; b < nc; ++b) candidate_(off + b * dof + i) = u;
         }

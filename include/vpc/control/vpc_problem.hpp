@@ -108,6 +108,14 @@ class VpcProblem {
   /// How far inside its limits every joint row keeps a predicted joint: detail::kNoiseSigmas
   /// times VpcOptions::joint_noise_std (rad; 0 for exact joints).
   double joint_margin() const { return detail::kNoiseSigmas * options_.joint_noise_std; }
+  /// The bounds within which the joint rows keep arm a's joint i (eq. 14): its limits, each
+  /// joint_margin() inside them.
+  double joint_row_lower(Index a, Index i) const {
+    return row_lower(slot("VpcProblem::joint_row_lower", a), i);
+  }
+  double joint_row_upper(Index a, Index i) const {
+    return row_upper(slot("VpcProblem::joint_row_upper", a), i);
+  }
   /// How far above d_min each distance row keeps its pair of distance_set() (m): kNoiseSigmas
   /// times joint_noise_std |dd/dq| at the measured state, once per set_state(); 0 for exact joints.
   const VecX& distance_margins() {
@@ -142,7 +150,7 @@ class VpcProblem {
       slots_[a]->predicted = false;
     }
     t_ = t;
-    margins_current_ = options_.joint_noise_std == 0.0;  // the margins are zero then
+    mark_margins_stale();
     invalidate();
   }
 
@@ -192,7 +200,7 @@ class VpcProblem {
     d_.setZero(distances_->size());
     J_d_q_.setZero(distances_->size(), nq_);
     distance_margin_.setZero(distances_->size());
-    margins_current_ = options_.joint_noise_std == 0.0;
+    mark_margins_stale();
     eval_.c.setZero(rows());
     eval_.J.setZero(rows(), nx_);
     step_data_ptrs_.assign(slots_.size(), nullptr);
@@ -389,6 +397,15 @@ class VpcProblem {
     return static_cast<std::size_t>(a);
   }
   const Slot& slot(const char* where, Index a) const { return *slots_[checked_arm(where, a)]; }
+  double row_lower(const Slot& s, Index i) const {
+    return s.task.model.lower_limits()(i) + joint_margin();
+  }
+  double row_upper(const Slot& s, Index i) const {
+    return s.task.model.upper_limits()(i) - joint_margin();
+  }
+  // After a new state or new distance pairs: the distance margins are computed again when next
+  // needed (they are zero, and stay current, for exact joints).
+  void mark_margins_stale() { margins_current_ = options_.joint_noise_std == 0.0; }
 
   // The prediction of arm s at its free inputs xa, reused where they and its state are those of
   // its last prediction (the arm held while another arm is solved).
@@ -473,7 +490,7 @@ class VpcProblem {
   void evaluate_rows(bool with_gradients) {
     Evaluation& ev = eval_;
     const Index np = options_.horizon, nc = blocking_.control_horizon();
-    const double dt = options_.dt, qm = joint_margin();
+    const double dt = options_.dt;
     if (!margins_current_ && distances_->size() > 0) distances_at_state();
     Index r = 0;
     for (const auto& sp : slots_) {
@@ -483,8 +500,8 @@ class VpcProblem {
       for (Index j = 0; options_.joint_limits && j < np; ++j) {
         for (Index i = 0; i < n; ++i) {
           if (s.task.model.is_continuous(i)) continue;
-          ev.c(r) = Q(j * n + i) - (s.task.model.upper_limits()(i) - qm);
-          ev.c(r + 1) = (s.task.model.lower_limits()(i) + qm) - Q(j * n + i);
+          ev.c(r) = Q(j * n + i) - row_upper(s, i);
+          ev.c(r + 1) = row_lower(s, i) - Q(j * n + i);
           for (Index b = 0; with_gradients && b < nc; ++b) {
             const double d = dt * static_cast<double>(blocking_.uses(b, j));
             ev.J(r, s.x_offset + b * n + i) = d;

@@ -12,9 +12,9 @@
 namespace vpc::detail {
 
 /// @brief Moves x (the problem's variables) into the box of eq. (13), then moves each arm's first
-/// input so that q0 + T_s u0 is inside the limits of every non-continuous joint (by the rows'
-/// margin, VpcProblem::joint_margin()), then into the box again (which wins, so the applied
-/// velocity bound always holds); q0 is the measured state.
+/// input so that q0 + T_s u0 is inside the bounds the joint rows keep for every non-continuous
+/// joint (VpcProblem::joint_row_lower(), joint_row_upper()), then into the box again (which
+/// wins, so the applied velocity bound always holds); q0 is the measured state.
 ///
 /// SLSQP meets the box (rows when preconditioned) and the joint-limit rows only to its tolerance,
 /// and the applied command is the first input: this is a no-op for a point inside, and moves a
@@ -28,7 +28,7 @@ inline void make_admissible(const VpcProblem& p, Eigen::Ref<VecX> x) {
     x(i) = std::min(std::max(x(i), lower[k]), upper[k]);
   }
   if (!p.options().joint_limits) return;
-  const double dt = p.options().dt, margin = p.joint_margin();
+  const double dt = p.options().dt;
   for (Index a = 0; a < p.arms(); ++a) {
     const ArmModel<double>& model = p.task(a).model;
     const VecX& q0 = p.measured_joints(a);
@@ -38,7 +38,7 @@ inline void make_admissible(const VpcProblem& p, Eigen::Ref<VecX> x) {
       const std::size_t k = static_cast<std::size_t>(off + i);
       double& u = x(off + i);
       const double q1 = q0(i) + dt * u;
-      const double hi = model.upper_limits()(i) - margin, lo = model.lower_limits()(i) + margin;
+      const double hi = p.joint_row_upper(a, i), lo = p.joint_row_lower(a, i);
       if (q1 > hi) {
         u = (hi - q0(i)) / dt;
       } else if (q1 < lo) {
