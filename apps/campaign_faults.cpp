@@ -3,6 +3,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
 
 #include <vpc/core/error.hpp>
 
@@ -33,8 +34,35 @@ const std::vector<FaultField>& fields() {
   return f;
 }
 
-constexpr const char* kGate = "outlier_gate";
+/// One key of the controller's side of a fault (an option of RunOptions::controller or ::vpc):
+/// how it reads, sets and checks its value, and what a valid one is.
+struct ControllerField {
+  const char* key;
+  double (*get)(const RunOptions&);
+  void (*set)(RunOptions&, double);
+  bool (*valid)(double);
+  const char* expected;  // the valid values, for the message of a bad one
+};
+
 constexpr const char* kPlanned = "planned_joint_noise_std";
+
+const std::vector<ControllerField>& controller_fields() {
+  static const std::vector<ControllerField> f = {
+      {"outlier_gate",  // ControllerOptions::outlier_gate; 0 stands for no gate
+       [](const RunOptions& ro) { return ro.controller.outlier_gate.value_or(0.0); },
+       [](RunOptions& ro, double v) {
+         ro.controller.outlier_gate = v == 0.0 ? std::nullopt : std::optional<double>(v);
+       },
+       [](double v) { return v == 0.0 || (std::isfinite(v) && v > 0.0); },
+       "a finite distance > 0 (normalised units), or 0 for no gate"},
+      {kPlanned,  // VpcOptions::joint_noise_std, the noise the controller plans for
+       [](const RunOptions& ro) { return ro.vpc.joint_noise_std; },
+       [](RunOptions& ro, double v) { ro.vpc.joint_noise_std = v; },
+       [](double v) { return std::isfinite(v) && v >= 0.0; },
+       "a finite standard deviation >= 0 rad (0: the controller plans for exact joints)"},
+  };
+  return f;
+}
 
 /// The number `text` if it is one (finite or not: the checks say which values are valid).
 bool parse_real(const std::string& text, double& v) {
@@ -53,8 +81,7 @@ const std::vector<std::string>& fault_keys() {
   static const std::vector<std::string> keys = [] {
     std::vector<std::string> k;
     for (const FaultField& f : fields()) k.emplace_back(f.key);
-    k.emplace_back(kGate);
-    k.emplace_back(kPlanned);
+    for (const ControllerField& f : controller_fields()) k.emplace_back(f.key);
     return k;
   }();
   return keys;
@@ -91,16 +118,9 @@ void plan_for_joint_noise(RunOptions& ro, const std::vector<std::string>& keys_s
 std::string set_fault_key(RunOptions& ro, const std::string& key, const std::string& value) {
   double v = 0.0;
   if (!parse_real(value, v)) return "faults." + key + ": expected a number, got '" + value + "'";
-  if (key == kPlanned) {
-    ro.vpc.joint_noise_std = v;
-    return "";
-  }
-  if (key == kGate) {
-    if (v == 0.0) {
-      ro.controller.outlier_gate.reset();
-    } else {
-      ro.controller.outlier_gate = v;
-    }
+  for (const ControllerField& f : controller_fields()) {
+    if (key != f.key) continue;
+    f.set(ro, v);
     return "";
   }
   for (const FaultField& f : fields()) {
@@ -125,8 +145,7 @@ std::vector<std::pair<std::string, double>> fault_values(const RunOptions& ro) {
     out.emplace_back(
         f.key, f.real != nullptr ? ro.faults.*f.real : static_cast<double>(ro.faults.*f.periods));
   }
-  out.emplace_back(kGate, ro.controller.outlier_gate.value_or(0.0));
-  out.emplace_back(kPlanned, ro.vpc.joint_noise_std);
+  for (const ControllerField& f : controller_fields()) out.emplace_back(f.key, f.get(ro));
   return out;
 }
 
@@ -136,16 +155,12 @@ std::string check_faults(const RunOptions& ro) {
   } catch (const vpc::InvalidArgument& e) {
     return e.what();
   }
-  const std::optional<double>& g = ro.controller.outlier_gate;
-  if (g && !(std::isfinite(*g) && *g > 0.0)) {
-    return "faults.outlier_gate = " + vpc::detail::to_text(*g) +
-           "; expected a finite distance > 0 (normalised units), or 0 for no gate";
-  }
-  const double planned = ro.vpc.joint_noise_std;
-  if (!(std::isfinite(planned) && planned >= 0.0)) {
-    return std::string("faults.") + kPlanned + " = " + vpc::detail::to_text(planned) +
-           "; expected a finite standard deviation >= 0 rad (0: the controller plans for exact "
-           "joints)";
+  for (const ControllerField& f : controller_fields()) {
+    const double v = f.get(ro);
+    if (!f.valid(v)) {
+      return std::string("faults.") + f.key + " = " + vpc::detail::to_text(v) + "; expected " +
+             f.expected;
+    }
   }
   return "";
 }
