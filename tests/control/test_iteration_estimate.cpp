@@ -16,7 +16,6 @@ TEST(IterationEstimate, ScalesUpWithTheSubproblemsRowsAndNeverDown) {
   EXPECT_EQ(e.seconds(10), 0.0);
   e.measure(1e-3, 1);  // 1 + 4 rows
   EXPECT_TRUE(e.known());
-  EXPECT_EQ(e.rows(), 1u);
   EXPECT_DOUBLE_EQ(e.seconds(), 1e-3);
   EXPECT_DOUBLE_EQ(e.seconds(0), 1e-3);
   EXPECT_DOUBLE_EQ(e.seconds(6), 2e-3);  // 6 + 4 rows

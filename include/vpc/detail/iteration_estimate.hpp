@@ -40,8 +40,6 @@ class IterationEstimate {
   }
   /// The same for the rows of the last measurement.
   double seconds() const { return seconds(last_rows_); }
-  /// The rows of the last measurement (or of the assumed one).
-  unsigned rows() const { return last_rows_; }
 
   /// A run's longest time between two evaluations, with its rows. Replaces an assumed value.
   void measure(double seconds, unsigned rows) {

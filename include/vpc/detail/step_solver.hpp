@@ -189,7 +189,8 @@ class StepSolver {
 
   // Whether one iteration of the whole problem, with the view's rows, fits before the deadline
   // (NloptSolver::fits). Under a deadline too short for it, a stalled plan near the other arm
-  // takes turns again, and the estimate decays (NloptSolver::skip) until a run measures it.
+  // takes turns again, and the estimate decays (NloptSolver::skip) down to the median of the
+  // recent measurements, until a run measures it again.
   bool whole_fits(Clock::time_point deadline) const {
     return whole_.fits(seconds_until(deadline), static_cast<unsigned>(view_.rows()));
   }
