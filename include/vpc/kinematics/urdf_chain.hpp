@@ -16,6 +16,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <vpc/core/error.hpp>
+#include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
 
 namespace vpc {
@@ -30,6 +31,7 @@ enum class JointType {
 /// One variable joint of a chain, with the fixed joints before it folded in.
 struct ChainJoint {
   std::string name;                        ///< URDF joint name.
+  std::string parent_link;                 ///< URDF link this joint hangs from.
   std::string child_link;                  ///< URDF link moved by this joint.
   JointType type = JointType::Revolute;    ///< kind of motion.
   Pose parent_T_joint = Pose::Identity();  ///< previous joint frame (or base link) to this joint's
@@ -49,6 +51,11 @@ struct ChainDescription {
   std::string tip_link;                ///< end of the chain (for vpc: the camera optical frame).
   std::vector<ChainJoint> joints;      ///< the variable joints, base to tip.
   Pose last_T_tip = Pose::Identity();  ///< last joint frame (or base if no joint) to the tip link.
+  /// Every link that moves with the chain or its base, with its collision shapes: the base link
+  /// and the links fixed to it, each link of the chain, and the links fixed to those (a gripper,
+  /// a camera housing, a tool), in chain order. Links reached through a variable joint off the
+  /// chain (another arm, a finger) are not in it.
+  std::vector<LinkCollision> links;
 };
 
 namespace detail {
@@ -113,6 +120,7 @@ inline ChainDescription chain_from_model(const urdf::ModelInterface& model,
     }
     ChainJoint cj;
     cj.name = j.name;
+    cj.parent_link = j.parent_link_name;
     cj.child_link = j.child_link_name;
     switch (j.type) {
       case urdf::Joint::REVOLUTE:
