@@ -29,6 +29,9 @@ const std::vector<std::string>& controller_keys() {
                                                 "d_min",
                                                 "terminal_tolerance",
                                                 "link_radius",
+                                                "collision_model",
+                                                "self_collision",
+                                                "self_d_min",
                                                 "joint_noise_std",
                                                 "input_weight",
                                                 "input_rate_weight",
@@ -131,6 +134,14 @@ VpcOptions read_controller(const detail::Reader& r, const YAML::Node& n, VpcOpti
   c.terminal_tolerance =
       r.number_or(n, p, "terminal_tolerance", c.terminal_tolerance, is_non_negative, ">= 0");
   c.link_radius = r.number_or(n, p, "link_radius", c.link_radius, is_non_negative, ">= 0 m");
+  if (n["collision_model"].IsDefined()) {
+    c.collision_model = r.choice(n["collision_model"], child_path(p, "collision_model"),
+                                 {"capsules", "paper_segments"}) == "paper_segments"
+                            ? CollisionModel::PaperSegments
+                            : CollisionModel::Capsules;
+  }
+  c.self_collision = r.boolean_or(n, p, "self_collision", c.self_collision);
+  c.self_d_min = r.number_or(n, p, "self_d_min", c.self_d_min, is_non_negative, ">= 0 m");
   c.joint_noise_std =
       r.number_or(n, p, "joint_noise_std", c.joint_noise_std, is_non_negative, ">= 0 rad");
   c.input_weight = r.number_or(n, p, "input_weight", c.input_weight, is_non_negative, ">= 0");
@@ -310,6 +321,10 @@ void write_controller(JsonWriter& w, const std::string& key, const Scenario& sc)
   w.member("d_min", c.d_min);
   w.member("terminal_tolerance", c.terminal_tolerance);
   w.member("link_radius", c.link_radius);
+  w.member("collision_model",
+           c.collision_model == CollisionModel::PaperSegments ? "paper_segments" : "capsules");
+  w.member("self_collision", c.self_collision);
+  w.member("self_d_min", c.self_d_min);
   w.member("joint_noise_std", c.joint_noise_std);
   w.member("input_weight", c.input_weight);
   w.member("input_rate_weight", c.input_rate_weight);

@@ -159,7 +159,7 @@ TEST(ControllerFaults, StateInsideDminGivesStateInfeasibleAndZero) {
   const vpc::StepResult r = controller.step(s.measure(sim), 0.0);
   EXPECT_EQ(r.status, vpc::StepStatus::StateInfeasible);
   EXPECT_THAT(r.message, HasSubstr("branch"));
-  EXPECT_THAT(r.message, HasSubstr("below d_min = 0.1"));
+  EXPECT_THAT(r.message, HasSubstr("below its clearance d_min = 0.1"));
   EXPECT_EQ(r.source, vpc::CommandSource::Zero);
 }
 

@@ -62,6 +62,7 @@ TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
 // every row.
 TEST(ControllerSeparated, ACouplingRowViolatedAtTheJoinedPointSendsTheStepToTheCoupledSolve) {
   TwoPr2Arms s(vpc::pr2_paper_q_star_5_3());
+  s.without_velocity_limits();  // the later inputs at 5 rad/s take the arms across d_min
   const vpc::VpcOptions o = rate_options();
   vpc::ControllerOptions co = screened_options(60);
   co.strategy.arms = vpc::ArmSplit::WhileApart;
@@ -109,6 +110,7 @@ double coupling_max_scaled(vpc::VpcController& c, const vpc::VecX& x) {
 // and given the plan alone it takes the other path at some held step.
 TEST(ControllerSeparated, ACoupledSolutionNearACouplingRowHoldsTheNextStepCoupled) {
   TwoPr2Arms s(vpc::pr2_paper_q_star_5_3());
+  s.without_velocity_limits();  // the later inputs at 5 rad/s take the arms across d_min
   const vpc::VpcOptions o = rate_options();
   vpc::ControllerOptions co = screened_options(60);
   co.strategy.arms = vpc::ArmSplit::WhileApart;

@@ -63,10 +63,15 @@ TEST(VpcProblem, RowLayoutCountsEveryGroup) {
   o.obstacle_distances = false;
   vpc::VpcProblem q(two_arm_tasks(), paper_obstacle(), o);
   EXPECT_EQ(q.rows(), 16 * 5);
-  // Box bounds: the first step and the later ones.
+  // Box bounds: the first step and the later ones, each the smaller of the option's bound and
+  // the URDF's velocity limit (2.088 rad/s for the pan joint, 3.6 for the wrist roll).
+  const vpc::VecX& limit = p.task(0).model.velocity_limits();
+  ASSERT_DOUBLE_EQ(limit(0), 2.088);
+  ASSERT_DOUBLE_EQ(limit(6), 3.6);
   EXPECT_DOUBLE_EQ(p.upper_bounds()[0], 0.2);
   EXPECT_DOUBLE_EQ(p.lower_bounds()[6], -0.2);
-  EXPECT_DOUBLE_EQ(p.upper_bounds()[7], 5.0);
+  EXPECT_DOUBLE_EQ(p.upper_bounds()[7], 2.088);
+  EXPECT_DOUBLE_EQ(p.lower_bounds()[13], -3.6);
   EXPECT_DOUBLE_EQ(p.upper_bounds()[35], 0.2);  // arm 2, first step
   // Two free inputs per arm: the variables shrink, the rows (over Np) do not.
   vpc::VpcOptions b;
@@ -75,7 +80,7 @@ TEST(VpcProblem, RowLayoutCountsEveryGroup) {
   EXPECT_EQ(r.variables(), 2 * 7 * 2);
   EXPECT_EQ(r.rows(), p.rows());
   EXPECT_DOUBLE_EQ(r.upper_bounds()[6], 0.2);
-  EXPECT_DOUBLE_EQ(r.upper_bounds()[7], 5.0);
+  EXPECT_DOUBLE_EQ(r.upper_bounds()[7], 2.088);
   EXPECT_DOUBLE_EQ(r.upper_bounds()[14], 0.2);  // arm 2, first input
 }
 

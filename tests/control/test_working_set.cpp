@@ -91,9 +91,9 @@ TEST(WorkingSet, BoxRowsAreLeftOutOnlyFarFromTheBoxAndACrossingIsCaught) {
 }
 
 // Joint-limit rows are linear, so one is kept only if some point of the box can make it
-// active: at the zero plan, the row of step s is reachable iff c + T_s (0.2 + 5 (s - 1)) >= 0
-// (the first input's bound, then the later ones'), with or without move blocking. Unreachable
-// rows are left out with no guard.
+// active: at the zero plan, the row of step s is reachable iff c + T_s (0.2 + v (s - 1)) >= 0
+// (the first input's bound, then the later ones', v = min(5, the joint's URDF velocity limit)),
+// with or without move blocking. Unreachable rows are left out with no guard.
 TEST(WorkingSet, AJointRowStaysExactlyWhenTheBoxCanReachIt) {
   for (const int nc : {0, 2}) {
     SCOPED_TRACE("Nc " + std::to_string(nc));
@@ -109,7 +109,8 @@ TEST(WorkingSet, AJointRowStaysExactlyWhenTheBoxCanReachIt) {
     for (vpc::Index r = 0; r < p.rows(); ++r) {
       const vpc::RowInfo& info = p.row(r);
       if (info.kind != vpc::RowKind::JointUpper && info.kind != vpc::RowKind::JointLower) continue;
-      const double reach = 0.05 * (0.2 + 5.0 * static_cast<double>(info.step - 1));
+      const double later = std::min(5.0, p.task(info.arm).model.velocity_limits()(info.index));
+      const double reach = 0.05 * (0.2 + later * static_cast<double>(info.step - 1));
       const bool reachable = e.c(r) + reach >= 0.0;
       EXPECT_EQ(s.ws.selected(r), reachable) << p.row_label(r);
       EXPECT_FALSE(s.ws.guarded(r)) << p.row_label(r);

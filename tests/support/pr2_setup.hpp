@@ -3,6 +3,7 @@
 // the scene of the closed-loop tests (the two PR2 arms of section 5.2 and their targets).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,6 +52,17 @@ struct ArmScene {
     targets.push_back({t.base_points, {}});
     models.push_back(std::move(model));
     q0.push_back(q_start);
+  }
+
+  /// Lifts the URDF's velocity limits of every arm, so that the later inputs reach the paper's
+  /// 5 rad/s (tests of a solver path that the paper's problem takes).
+  void without_velocity_limits() {
+    for (std::size_t a = 0; a < models.size(); ++a) {
+      ChainDescription chain = models[a].chain();
+      for (ChainJoint& j : chain.joints) j.velocity_limit = std::numeric_limits<double>::infinity();
+      models[a] = ArmModel<double>(chain).placed(models[a].world_T_base());
+      tasks[a].model = models[a];
+    }
   }
 
   /// The measurement of every arm of `sim` now: its joints, true features and depths (every

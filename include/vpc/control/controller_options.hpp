@@ -113,14 +113,16 @@ struct VpcConfiguration {
   ControllerOptions controller;
 };
 
-/// @brief The paper's literal problem: its cost alone (no input terms), every row given to the
-/// solver, every input free. Slower and less convergent than the defaults
-/// (docs/benchmarks.md measures it); the strategy's other levers do not change the problem.
+/// @brief The paper's literal problem: its cost alone (no input terms), its link segments
+/// (CollisionModel::PaperSegments), every row given to the solver, every input free. Slower and
+/// less convergent than the defaults (docs/benchmarks.md measures it); the strategy's other levers
+/// do not change the problem.
 inline VpcConfiguration paper_exact() {
   VpcConfiguration c;
   c.problem.control_horizon = 0;
   c.problem.input_weight = 0.0;
   c.problem.input_rate_weight = 0.0;
+  c.problem.collision_model = CollisionModel::PaperSegments;
   c.controller.strategy.screening.reset();
   c.controller.strategy.arms = ArmSplit::Never;
   return c;

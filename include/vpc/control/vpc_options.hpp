@@ -9,11 +9,16 @@
 /// (control/controller_options.hpp).
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <vpc/constraints/pair_rules.hpp>
 #include <vpc/core/error.hpp>
+#include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/geometry/link_geometry.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/prediction/feature_predictor.hpp>
 
@@ -21,9 +26,25 @@ namespace vpc {
 
 /// One controlled arm: its model, the target it must reach in its camera's image.
 struct ArmTask {
-  ArmModel<double> model;  ///< base link = the common F_b of every arm; tip = the camera frame.
+  /// The arm `model`, its target S* and z*, and (optionally) its link pairs left out of
+  /// self-collision.
+  ArmTask(ArmModel<double> model_,
+          VecX s_star_,
+          VecX z_star_,
+          std::optional<std::vector<DisabledPair>> self_disabled_ = std::nullopt)
+      : model(std::move(model_)),
+        s_star(std::move(s_star_)),
+        z_star(std::move(z_star_)),
+        self_disabled(std::move(self_disabled_)) {}
+
+  ArmModel<double> model;  ///< chain from its base link (placed in F_b by the model's
+                           ///< world_T_base()) to the camera frame.
   VecX s_star;             ///< desired features S* (2N, normalised).
   VecX z_star;             ///< desired depths z* of the N points (metres, > 0).
+  /// The URDF link pairs of this arm never checked for self-collision (an SRDF's
+  /// disable_collisions list, parsers/srdf.hpp); empty: computed from the model
+  /// (geometry/self_collision.hpp).
+  std::optional<std::vector<DisabledPair>> self_disabled;
 };
 
 /// @brief The quantities of the problem of eq. (10)-(18): horizon, period, bounds, distances,
@@ -52,7 +73,15 @@ struct VpcOptions {
   bool arm_distances = true;       ///< eq. (16) between every link pair of different arms.
   bool obstacle_distances = true;  ///< eq. (16) between every link and every obstacle.
   bool terminal = true;            ///< eq. (17) on the last predicted state.
-  double link_radius = 0.0;        ///< radius of every link capsule, metres (0: segments).
+  CollisionModel collision_model = CollisionModel::Capsules;  ///< the shapes of eq. (16).
+  double link_radius = 0.0;  ///< radius of the paper's segments, metres (0: bare segments).
+  /// Rows between the links of one arm that can meet (with the robot's own shapes; the pairs
+  /// checked are ArmTask::self_disabled's complement, or computed from the model).
+  bool self_collision = true;
+  double self_d_min = 0.02;  ///< clearance between two links of one arm, metres, >= 0.
+  /// Clearances per pair (links of two arms, of one arm, or a link and an obstacle) and pairs left
+  /// out (a base link on its table), later rules first (constraints/pair_rules.hpp).
+  std::vector<PairRule> clearances;
   /// Standard deviation of the noise on each measured joint, rad, >= 0 (independent per joint
   /// and per measurement). The rows then keep every predicted joint detail::kNoiseSigmas (5) of
   /// it inside its limits and every distance 5 of its own deviation above d_min, so that the true
@@ -98,6 +127,8 @@ inline void validate(const VpcOptions& o) {
       "input_rate_weight = " + to_text(o.input_rate_weight) + "; expected a finite value >= 0");
   VPC_CHECK(std::isfinite(o.link_radius) && o.link_radius >= 0, w,
             "link_radius = " + to_text(o.link_radius) + "; expected a finite value >= 0");
+  VPC_CHECK(std::isfinite(o.self_d_min) && o.self_d_min >= 0, w,
+            "self_d_min = " + to_text(o.self_d_min) + "; expected a finite value >= 0 m");
   VPC_CHECK(std::isfinite(o.joint_noise_std) && o.joint_noise_std >= 0, w,
             "joint_noise_std = " + to_text(o.joint_noise_std) +
                 "; expected a finite standard deviation >= 0 rad (0: exact joints)");
@@ -140,10 +171,13 @@ inline void validate(const std::vector<ArmTask>& tasks, const VpcOptions& o) {
   for (std::size_t a = 0; a < tasks.size(); ++a) {
     const ArmTask& t = tasks[a];
     validate_target(w, static_cast<Index>(a), t.s_star, t.z_star, o);
-    VPC_CHECK(t.model.base_link() == tasks[0].model.base_link(), w,
+    VPC_CHECK(t.model.base_link() == tasks[0].model.base_link() || !t.model.at_origin() ||
+                  !tasks[0].model.at_origin(),
+              w,
               "arm " + std::to_string(a + 1) + ": base link '" + t.model.base_link() +
                   "' differs from arm 1's '" + tasks[0].model.base_link() +
-                  "'; expected one common base frame F_b");
+                  "' and neither arm is placed; expected one common base frame F_b, or each "
+                  "arm's base placed in it (ArmModel::placed(world_T_base))");
     const double margin = kNoiseSigmas * o.joint_noise_std;  // VpcProblem::joint_margin()
     for (Index i = 0; o.joint_limits && margin > 0 && i < t.model.dof(); ++i) {
       const double lo = t.model.lower_limits()(i), hi = t.model.upper_limits()(i);

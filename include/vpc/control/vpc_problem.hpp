@@ -23,6 +23,7 @@
 #include <vector>
 
 #include <vpc/constraints/collision.hpp>
+#include <vpc/control/collision_setup.hpp>
 #include <vpc/control/constraint_rows.hpp>
 #include <vpc/control/evaluation.hpp>
 #include <vpc/control/move_blocking.hpp>
@@ -66,12 +67,24 @@ class VpcProblem {
     eval_.cost_gradient = VecX::Zero(nx_);
     cached_x_ = VecX::Zero(nx_);
     for (const auto& s : slots_) {
+      const VecX& limit = s->task.model.velocity_limits();
       for (Index b = 0; b < blocking_.control_horizon(); ++b) {
         const double bound = b == 0 ? options.velocity_bound_first : options.velocity_bound_later;
         for (Index i = 0; i < s->task.model.dof(); ++i) {
-          lower_.push_back(-bound);
-          upper_.push_back(bound);
+          lower_.push_back(-std::min(bound, limit(i)));  // the URDF's limit, where it is smaller
+          upper_.push_back(std::min(bound, limit(i)));
         }
+      }
+    }
+    for (const auto& s : slots_) {
+      links_.push_back(detail::arm_link_geometry(s->task.model, options_));
+      if (!options_.self_collision || options_.collision_model == CollisionModel::PaperSegments) {
+        self_disabled_.emplace_back();
+      } else if (s->task.self_disabled) {
+        self_disabled_.push_back(*s->task.self_disabled);
+      } else {
+        self_disabled_.push_back(
+            disabled_self_pairs(s->task.model, links_.back(), options_.self_d_min));
       }
     }
     set_obstacles(std::move(obstacles));
@@ -189,15 +202,14 @@ class VpcProblem {
   void set_obstacles(std::vector<Obstacle> obstacles) {
     std::vector<const ArmModel<double>*> models;
     for (const auto& s : slots_) models.push_back(&s->task.model);
-    DistanceSetOptions dopt;
-    dopt.inter_arm = options_.arm_distances;
-    dopt.obstacles = options_.obstacle_distances;
-    dopt.link_radius = options_.link_radius;
-    distances_ = std::make_unique<DistanceSet>(models, std::move(obstacles), dopt);
+    distances_ =
+        std::make_unique<DistanceSet>(models, links_, std::move(obstacles),
+                                      detail::distance_set_options(options_, self_disabled_));
     std::vector<const ArmTask*> tasks;
     for (const auto& s : slots_) tasks.push_back(&s->task);
     rows_ = detail::constraint_rows(tasks, *distances_, options_);
     d_.setZero(distances_->size());
+    d_min_.setZero(distances_->size());
     J_d_q_.setZero(distances_->size(), nq_);
     distance_margin_.setZero(distances_->size());
     mark_margins_stale();
@@ -246,10 +258,11 @@ class VpcProblem {
     if (distances_->size() == 0) return true;
     distances_at_state();
     for (Index p = 0; p < distances_->size(); ++p) {
-      if (d_(p) < options_.d_min - tol - distance_margin_(p)) {
+      if (d_(p) < d_min_(p) - tol - distance_margin_(p)) {
         *why = "distance " + distances_->label(p) + " = " + detail::to_text(d_(p)) +
-               " m is already below d_min = " + detail::to_text(options_.d_min) +
-               " m; move the arms apart (or lower d_min) before starting the controller";
+               " m is already below its clearance d_min = " + detail::to_text(d_min_(p)) +
+               " m; move the arms apart, or lower its clearance or leave the pair out "
+               "(VpcOptions::d_min, clearances), before starting the controller";
         return false;
       }
     }
@@ -380,7 +393,7 @@ class VpcProblem {
       forward_kinematics(slots_[a]->task.model, slots_[a]->q0, slots_[a]->step_data);
       step_data_ptrs_[a] = &slots_[a]->step_data;
     }
-    distances_->compute(step_data_ptrs_, t_, d_, J_d_q_);
+    distances_->compute(step_data_ptrs_, t_, d_, &d_min_, J_d_q_);
     invalidate();  // d_ and the step data are work space of the evaluations
     if (options_.joint_noise_std > 0.0) {
       distance_margin_ =
@@ -531,8 +544,9 @@ class VpcProblem {
         forward_kinematics(s.task.model, s.predictor.joints().segment(j * n, n), s.step_data);
         step_data_ptrs_[a] = &s.step_data;
       }
-      distances_->compute(step_data_ptrs_, t_ + static_cast<double>(j + 1) * dt, d_, J_d_q_);
-      ev.c.segment(r, nd) = (options_.d_min + distance_margin_.array() - d_.array()).matrix();
+      distances_->compute(step_data_ptrs_, t_ + static_cast<double>(j + 1) * dt, d_, &d_min_,
+                          J_d_q_);
+      ev.c.segment(r, nd) = (d_min_.array() + distance_margin_.array() - d_.array()).matrix();
       for (const auto& sp : slots_) {  // d q_a(k+j+1) / d u_a(b) = T_s uses(b, j) I
         const Index n = sp->task.model.dof();
         for (Index b = 0; with_gradients && b < nc; ++b) {
@@ -570,6 +584,8 @@ class VpcProblem {
   VpcOptions options_;
   MoveBlocking blocking_;
   std::vector<std::unique_ptr<Slot>> slots_;
+  std::vector<LinkGeometry<double>> links_;               // each arm's capsules, built once
+  std::vector<std::vector<DisabledPair>> self_disabled_;  // each arm's unchecked link pairs
   std::unique_ptr<DistanceSet> distances_;
   std::vector<RowInfo> rows_;
   std::vector<const ArmData<double>*> step_data_ptrs_;
@@ -581,7 +597,7 @@ class VpcProblem {
   Evaluation eval_;
   VecX cached_x_;
   bool cache_valid_ = false;
-  VecX d_;
+  VecX d_, d_min_;
   MatX J_d_q_;
   // The distance margins at the measured state; stale after set_state() with joint noise.
   VecX distance_margin_;

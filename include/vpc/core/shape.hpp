@@ -79,4 +79,13 @@ struct LinkCollision {
   std::vector<CollisionShape> shapes;   ///< its `<collision>` elements, in file order.
 };
 
+/// @brief A pair of links of one robot that is never checked for self-collision (an SRDF's
+/// `<disable_collisions link1="..." link2="..." reason="..."/>`).
+struct DisabledPair {
+  std::string link1;   ///< a URDF link name.
+  std::string link2;   ///< another URDF link name of the same robot.
+  std::string reason;  ///< why: "Adjacent", "Always" (in contact at every sampled configuration),
+                       ///< "Never" (at none), "User", or free text.
+};
+
 }  // namespace vpc

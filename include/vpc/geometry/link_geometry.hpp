@@ -1,12 +1,23 @@
 /// @file
-/// @brief The links of an arm as segments (capsules) between consecutive distinct joint-frame
-/// origins and the tip, as in the paper's Fig. 1, with the Jacobian of any point of a link.
+/// @brief The links of an arm as the distance rows see them: capsules (a segment and a radius)
+/// fixed in the arm's body frames, with the Jacobian of any point of a capsule.
 ///
-/// For the PR2 arms of models/pr2_arms.urdf this gives four links per arm: shoulder pan → lift
-/// (0.1 m), lift → elbow (the upper arm, 0.4 m), elbow → wrist (the forearm, 0.321 m) and
-/// wrist → tool (0.18 m; the camera tip is at the tool frame). Joints whose origins coincide
-/// (lift and upper-arm roll, elbow flex and forearm roll, wrist flex and roll) start one link.
-/// These links are the L_{ij} of the distances d_{i,j|i',j'} of eq. (16).
+/// Two sources of capsules:
+/// - the paper's Fig. 1 (LinkGeometry's constructor): segments between consecutive distinct
+///   joint-frame origins and the tip. For the PR2 arms of models/pr2_arms.urdf this gives four
+///   links per arm: shoulder pan → lift (0.1 m), lift → elbow (the upper arm, 0.4 m), elbow →
+///   wrist (the forearm, 0.321 m) and wrist → tool (0.18 m; the camera tip is at the tool frame).
+///   Joints whose origins coincide (lift and upper-arm roll, elbow flex and forearm roll, wrist
+///   flex and roll) start one link. These are the L_{ij} of the distances d_{i,j|i',j'} of eq.
+///   (16).
+/// - capsules fitted to enclose the URDF's collision shapes of each link (LinkGeometry::fitted(),
+///   geometry/link_capsules.hpp), so that a capsule clearance >= d_min implies the same clearance
+///   between the robot's own shapes.
+///
+/// Every capsule is fixed in one or two *body* frames of the arm: a joint frame as FK reports it
+/// (ArmData::base_T_joint[body], after the joint's motion) or the base (body = -1, the frame
+/// ArmModel::world_T_base() places). Capsules on the same body form one *group*: the distance set
+/// has a row per pair of groups (see constraints/collision.hpp).
 #pragma once
 
 #include <cmath>
@@ -20,34 +31,61 @@
 
 namespace vpc {
 
-/// @brief One link of an arm: the segment from P (origin of joint `start_joint`) to Q (origin of
-/// joint `end_joint`, or the tip when end_joint == dof), with a capsule radius.
-///
-/// Invariants: 0 <= start_joint < end_joint <= dof; P is fixed in the frame of joint start_body
-/// (= start_joint) and Q in the frame of joint end_body (= end_joint, or dof - 1 for the tip);
-/// radius >= 0 and finite. When `rigid`, every point of the segment moves with joint frame
-/// `body`, and point_jacobian(model, data, body, x, J) is the Jacobian of any point x of it.
-struct LinkSegment {
-  std::string name;       ///< label: the URDF child link of joint `body` without "_link".
-  Index start_joint = 0;  ///< joint whose origin is the start P of the segment.
-  Index end_joint = 0;    ///< joint whose origin is the end Q; dof for the tip frame.
-  Index start_body = 0;   ///< last joint that moves P (= start_joint).
-  Index end_body = 0;     ///< last joint that moves Q (= end_joint, dof - 1 for the tip).
-  Index body = 0;         ///< last joint that moves any point of the segment.
-  bool rigid = true;      ///< false if a prismatic joint between P and Q changes its length.
-  double radius = 0.0;    ///< capsule radius, metres (0: a bare segment).
+/// Which shapes the distance rows of eq. (16) keep apart.
+enum class CollisionModel {
+  Capsules,       ///< capsules fitted to enclose each link's URDF `<collision>` shapes (a link
+                  ///< without any keeps its paper segment, radius link_radius): the clearance
+                  ///< between the robot's own shapes is at least the rows' (the default).
+  PaperSegments,  ///< the paper's Fig. 1: segments between joint origins, radius link_radius;
+                  ///< no base and no self-collision. The clearance is between those segments.
 };
 
-/// @brief The link segments of one arm, generated from its ArmModel; radii and names overridable.
+/// @brief One capsule of an arm: the segment from P to Q, with a radius. P is fixed in the frame
+/// of `start_body` at `start_local`, Q in the frame of `end_body` at `end_local` (body -1: the
+/// arm's base frame).
 ///
-/// Invariant: links() in chain order; a link per pair of consecutive distinct origins, plus one
-/// from the last distinct origin to the tip when the tip is not at that origin. A joint's origin
-/// is the same as its predecessor's when its offset is at most `min_length` and it is not
-/// prismatic (a prismatic joint moves its own origin along its axis).
+/// Invariants: -1 <= start_body <= end_body < dof; radius >= 0 and finite. A paper segment has
+/// 0 <= start_joint < end_joint <= dof: P is the origin of joint start_joint and Q that of joint
+/// end_joint (the tip when end_joint == dof); a fitted capsule has start_joint = end_joint = -1
+/// and start_body = end_body. When `rigid`, every point of the segment moves with joint frame
+/// `body`, and point_jacobian(model, data, body, x, J) is the Jacobian of any point x of it.
+struct LinkSegment {
+  std::string name;                 ///< label: the URDF link it encloses without "_link", or, for
+                                    ///< a paper segment, the child link of joint `body`.
+  std::string link;                 ///< the URDF link it belongs to (the rules of a distance set
+                                    ///< name it); for a paper segment, the child link of `body`.
+  Index start_joint = 0;            ///< paper segment: joint whose origin is P; else -1.
+  Index end_joint = 0;              ///< paper segment: joint whose origin is Q (dof: the tip).
+  Index start_body = 0;             ///< frame P is fixed in (-1: the base).
+  Index end_body = 0;               ///< frame Q is fixed in (-1: the base).
+  Vec3 start_local = Vec3::Zero();  ///< P in the frame of start_body (fitted capsules).
+  Vec3 end_local = Vec3::Zero();    ///< Q in the frame of end_body (fitted capsules).
+  Index body = 0;                   ///< last joint that moves any point of the segment (-1: none);
+                                    ///< its group in the distance set.
+  bool rigid = true;                ///< false if a prismatic joint between P and Q changes its
+                                    ///< length.
+  double radius = 0.0;              ///< capsule radius, metres (0: a bare segment).
+};
+
+/// @brief The capsules of one arm: the paper's segments generated from its ArmModel, or capsules
+/// added one by one (LinkGeometry::fitted() in geometry/link_capsules.hpp); radii and names
+/// overridable.
+///
+/// Invariant of the paper's segments: links() in chain order; a link per pair of consecutive
+/// distinct origins, plus one from the last distinct origin to the tip when the tip is not at
+/// that origin. A joint's origin is the same as its predecessor's when its offset is at most
+/// `min_length` and it is not prismatic (a prismatic joint moves its own origin along its axis).
 template <typename Scalar = double>
 class LinkGeometry {
  public:
-  /// @brief Builds the links of `model`.
+  /// An arm with no capsule yet (add_capsule(), add_paper_segments() fill it).
+  static LinkGeometry empty(const ArmModel<Scalar>& model) {
+    LinkGeometry g(model);
+    g.links_.clear();
+    return g;
+  }
+
+  /// @brief Builds the paper's links of `model`.
   /// @param[in] model       the arm (its chain gives the joint offsets and types).
   /// @param[in] radius      radius of every link, metres (finite, >= 0).
   /// @param[in] min_length  joint offsets at or below this length (metres) are not links.
@@ -78,7 +116,8 @@ class LinkGeometry {
       link.body = k < dof_ && is_prismatic(k) ? k : k - 1;
       link.rigid = !(k < dof_ && is_prismatic(k));  // the joints in between are revolute
       link.radius = radius;
-      link.name = link_name(model.chain().joints[static_cast<std::size_t>(link.body)].child_link);
+      link.link = model.chain().joints[static_cast<std::size_t>(link.body)].child_link;
+      link.name = link_name(link.link);
       links_.push_back(std::move(link));
       start = k;
     }
@@ -135,16 +174,69 @@ class LinkGeometry {
   Vector3<Scalar> start(const ArmData<Scalar>& data, Index i) const {
     check_index("LinkGeometry::start", i);
     check_data("LinkGeometry::start", data);
-    return data.origins.col(links_[static_cast<std::size_t>(i)].start_joint);
+    const LinkSegment& l = links_[static_cast<std::size_t>(i)];
+    if (l.start_joint >= 0) return data.origins.col(l.start_joint);
+    return frame(data, l.start_body) * l.start_local.template cast<Scalar>();
   }
   /// @brief End Q of link i at the configuration of `data` (base frame).
   /// @throws vpc::InvalidArgument if i is out of range or data is for another arm (O(1)).
   Vector3<Scalar> end(const ArmData<Scalar>& data, Index i) const {
     check_index("LinkGeometry::end", i);
     check_data("LinkGeometry::end", data);
-    const Index k = links_[static_cast<std::size_t>(i)].end_joint;
-    return k < dof_ ? Vector3<Scalar>(data.origins.col(k))
-                    : Vector3<Scalar>(data.base_T_tip.translation());
+    return end_point(data, links_[static_cast<std::size_t>(i)]);
+  }
+
+  /// @brief End Q of `link` (a link of this geometry's arm) at `data`; no index check (hot path).
+  static Vector3<Scalar> end_point(const ArmData<Scalar>& data, const LinkSegment& l) {
+    if (l.start_joint >= 0) {
+      const Index k = l.end_joint;
+      return k < data.origins.cols() ? Vector3<Scalar>(data.origins.col(k))
+                                     : Vector3<Scalar>(data.base_T_tip.translation());
+    }
+    return frame(data, l.end_body) * l.end_local.template cast<Scalar>();
+  }
+
+  /// @brief The frame of `body` in F_b at `data`: joint frame body, or the base for -1.
+  static const Isometry3<Scalar>& frame(const ArmData<Scalar>& data, Index body) {
+    return body < 0 ? data.world_T_base : data.base_T_joint[static_cast<std::size_t>(body)];
+  }
+
+  /// @brief Appends a capsule fixed in one body frame (a capsule fitted to a link's shapes).
+  /// @param[in] link    the URDF link it encloses (named by the distance set's rules).
+  /// @param[in] body    its body frame, -1 (the base) .. dof - 1.
+  /// @param[in] a, b    the ends of its axis segment in that frame, metres (finite).
+  /// @param[in] radius  its radius, metres (finite, >= 0).
+  /// @throws vpc::InvalidArgument for a body out of range or a bad dimension, naming the link.
+  LinkGeometry& add_capsule(
+      const std::string& link, Index body, const Vec3& a, const Vec3& b, double radius) {
+    const char* where = "LinkGeometry::add_capsule";
+    VPC_CHECK(body >= -1 && body < dof_, where,
+              "link '" + link + "': body " + std::to_string(body) +
+                  " out of range; expected -1 .. " + std::to_string(dof_ - 1) + " (-1: the base)");
+    VPC_CHECK(a.allFinite() && b.allFinite(), where,
+              "link '" + link + "': capsule ends " + detail::vector_text(a) + ", " +
+                  detail::vector_text(b) + "; expected finite points in metres");
+    check_radius(where, radius);
+    LinkSegment l;
+    l.link = link;
+    l.name = link_name(link);
+    l.start_joint = l.end_joint = -1;
+    l.start_body = l.end_body = l.body = body;
+    l.start_local = a;
+    l.end_local = b;
+    l.radius = radius;
+    links_.push_back(std::move(l));
+    return *this;
+  }
+
+  /// @brief The paper segments of `model` whose body is `body`, appended (a body without
+  /// collision shapes keeps them); radius as given.
+  LinkGeometry& add_paper_segments(const ArmModel<Scalar>& model, Index body, double radius) {
+    const LinkGeometry paper(model, radius);
+    for (const LinkSegment& l : paper.links()) {
+      if (l.body == body) links_.push_back(l);
+    }
+    return *this;
   }
 
   /// Comma-separated link names, for messages.
@@ -211,15 +303,13 @@ void add_link_point_gradient(const ArmModel<Scalar>& model,
   VPC_CHECK_SIZE(kWhere, "columns of the gradient row (one per joint)", model.dof(), row.cols());
   VPC_CHECK_SIZE(kWhere, "ArmData joints (built for another arm?)", model.dof(),
                  data.origins.cols());
-  VPC_CHECK(link.start_joint >= 0 && link.end_joint <= model.dof() && link.end_body < model.dof(),
+  VPC_CHECK(link.start_body >= -1 && link.end_joint <= model.dof() && link.end_body < model.dof(),
             kWhere,
             "link '" + link.name + "' spans joints " + std::to_string(link.start_joint) + " .. " +
                 std::to_string(link.end_joint) + "; expected joints 0 .. " +
                 std::to_string(model.dof()) + " of this arm (a link of another arm?)");
   auto& out = const_cast<Eigen::MatrixBase<Derived>&>(row);  // Eigen's writable-expression idiom
-  const Vector3<Scalar> q_end = link.end_joint < model.dof()
-                                    ? Vector3<Scalar>(data.origins.col(link.end_joint))
-                                    : Vector3<Scalar>(data.base_T_tip.translation());
+  const Vector3<Scalar> q_end = LinkGeometry<Scalar>::end_point(data, link);
   // Joints up to start_body move P and Q alike: the column of point x itself.
   for (Index j = 0; j <= link.start_body; ++j) {
     const Vector3<Scalar> a = data.axes.col(j);

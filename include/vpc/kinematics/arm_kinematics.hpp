@@ -97,6 +97,41 @@ class ArmModel {
   /// Last joint frame to the tip (camera) frame.
   const Isometry3<Scalar>& last_T_tip() const { return last_T_tip_; }
 
+  /// Where the arm's base link stands in the world frame F_b that every arm, obstacle and target
+  /// shares: forward_kinematics() starts from it. Identity unless set by placed().
+  const Isometry3<Scalar>& world_T_base() const { return world_T_base_; }
+  /// Whether world_T_base() is the identity (the base link is the world frame).
+  bool at_origin() const { return at_origin_; }
+
+  /// @brief The same arm with its base link placed at `world_T_base` in the world frame, for arms
+  /// described in separate files or several copies of one file (two UR5 arms on one cell).
+  /// @throws vpc::ModelError if world_T_base is not a rigid transform: a finite translation and a
+  ///         rotation whose columns are orthonormal to 1e-9 with determinant +1 (a scaled, sheared
+  ///         or mirrored frame), naming the base link.
+  ArmModel placed(const Pose& world_T_base) const {
+    check_rigid(world_T_base, "ArmModel::placed",
+                "world_T_base of the arm based at '" + chain_.base_link + "'");
+    ArmModel out = *this;
+    out.world_T_base_ = world_T_base.template cast<Scalar>();
+    out.at_origin_ = world_T_base.matrix() == Eigen::Matrix4d::Identity();
+    return out;
+  }
+
+  /// @brief Throws vpc::ModelError unless T is a rigid transform (see placed()); `what` names it.
+  static void check_rigid(const Pose& T, const char* where, const std::string& what) {
+    const Mat3 R = T.linear();
+    const double orthonormality = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
+    if (!T.matrix().allFinite() || !(orthonormality <= 1e-9) ||
+        !(std::abs(R.determinant() - 1.0) <= 1e-9) ||
+        !(T.matrix().row(3) - Eigen::RowVector4d(0, 0, 0, 1)).isZero(0.0)) {
+      detail::raise<ModelError>(where, what + " is not a rigid transform (|R^T R - I| = " +
+                                           detail::to_text(orthonormality) +
+                                           ", det R = " + detail::to_text(R.determinant()) +
+                                           "); expected a finite translation and a rotation "
+                                           "(orthonormal, det +1)");
+    }
+  }
+
  private:
   const ChainJoint& joint(Index i) const {
     VPC_ASSERT(i >= 0 && i < dof(), "ArmModel: joint index out of range");
@@ -148,11 +183,15 @@ class ArmModel {
   std::vector<Isometry3<Scalar>> parent_T_joint_;
   Matrix3X<Scalar> axis_;
   Isometry3<Scalar> last_T_tip_;
+  Isometry3<Scalar> world_T_base_ = Isometry3<Scalar>::Identity();
+  bool at_origin_ = true;
 };
 
 /// @brief Results of forward_kinematics() for one ArmModel, sized once at construction.
 ///
-/// base_T_joint[i] is joint i's frame in the base frame *after* its own motion q_i; its origin is
+/// F_b is the world frame: the base link's frame placed by ArmModel::world_T_base() (the base link
+/// itself when the arm is not placed). base_T_joint[i] is joint i's frame in F_b *after* its own
+/// motion q_i; its origin is
 /// the joint's origin and its rotation maps the joint axis to axes.col(i).
 template <typename Scalar = double>
 struct ArmData {
@@ -160,17 +199,20 @@ struct ArmData {
       : q(VectorX<Scalar>::Zero(model.dof())),
         base_T_joint(static_cast<std::size_t>(model.dof()), Isometry3<Scalar>::Identity()),
         base_T_tip(Isometry3<Scalar>::Identity()),
+        world_T_base(model.world_T_base()),
         axes(Matrix3X<Scalar>::Zero(3, model.dof())),
         origins(Matrix3X<Scalar>::Zero(3, model.dof())) {}
 
   VectorX<Scalar> q;                            ///< configuration of the last FK call.
   std::vector<Isometry3<Scalar>> base_T_joint;  ///< every joint frame in F_b (eq. 3).
   Isometry3<Scalar> base_T_tip;                 ///< tip (camera) frame in F_b.
+  Isometry3<Scalar> world_T_base;               ///< the base link's frame in F_b (the model's).
   Matrix3X<Scalar> axes;                        ///< joint axes in F_b, one column per joint.
   Matrix3X<Scalar> origins;                     ///< joint origins in F_b, one column per joint.
 };
 
-/// @brief Forward kinematics: every joint frame and the tip frame in the base frame.
+/// @brief Forward kinematics: every joint frame and the tip frame in the world frame F_b, from
+/// the arm's placement ArmModel::world_T_base().
 /// @param[in]  model  the arm.
 /// @param[in]  q      joint vector (URDF convention), size dof().
 /// @param[out] data   results; must have been built for `model`.
@@ -187,7 +229,8 @@ void forward_kinematics(const ArmModel<Scalar>& model,
   VPC_CHECK_SIZE("forward_kinematics", "ArmData (built for another model?)", model.dof(),
                  data.q.size());
   data.q = q;
-  Isometry3<Scalar> T = Isometry3<Scalar>::Identity();
+  data.world_T_base = model.world_T_base();
+  Isometry3<Scalar> T = data.world_T_base;
   for (Index i = 0; i < model.dof(); ++i) {
     T = T * model.parent_T_joint(i);
     const Vector3<Scalar> axis = model.axis(i);
