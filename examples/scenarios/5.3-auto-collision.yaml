@@ -1,18 +1,18 @@
 # Paper section 5.3, "Auto-collision scenario" (Figs. 7-11): both pans turn inward and the arms
-# must cross to reach their targets (PR2_ARMS.md: 0.034 m on the straight joint path, 0.074 m at
+# must cross to reach their targets (docs/pr2_arms.md: 0.034 m on the straight joint path, 0.074 m at
 # q*); the inter-arm distance constraint keeps every pair of links >= D_min. No obstacle.
 # Format: docs/scenarios.md. Values: paper section 5 (Np = 5, T_s = 50 ms, |dq| <= 0.2 rad/s on the
 # first step and 5 rad/s on the later ones, image bounds +-4, D_min = 0.1 m, local RK4 model with z*).
 # Joint vectors are written as the paper prints them, [right arm (arm 1) | left arm (arm 2)],
-# and mapped to the URDF by vpc::paper_to_urdf (PR2_ARMS.md, "Proposed mapping").
+# and mapped to the URDF by vpc::paper_to_urdf (docs/pr2_arms.md, "Proposed mapping").
 name: "5.3 auto-collision"
 description: "Paper section 5.3: the arms cross; the inter-arm distance stays above D_min."
 
 model_file: ../../models/pr2_arms.urdf
 joint_convention: pr2_paper
 
-# Arm 1 = right arm (r_), arm 2 = left arm (l_): PR2_ARMS.md, "Which arm is arm 1".
-# F_b = torso_lift_link; the cameras look along the tool frame's +x (PR2_ARMS.md).
+# Arm 1 = right arm (r_), arm 2 = left arm (l_): docs/pr2_arms.md, "Which arm is arm 1".
+# F_b = torso_lift_link; the cameras look along the tool frame's +x (docs/pr2_arms.md).
 # The paper does not give its targets: each one is a 0.1 m square centred on the optical axis at
 # z* = 1.0 m in front of the camera at q*, parallel to the image plane (docs/scenarios.md).
 arms:
@@ -25,7 +25,7 @@ arms:
     camera_link: l_camera_optical_frame
     target: {square: {side: 0.1, depth: 1.0}}
 
-# q_init of section 5 (12 values printed, read as in PR2_ARMS.md): both arms straight forward,
+# q_init of section 5 (12 values printed, read as in docs/pr2_arms.md): both arms straight forward,
 # the all-zero URDF configuration.
 q_init: [0, pi/2, 0, 0, 0, 0, 0,    0, pi/2, 0, 0, 0, 0, 0]
 # q* of section 5.3.

@@ -1,18 +1,18 @@
 # Paper section 5.5, "Auto/External-collision scenario" (Figs. 14-16): a different q_init and a
-# q* at which the two forearms intersect (PR2_ARMS.md), with the obstacle of section 5.4: both the
+# q* at which the two forearms intersect (docs/pr2_arms.md), with the obstacle of section 5.4: both the
 # inter-arm and the obstacle distance constraints are active (D_min = 0.1 m for both).
 # Format: docs/scenarios.md. Values: paper section 5 (Np = 5, T_s = 50 ms, |dq| <= 0.2 rad/s on the
 # first step and 5 rad/s on the later ones, image bounds +-4, D_min = 0.1 m, local RK4 model with z*).
 # Joint vectors are written as the paper prints them, [right arm (arm 1) | left arm (arm 2)],
-# and mapped to the URDF by vpc::paper_to_urdf (PR2_ARMS.md, "Proposed mapping").
+# and mapped to the URDF by vpc::paper_to_urdf (docs/pr2_arms.md, "Proposed mapping").
 name: "5.5 auto/external collision"
 description: "Paper section 5.5: both arms and the obstacle; the q* is in self-collision."
 
 model_file: ../../models/pr2_arms.urdf
 joint_convention: pr2_paper
 
-# Arm 1 = right arm (r_), arm 2 = left arm (l_): PR2_ARMS.md, "Which arm is arm 1".
-# F_b = torso_lift_link; the cameras look along the tool frame's +x (PR2_ARMS.md).
+# Arm 1 = right arm (r_), arm 2 = left arm (l_): docs/pr2_arms.md, "Which arm is arm 1".
+# F_b = torso_lift_link; the cameras look along the tool frame's +x (docs/pr2_arms.md).
 # The paper does not give its targets: each one is a 0.1 m square centred on the optical axis at
 # z* = 1.0 m in front of the camera at q*, parallel to the image plane (docs/scenarios.md).
 arms:
@@ -28,12 +28,12 @@ arms:
 # q_init of section 5.5.
 q_init: [-pi/8, 3*pi/8, 0, pi/4, 0, pi/8, 0,    pi/16, pi/2, pi/4, pi/8, 0, 0, 0]
 # q* of section 5.5 (arm 1's roll -pi/2 is only in the right arm's range, arm 2's +pi/2 only in
-# the left arm's: PR2_ARMS.md).
+# the left arm's: docs/pr2_arms.md).
 q_star: [pi/20, pi/2, -pi/2, pi/6, pi, pi/4, 0,    -pi/20, pi/2, pi/2, pi/6, 0, 0, 0]
 
 # The obstacle of sections 5.4/5.5, a point at O_Obs|F_b = (0.79, -0.27, -0.08) (a sphere of
 # radius 0). The right arm sweeps inward past it (0.085 m on the straight joint path) and the
-# left tool ends 0.135 m from it (PR2_ARMS.md).
+# left tool ends 0.135 m from it (docs/pr2_arms.md).
 obstacles:
   - name: obstacle
     sphere: {center: [0.79, -0.27, -0.08], radius: 0}

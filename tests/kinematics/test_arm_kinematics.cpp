@@ -102,7 +102,7 @@ TEST(ArmKinematics, Pr2AtThePapersConfigurations) {
   ASSERT_EQ(right.dof(), 7);
   ASSERT_EQ(left.dof(), 7);
   vpc::ArmData<double> dr(right), dl(left);
-  // q_init: both arms straight forward; tool frames at (1.001, -/+0.188, 0) (PR2_ARMS.md).
+  // q_init: both arms straight forward; tool frames at (1.001, -/+0.188, 0) (docs/pr2_arms.md).
   vpc::forward_kinematics(right, vpc::VecX::Zero(7), dr);
   vpc::forward_kinematics(left, vpc::VecX::Zero(7), dl);
   EXPECT_MATRIX_NEAR(dr.base_T_tip.translation(), vpc::Vec3(1.001, -0.188, 0), 1e-9);

@@ -1,5 +1,5 @@
-// The paper <-> URDF joint convention of the PR2 arms and the paper's configurations (PR2_ARMS.md,
-// "Proposed mapping"; paper §5).
+// The paper <-> URDF joint convention of the PR2 arms and the paper's configurations
+// (docs/pr2_arms.md, "Proposed mapping"; paper §5).
 #include <cmath>
 #include <limits>
 #include <string>
@@ -91,7 +91,7 @@ TEST(Pr2Convention, QStar52MapsToTheTabulatedUrdfValues) {
   EXPECT_MATRIX_NEAR(vpc::pr2_paper_q_star_5_4(), vpc::pr2_paper_q_star_5_2(), 0.0);
 }
 
-// The URDF values of every configuration, as tabulated in PR2_ARMS.md (3 decimals).
+// The URDF values of every configuration, as tabulated in docs/pr2_arms.md (3 decimals).
 TEST(Pr2Convention, ConfigurationsMatchTheReferenceTable) {
   const auto urdf = [](const Eigen::VectorXd& q_paper) { return vpc::paper_to_urdf(q_paper); };
   Eigen::VectorXd expected(14);
@@ -106,7 +106,7 @@ TEST(Pr2Convention, ConfigurationsMatchTheReferenceTable) {
 }
 
 // With the mapping, every paper configuration lies inside the hard limits of models/pr2_arms.urdf
-// (continuous joints 5 and 7 excepted), as PR2_ARMS.md states.
+// (continuous joints 5 and 7 excepted), as docs/pr2_arms.md states.
 TEST(Pr2Convention, ConfigurationsAreInsideTheHardUrdfLimits) {
   const double inf = std::numeric_limits<double>::infinity();
   const Vec7 lo_r = vec7(-2.2853981634, -0.5236, -3.9, -2.3213, -inf, -2.18, -inf);

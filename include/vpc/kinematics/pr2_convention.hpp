@@ -4,9 +4,9 @@
 ///
 /// The paper (§5) gives its configurations in a convention that differs from the PR2 description:
 /// taken literally, the lift value pi/2 violates the URDF lift limit 1.3963 and the positive elbow
-/// and wrist flexions violate their URDF upper limit 0. PR2_ARMS.md ("Proposed mapping") derives
-/// the only sign/offset combination that puts every paper configuration inside the hard URDF limits
-/// and matches every scenario description:
+/// and wrist flexions violate their URDF upper limit 0. docs/pr2_arms.md ("Proposed mapping")
+/// derives the only sign/offset combination that puts every paper configuration inside the hard
+/// URDF limits and matches every scenario description:
 ///
 ///     q_urdf = s ⊙ q_paper + o,  s = (+1, -1, +1, -1, +1, -1, +1),  o = (0, pi/2, 0, 0, 0, 0, 0),
 ///
@@ -17,7 +17,7 @@
 ///
 /// Joint vectors of several arms are stacked arm after arm, 7 values each. In the paper,
 /// Q = [Q_1; Q_2] with arm 1 = the **right** arm (prefix r_) and arm 2 = the left arm (l_), see
-/// PR2_ARMS.md ("Which arm is arm 1").
+/// docs/pr2_arms.md ("Which arm is arm 1").
 #pragma once
 
 #include <array>
@@ -34,10 +34,11 @@ namespace vpc {
 /// flex, wrist roll).
 inline constexpr Index kPr2ArmDof = 7;
 
-/// Sign s of the paper-to-URDF mapping q_urdf = s ⊙ q_paper + o (PR2_ARMS.md, "Proposed mapping").
+/// Sign s of the paper-to-URDF mapping q_urdf = s ⊙ q_paper + o (docs/pr2_arms.md, "Proposed
+/// mapping").
 inline constexpr std::array<double, 7> kPr2PaperSign = {+1.0, -1.0, +1.0, -1.0, +1.0, -1.0, +1.0};
 
-/// Offset o of the paper-to-URDF mapping: the lift is offset by pi/2 (PR2_ARMS.md).
+/// Offset o of the paper-to-URDF mapping: the lift is offset by pi/2 (docs/pr2_arms.md).
 inline constexpr std::array<double, 7> kPr2PaperOffset = {
     0.0, 1.5707963267948966, 0.0, 0.0, 0.0, 0.0, 0.0};
 
@@ -77,7 +78,7 @@ inline void check_pr2_joint_vector(const char* where, const Eigen::Ref<const Eig
 /// @return the URDF joint vector, same size.
 /// @throws vpc::InvalidArgument if the size is not a positive multiple of 7 or a value is not
 ///         finite (the message names the index).
-/// @note PR2_ARMS.md, "Proposed mapping"; paper §5.
+/// @note docs/pr2_arms.md, "Proposed mapping"; paper §5.
 inline Eigen::VectorXd paper_to_urdf(const Eigen::Ref<const Eigen::VectorXd>& q_paper) {
   detail::check_pr2_joint_vector("paper_to_urdf", q_paper);
   const Eigen::Matrix<double, 7, 1> s = pr2_paper_sign();
@@ -95,7 +96,7 @@ inline Eigen::VectorXd paper_to_urdf(const Eigen::Ref<const Eigen::VectorXd>& q_
 /// @return the joint vector in the paper's convention, same size.
 /// @throws vpc::InvalidArgument if the size is not a positive multiple of 7 or a value is not
 ///         finite (the message names the index).
-/// @note PR2_ARMS.md, "Proposed mapping".
+/// @note docs/pr2_arms.md, "Proposed mapping".
 inline Eigen::VectorXd urdf_to_paper(const Eigen::Ref<const Eigen::VectorXd>& q_urdf) {
   detail::check_pr2_joint_vector("urdf_to_paper", q_urdf);
   const Eigen::Matrix<double, 7, 1> s = pr2_paper_sign();  // s ⊙ s = 1, so s is its own inverse.
@@ -120,7 +121,7 @@ inline Eigen::VectorXd pr2_two_arms(const std::array<double, 14>& values) {
 
 /// @name The paper's configurations (paper convention, 14 values = [right arm | left arm])
 /// Map them with paper_to_urdf() before using them with models/pr2_arms.urdf. The readings,
-/// including the typo fixes, are those of PR2_ARMS.md ("The paper's configurations").
+/// including the typo fixes, are those of docs/pr2_arms.md ("The paper's configurations").
 /// @{
 
 /// @brief q_init of §5, the start of every simulation but §5.5:
@@ -135,7 +136,7 @@ inline Eigen::VectorXd pr2_paper_q_init() {
 
 /// @brief q* of §5.1 (comparison of the prediction models):
 /// [-pi/8 pi/2 0 0 0 0 0 | 0 pi/2 0 0 0 0 0]. The paper prints only 12 values (typo), read as
-/// in PR2_ARMS.md: only the right pan moves.
+/// in docs/pr2_arms.md: only the right pan moves.
 inline Eigen::VectorXd pr2_paper_q_star_5_1() {
   constexpr double pi = detail::kPr2Pi;
   return detail::pr2_two_arms({-pi / 8, pi / 2, 0, 0, 0, 0, 0,  //
