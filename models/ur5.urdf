@@ -24,8 +24,9 @@
   Collision geometry: this project's own primitives (cylinders and boxes, 3 or 4 per link), fitted
   so that they ENCLOSE the robot's shape: every vertex, every edge midpoint and 20 random points per
   triangle of the public description's collision mesh of each link lie inside the union of that
-  link's primitives (docs/ur5.md, "Enclosure check"). Worst excess (> 0 would be a point outside) and
-  volume of the union against the mesh's own volume:
+  link's primitives (docs/ur5.md, "Collision primitives and the enclosure check"). Per link, the
+  worst excess (the largest distance of a point outside; <= 0: none outside) and the volume of the
+  union against the mesh's own volume:
     link             primitives  worst excess (m)  mesh volume (m^3)  union volume (m^3)  ratio
     base_link            3        -5.1e-05        3.475e-04          3.789e-04        1.09
     shoulder_link        3        -4.0e-05        1.548e-03          1.918e-03        1.24
