@@ -18,10 +18,17 @@
 #include <vpc/control/vpc_problem.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/geometry/capsule_fit.hpp>
+#include <vpc/geometry/convex_hull.hpp>
 #include <vpc/geometry/fcl_distance.hpp>
+#include <vpc/geometry/fcl_shape_distance.hpp>
+#include <vpc/geometry/fcl_shapes.hpp>
 #include <vpc/geometry/link_geometry.hpp>
+#include <vpc/geometry/mesh_containment.hpp>
 #include <vpc/geometry/obstacle.hpp>
+#include <vpc/geometry/polytope_penetration.hpp>
 #include <vpc/geometry/segment_distance.hpp>
+#include <vpc/geometry/shape_points.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
 #include <vpc/kinematics/urdf_chain.hpp>

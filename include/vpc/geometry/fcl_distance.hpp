@@ -1,7 +1,7 @@
 /// @file
 /// @brief Distances between link capsules and box, cylinder and capsule obstacles through FCL 0.7,
-/// and FCL's capsule–capsule distance for cross-checking segment_segment_distance(). This is the
-/// only header of vpc that includes FCL.
+/// and FCL's capsule–capsule distance for cross-checking segment_segment_distance(). FCL is
+/// included only by the geometry/fcl_*.hpp headers (the URDF's own shapes: fcl_shapes.hpp).
 ///
 /// FCL 0.7.0 behaviour this wrapper relies on or works around (each checked by
 /// tests/geometry/test_fcl_distance.cpp):

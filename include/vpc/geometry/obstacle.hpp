@@ -3,8 +3,8 @@
 /// and the native, FCL-free distance between a link capsule and a sphere obstacle.
 ///
 /// The paper's obstacle is a point (Fig. 13, 16: a sphere of radius 0 here). Boxes, cylinders and
-/// capsules are measured by FCL in vpc/geometry/fcl_distance.hpp, the only header that includes
-/// FCL; this header describes them without FCL.
+/// capsules are measured by FCL in vpc/geometry/fcl_distance.hpp (FCL is included only by the
+/// geometry/fcl_*.hpp headers); this header describes them without FCL.
 #pragma once
 
 #include <cmath>

@@ -1,0 +1,365 @@
+/// @file
+/// @brief Distances between posed FclLinkShapes (links and obstacles) through FCL 0.7: the exact
+/// ground truth between the URDF's own shapes, and the convex-hull rows of the controller, with
+/// witness points, the gradient and a broad phase for the minimum over many pairs.
+///
+/// What the distance is:
+/// - Separated shapes: FCL's distance between the closest shapes (meshes: exact triangle
+///   distances through the OBBRSS tree; primitives and hulls: libccd GJK to distance_tolerance),
+///   with FCL's nearest points (world frame) and normal = (point_a - point_b) / distance.
+/// - Contact, exact shapes: 0, in_contact. CONTAINMENT counts as contact: FCL's mesh distance is
+///   surface to surface, positive for a closed mesh (or a primitive) wholly inside a closed mesh;
+///   a probe point of each connected component of the inner shape is tested against the outer
+///   mesh (point_in_closed_mesh()) first. Convex primitives overlapping or inside each other are
+///   in contact through GJK itself. The points are then not a witness pair (FCL gives none for
+///   overlaps): the probe point for containment, FCL's points otherwise; normal_defined = false.
+/// - Contact with a hull on either side and a convex shape on the other (hull, box, cylinder,
+///   sphere, capsule): the SIGNED distance, -(penetration depth), by the separating-axis test of
+///   polytope_penetration.hpp (a cylinder as its circumscribed prism), with its witness points
+///   and normal, which rows need to push out of an overlap. It is not FCL's EPA
+///   (enable_signed_distance), which aborts the process on an assertion in libfcl 0.7.0.
+///
+/// The gradient: d(distance)/d(translation of a) = normal^T, and -normal^T for b (world frame);
+/// for a point x moving with a body, the row of a distance is normal^T (J_a(point_a) -
+/// J_b(point_b)) as for the segment distances of eq. (16).
+///
+/// Cost: FCL's mesh-mesh distance is about 0.5-1.5 ms for two meshes of 500-1200 triangles
+/// near each other, GJK between hulls of ~200 vertices a few microseconds. Hence the phases of
+/// fcl_minimum_distance(): bounding spheres (broad), then the GJK distance of the meshes' hulls,
+/// a lower bound (middle), then the exact distance of the few pairs still below the best.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include <fcl/narrowphase/distance.h>
+
+#include <vpc/core/types.hpp>
+#include <vpc/geometry/fcl_shapes.hpp>
+#include <vpc/geometry/mesh_containment.hpp>
+#include <vpc/geometry/polytope_penetration.hpp>
+#include <vpc/geometry/segment_distance.hpp>
+
+namespace vpc {
+
+/// @brief Distance between two posed links (their closest shapes).
+struct FclShapeDistance {
+  /// Metres: > 0 separated; 0 in contact (exact shapes); < 0 penetration (a hull and a convex
+  /// shape). +infinity when no shape pair was measured (every one at or above the upper bound).
+  double distance = std::numeric_limits<double>::infinity();
+  Vec3 point_a = Vec3::Zero();  ///< closest point on link a, world frame (see the file comment).
+  Vec3 point_b = Vec3::Zero();  ///< closest point on link b, world frame.
+  Vec3 normal = Vec3::Zero();   ///< d(distance)/d(translation of a), unit; zero if undefined.
+  bool normal_defined = false;  ///< false in contact of exact shapes, or at distance 0.
+  bool in_contact = false;      ///< distance <= 0 (touching, overlapping or contained).
+  Index shape_a = -1;           ///< index of the closest shape of a (-1: none measured).
+  Index shape_b = -1;           ///< index of the closest shape of b.
+};
+
+namespace detail {
+
+/// Whether a probe point of `inner` (world pose) lies inside the mesh `outer`; *where is it.
+inline bool probe_inside(const FclShape& outer,
+                         const Pose& world_T_outer,
+                         const FclShape& inner,
+                         const Pose& world_T_inner,
+                         Vec3* where) {
+  const Pose outer_T_inner = world_T_outer.inverse() * world_T_inner;
+  for (const Vec3& probe : inner.probes) {
+    const Vec3 p = outer_T_inner * probe;
+    if ((p.array() < outer.mesh_lo.array()).any() || (p.array() > outer.mesh_hi.array()).any()) {
+      continue;
+    }
+    if (point_in_closed_mesh(*outer.mesh, p)) {
+      *where = world_T_inner * probe;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Whether a shape is convex and has a polytope or core for the separating-axis test.
+inline bool sat_convex(const FclShape& s) { return s.kind != FclShapeKind::Mesh; }
+
+/// Signed distance by the separating-axis test; `hull` is a Hull, `other` any sat_convex() shape.
+inline PolytopeSignedDistance sat_distance(const FclShape& hull,
+                                           const Pose& world_T_hull,
+                                           const FclShape& other,
+                                           const Pose& world_T_other) {
+  if (other.polytope != nullptr) {
+    return polytope_signed_distance(*hull.polytope, world_T_hull, *other.polytope, world_T_other);
+  }
+  const Vec3 half(0.0, 0.0, 0.5 * other.core_length);
+  PolytopeSignedDistance r = polytope_segment_signed_distance(
+      *hull.polytope, world_T_hull, world_T_other * Vec3(-half), world_T_other * half);
+  r.distance -= other.core_radius;
+  r.point_b += other.core_radius * r.normal;
+  return r;
+}
+
+/// Lower bound on the distance of two shapes, one of them a mesh, from the GJK distance of their
+/// convex versions (a mesh's hull, the other shapes themselves): 0 when those overlap, or
+/// -infinity when a hull overlaps (its signed distance may be negative).
+inline double convex_bound(const FclShape& sa,
+                           const Pose& wa,
+                           const FclShape& sb,
+                           const Pose& wb,
+                           const FclShapesOptions& options) {
+  const fcl::CollisionGeometryd* ca = sa.hull != nullptr ? sa.hull.get() : sa.geometry.get();
+  const fcl::CollisionGeometryd* cb = sb.hull != nullptr ? sb.hull.get() : sb.geometry.get();
+  fcl::DistanceRequestd request(false, false);
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  request.distance_tolerance = options.distance_tolerance;
+  fcl::DistanceResultd result;
+  const double d = fcl::distance(ca, fcl::Transform3d(wa.matrix()), cb,
+                                 fcl::Transform3d(wb.matrix()), request, result);
+  if (d > 0.0) return std::max(0.0, d - 1e3 * options.distance_tolerance);  // GJK's error
+  const bool hull = sa.kind == FclShapeKind::Hull || sb.kind == FclShapeKind::Hull;
+  return hull ? -std::numeric_limits<double>::infinity() : 0.0;
+}
+
+/// One shape pair; +infinity unless below `upper` (FCL prunes its mesh traversals with it, and a
+/// pair with a mesh is first bounded by convex_bound()).
+inline FclShapeDistance shape_pair_distance(const FclShape& sa,
+                                            const Pose& world_T_a,
+                                            const FclShape& sb,
+                                            const Pose& world_T_b,
+                                            const FclShapesOptions& options,
+                                            double upper) {
+  const Pose wa = world_T_a * sa.body_T_shape, wb = world_T_b * sb.body_T_shape;
+  FclShapeDistance out;
+  const bool mesh = sa.kind == FclShapeKind::Mesh || sb.kind == FclShapeKind::Mesh;
+  if (mesh && std::isfinite(upper) && !(convex_bound(sa, wa, sb, wb, options) < upper)) return out;
+  Vec3 inside = Vec3::Zero();
+  if ((sa.kind == FclShapeKind::Mesh && probe_inside(sa, wa, sb, wb, &inside)) ||
+      (sb.kind == FclShapeKind::Mesh && probe_inside(sb, wb, sa, wa, &inside))) {
+    out.distance = 0.0;
+    out.in_contact = true;
+    out.point_a = out.point_b = inside;
+    return out.distance < upper ? out : FclShapeDistance{};
+  }
+  fcl::DistanceRequestd request(true, false);
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  request.distance_tolerance = options.distance_tolerance;
+  fcl::DistanceResultd result;
+  if (std::isfinite(upper)) result.min_distance = upper;
+  // FCL has mesh-shape but not shape-mesh distances (it swaps the objects, not the points).
+  const bool swap = sb.kind == FclShapeKind::Mesh && sa.kind != FclShapeKind::Mesh;
+  const fcl::Transform3d ta(wa.matrix()), tb(wb.matrix());
+  const double d =
+      swap ? fcl::distance(sb.geometry.get(), tb, sa.geometry.get(), ta, request, result)
+           : fcl::distance(sa.geometry.get(), ta, sb.geometry.get(), tb, request, result);
+  if (!(d < upper)) return out;
+  const Vec3 pa = result.nearest_points[swap ? 1 : 0], pb = result.nearest_points[swap ? 0 : 1];
+  if (d > 0.0) {
+    out.distance = d;
+    out.point_a = pa;
+    out.point_b = pb;
+    out.normal_defined = distance_normal(pa, pb, &out.normal);
+    return out;
+  }
+  out.in_contact = true;
+  const bool hull_a = sa.kind == FclShapeKind::Hull && sat_convex(sb);
+  const bool hull_b = sb.kind == FclShapeKind::Hull && sat_convex(sa);
+  if (!hull_a && !hull_b) {
+    out.distance = 0.0;
+    out.point_a = pa;
+    out.point_b = pb;
+    return out;
+  }
+  PolytopeSignedDistance r = hull_a ? sat_distance(sa, wa, sb, wb) : sat_distance(sb, wb, sa, wa);
+  if (!hull_a) {  // measured from b: swap the witnesses, flip the gradient
+    std::swap(r.point_a, r.point_b);
+    r.normal = -r.normal;
+  }
+  out.distance = std::min(r.distance, 0.0);
+  out.point_a = r.point_a;
+  out.point_b = r.point_b;
+  out.normal = r.normal;
+  out.normal_defined = true;
+  return out.distance < upper ? out : FclShapeDistance{};
+}
+
+/// Lower bound on the distance of two bounding spheres given in body frames.
+inline double sphere_bound(const Pose& world_T_a,
+                           const Vec3& ca,
+                           double ra,
+                           const Pose& world_T_b,
+                           const Vec3& cb,
+                           double rb) {
+  return (world_T_a * ca - world_T_b * cb).norm() - ra - rb;
+}
+
+}  // namespace detail
+
+/// @brief Lower bound on the distance of two posed links from their bounding spheres (the broad
+/// phase): |c_a - c_b| - r_a - r_b.
+inline double fcl_lower_bound(const FclLinkShapes& a,
+                              const Pose& world_T_a,
+                              const FclLinkShapes& b,
+                              const Pose& world_T_b) {
+  return detail::sphere_bound(world_T_a, a.bounding_center(), a.bounding_radius(), world_T_b,
+                              b.bounding_center(), b.bounding_radius());
+}
+
+/// @brief Distance between two posed links: the minimum over their shape pairs, measured in
+/// increasing order of their bounding spheres' lower bounds and stopped once that bound reaches
+/// the best distance found (so the result is the exact minimum).
+/// @param[in] a, b         the links (or obstacles).
+/// @param[in] world_T_a    pose of a's body frame in the world (for an obstacle: pose_at(t)).
+/// @param[in] world_T_b    pose of b's body frame.
+/// @param[in] options      FCL options (distance_tolerance).
+/// @param[in] upper_bound  only distances below it are measured (+inf: always); a result of
+///                         +infinity with shape_a = -1 means none is below it.
+/// @return see FclShapeDistance and the file comment.
+/// @note Poses are not checked for finiteness (hot path: the simulator's ground truth).
+inline FclShapeDistance fcl_link_distance(
+    const FclLinkShapes& a,
+    const Pose& world_T_a,
+    const FclLinkShapes& b,
+    const Pose& world_T_b,
+    const FclShapesOptions& options = {},
+    double upper_bound = std::numeric_limits<double>::infinity()) {
+  FclShapeDistance best;
+  best.distance = upper_bound;
+  const auto measure = [&](std::size_t i, std::size_t j) {
+    FclShapeDistance r = detail::shape_pair_distance(a.shapes()[i], world_T_a, b.shapes()[j],
+                                                     world_T_b, options, best.distance);
+    if (r.distance < best.distance) {
+      r.shape_a = static_cast<Index>(i);
+      r.shape_b = static_cast<Index>(j);
+      best = r;
+    }
+  };
+  if (a.shapes().size() == 1 && b.shapes().size() == 1) {
+    measure(0, 0);
+  } else {
+    std::vector<std::pair<double, std::pair<std::size_t, std::size_t>>> order;
+    for (std::size_t i = 0; i < a.shapes().size(); ++i) {
+      for (std::size_t j = 0; j < b.shapes().size(); ++j) {
+        const FclShape& sa = a.shapes()[i];
+        const FclShape& sb = b.shapes()[j];
+        order.push_back(
+            {detail::sphere_bound(world_T_a, sa.center, sa.radius, world_T_b, sb.center, sb.radius),
+             {i, j}});
+      }
+    }
+    std::stable_sort(order.begin(), order.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    const bool can_penetrate = a.has_hull() || b.has_hull();
+    for (const auto& [bound, pair] : order) {
+      if (!(bound < best.distance)) break;
+      if (best.distance <= 0.0 && !can_penetrate) break;  // 0 is the least exact distance
+      measure(pair.first, pair.second);
+    }
+  }
+  if (best.shape_a < 0) best.distance = std::numeric_limits<double>::infinity();
+  return best;
+}
+
+/// @brief Lower bound on the distance of two posed links from their shapes' convex versions
+/// (the middle phase: a mesh's hull, GJK): the minimum over shape pairs of the larger of the
+/// bounding-sphere and convex bounds; -infinity if hulls overlap.
+inline double fcl_convex_lower_bound(const FclLinkShapes& a,
+                                     const Pose& world_T_a,
+                                     const FclLinkShapes& b,
+                                     const Pose& world_T_b,
+                                     const FclShapesOptions& options = {}) {
+  double bound = std::numeric_limits<double>::infinity();
+  for (const FclShape& sa : a.shapes()) {
+    for (const FclShape& sb : b.shapes()) {
+      const double sphere =
+          detail::sphere_bound(world_T_a, sa.center, sa.radius, world_T_b, sb.center, sb.radius);
+      const double convex = detail::convex_bound(sa, world_T_a * sa.body_T_shape, sb,
+                                                 world_T_b * sb.body_T_shape, options);
+      bound = std::min(bound, std::max(sphere, convex));
+    }
+  }
+  return bound;
+}
+
+/// Two posed links (or a link and an obstacle) whose distance is wanted.
+struct FclLinkPair {
+  const FclLinkShapes* a = nullptr;   ///< first link (not null).
+  Pose world_T_a = Pose::Identity();  ///< pose of its body frame.
+  const FclLinkShapes* b = nullptr;   ///< second link (not null).
+  Pose world_T_b = Pose::Identity();  ///< pose of its body frame.
+};
+
+/// Result of fcl_minimum_distance().
+struct FclMinimumDistance {
+  FclShapeDistance closest;  ///< the closest pair's distance (+infinity for no pair).
+  Index pair = -1;           ///< its index in the list (-1: no pair).
+  Index pairs_bounded = 0;   ///< pairs whose convex lower bound was computed (middle phase).
+  Index pairs_measured = 0;  ///< pairs whose shapes were measured exactly.
+};
+
+/// @brief The smallest distance over many link pairs (the ground truth of a whole scene), exact,
+/// best first: every pair enters a queue with its bounding-sphere lower bound; the pair of least
+/// bound is taken out; a pair with a mesh whose bound is still the sphere's gets the convex
+/// bound (fcl_convex_lower_bound()) and goes back; otherwise it is measured
+/// (fcl_link_distance(), with the best distance so far as its upper bound). The search stops
+/// when the least bound reaches the best distance (or 0, unless a hull may penetrate).
+/// @param[in] pairs    the pairs (pointers not null).
+/// @param[in] options  FCL options.
+/// @return the closest pair and its distance, and how many pairs were bounded and measured.
+/// @throws vpc::InvalidArgument if a pair has a null link.
+inline FclMinimumDistance fcl_minimum_distance(const std::vector<FclLinkPair>& pairs,
+                                               const FclShapesOptions& options = {}) {
+  struct Entry {
+    double bound;
+    std::size_t pair;
+    bool refined;
+    bool operator<(const Entry& o) const {  // std::priority_queue pops the largest
+      return bound != o.bound ? bound > o.bound : pair > o.pair;
+    }
+  };
+  std::vector<Entry> heap;
+  heap.reserve(pairs.size());
+  bool can_penetrate = false;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const FclLinkPair& p = pairs[k];
+    VPC_CHECK(p.a != nullptr && p.b != nullptr, "fcl_minimum_distance",
+              "pairs[" + std::to_string(k) + "] has a null link; expected two FclLinkShapes");
+    heap.push_back({fcl_lower_bound(*p.a, p.world_T_a, *p.b, p.world_T_b), k, false});
+    can_penetrate = can_penetrate || p.a->has_hull() || p.b->has_hull();
+  }
+  std::make_heap(heap.begin(), heap.end());
+  const auto has_mesh = [](const FclLinkShapes& l) {
+    for (const FclShape& s : l.shapes()) {
+      if (s.kind == FclShapeKind::Mesh) return true;
+    }
+    return false;
+  };
+  FclMinimumDistance out;
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end());
+    Entry e = heap.back();
+    heap.pop_back();
+    if (!(e.bound < out.closest.distance)) break;
+    if (out.closest.distance <= 0.0 && !can_penetrate) break;
+    const FclLinkPair& p = pairs[e.pair];
+    if (!e.refined && (has_mesh(*p.a) || has_mesh(*p.b))) {
+      ++out.pairs_bounded;
+      e.bound =
+          std::max(e.bound, fcl_convex_lower_bound(*p.a, p.world_T_a, *p.b, p.world_T_b, options));
+      e.refined = true;
+      heap.push_back(e);
+      std::push_heap(heap.begin(), heap.end());
+      continue;
+    }
+    ++out.pairs_measured;
+    const FclShapeDistance r =
+        fcl_link_distance(*p.a, p.world_T_a, *p.b, p.world_T_b, options, out.closest.distance);
+    if (r.distance < out.closest.distance) {
+      out.closest = r;
+      out.pair = static_cast<Index>(e.pair);
+    }
+  }
+  return out;
+}
+
+}  // namespace vpc
