@@ -396,8 +396,9 @@ TEST(SegmentDistance, GradientMatchesFiniteDifferences) {
       x.segment<3>(9) = x.segment<3>(6) +
                         tilted((x.segment<3>(3) - x.segment<3>(0)).normalized(), 1e-3, rng) * 0.7;
     }
+    // As a 2-vector: GCC 12 warns (-Warray-bounds, a false positive) on size-1 dynamic vectors.
     const auto f = [](const Eigen::VectorXd& v) {
-      Eigen::VectorXd out(1);
+      Eigen::VectorXd out = Eigen::VectorXd::Zero(2);
       out(0) = vpc::segment_segment_distance<double>(v.segment<3>(0), v.segment<3>(3),
                                                      v.segment<3>(6), v.segment<3>(9))
                    .distance;
@@ -412,7 +413,7 @@ TEST(SegmentDistance, GradientMatchesFiniteDifferences) {
     const bool nearly_parallel = trial % 5 == 1;
     const Eigen::MatrixXd J_num =
         vpc::test::numerical_jacobian(f, x, nearly_parallel ? 1e-9 : 1e-7);
-    EXPECT_MATRIX_NEAR(J, J_num, nearly_parallel ? 3e-6 : 1e-6) << "trial " << trial;
+    EXPECT_MATRIX_NEAR(J, J_num.row(0), nearly_parallel ? 3e-6 : 1e-6) << "trial " << trial;
     ++checked;
   }
   EXPECT_GT(checked, vpc::test::test_trials(2000) / 2);
