@@ -190,6 +190,13 @@ the ratios of one table are the meaningful figures.
 - **Kernels**: the projection and interaction matrix (eq. 1-3), forward kinematics and Jacobians,
   the feature prediction over the horizon, the distances of eq. 16 with their gradients, and
   NLopt's SLSQP alone on a synthetic problem.
+- **Collision shapes** (`BM_ShapePairDistance/<kind>`, `BM_ShapeCapsulePairDistance`): one pair of
+  link-sized shapes 0.02-0.3 m apart (or overlapping by up to 3 cm), cycled over 64 poses:
+  mesh-mesh (two closed meshes of 1280 triangles, FCL with the containment test), hull-hull (162
+  vertices each; GJK apart, the separating-axis test overlapping), and the enclosing capsules of
+  the same mesh (the closed-form segment distance). `BM_ShapeSceneMinimum/broad:<0|1>`: the
+  smallest distance over the 56 link pairs of two 6-link mesh arms, every pair measured or
+  `fcl_minimum_distance()` (bounding spheres, hulls, then the exact pairs).
 - **Controller step per scenario** (`BM_ControllerStep/<scenario>`): `VpcController::step()` at
   16 states of the first 4 s of each paper loop (§5.2-5.5, `examples/scenarios`), warm-started
   with the plan the loop had: the replay is the loop's own step (`replay = loop`). `Cold`: the same

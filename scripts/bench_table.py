@@ -168,6 +168,8 @@ GROUPS = [
     ("Prediction: FeaturePredictor::predict() (4 points, Np = 5)", {"BM_Predict"}),
     ("Distances with gradients", {"BM_SegmentSegmentDistance", "BM_LinkObstacleDistance",
                                   "BM_DistanceSetHorizon", "BM_DistanceSet"}),
+    ("Collision shapes: one pair, and a scene's ground truth",
+     {"BM_ShapePairDistance", "BM_ShapeCapsulePairDistance", "BM_ShapeSceneMinimum"}),
     ("NLopt's SLSQP alone (synthetic problem, per solve)", {"BM_SlsqpRows"}),
 ]
 
