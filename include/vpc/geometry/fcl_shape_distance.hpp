@@ -23,8 +23,9 @@
 /// for a point x moving with a body, the row of a distance is normal^T (J_a(point_a) -
 /// J_b(point_b)) as for the segment distances of eq. (16).
 ///
-/// Cost: FCL's mesh-mesh distance is about 0.5-1.5 ms for two meshes of 500-1200 triangles
-/// near each other, GJK between hulls of ~200 vertices a few microseconds. Hence the phases of
+/// Cost (one core): FCL's mesh-mesh distance takes 0.2-1 ms for two meshes of 450-1200 triangles
+/// 2-30 cm apart, GJK between hulls of 70-220 vertices 2-4 us, the separating-axis test of two
+/// overlapping hulls 0.15-2 ms. Hence the phases of
 /// fcl_minimum_distance(): bounding spheres (broad), then the GJK distance of the meshes' hulls,
 /// a lower bound (middle), then the exact distance of the few pairs still below the best.
 #pragma once
