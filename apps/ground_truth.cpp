@@ -5,31 +5,84 @@
 #include <memory>
 
 #include <vpc/constraints/collision.hpp>
+#include <vpc/control/collision_setup.hpp>
+#include <vpc/geometry/self_collision.hpp>
 
 namespace vpc::app {
 
-double TrueDistances::min_obstacle() const {
+namespace {
+
+double least(const std::vector<double>& v) {
   double m = std::numeric_limits<double>::infinity();
-  for (const double d : obstacle) m = std::min(m, d);
+  for (const double x : v) m = std::min(m, x);
   return m;
 }
+
+void take_least(std::vector<double>& into, const std::vector<double>& from) {
+  if (into.size() < from.size()) into.resize(from.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < from.size(); ++i) into[i] = std::min(into[i], from[i]);
+}
+
+// Every field of `into` the smaller of the two.
+void take_least(TrueDistances& into, const TrueDistances& from) {
+  into.arms = std::min(into.arms, from.arms);
+  take_least(into.obstacle, from.obstacle);
+  take_least(into.self, from.self);
+  into.arms_slack = std::min(into.arms_slack, from.arms_slack);
+  into.obstacle_slack = std::min(into.obstacle_slack, from.obstacle_slack);
+  into.self_slack = std::min(into.self_slack, from.self_slack);
+}
+
+TrueDistances from_shapes(const ShapeClearances& c) {
+  TrueDistances d;
+  d.arms = c.arms;
+  d.obstacle = c.obstacle;
+  d.self = c.self;
+  d.arms_slack = c.arms_slack;
+  d.obstacle_slack = c.obstacle_slack;
+  d.self_slack = c.self_slack;
+  return d;
+}
+
+bool has_shapes(const std::vector<ArmModel<double>>& arms) {
+  for (const ArmModel<double>& a : arms) {
+    for (const LinkCollision& l : a.chain().links) {
+      if (!l.shapes.empty()) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+double TrueDistances::min_obstacle() const { return least(obstacle); }
+double TrueDistances::min_self() const { return least(self); }
 
 TrueDistances smallest_distances(const DistanceSet& set,
                                  const std::vector<const ArmData<double>*>& data,
                                  double t) {
   VecX d(set.size());
+  VecX d_min(set.size());
   MatX J(set.size(), set.total_dof());
-  set.compute(data, t, d, J);
+  set.compute(data, t, d, &d_min, J);
   TrueDistances out;
   out.obstacle.assign(static_cast<std::size_t>(set.arms()),
                       std::numeric_limits<double>::infinity());
+  out.self = out.obstacle;
   for (Index i = 0; i < set.size(); ++i) {
     const DistancePair& p = set.pair(i);
+    const double slack = d(i) - d_min(i);
     if (p.kind == DistancePairKind::ArmArm) {
       out.arms = std::min(out.arms, d(i));
-    } else {
+      out.arms_slack = std::min(out.arms_slack, slack);
+    } else if (p.kind == DistancePairKind::ArmObstacle) {
       double& o = out.obstacle[static_cast<std::size_t>(p.arm_a)];
       o = std::min(o, d(i));
+      out.obstacle_slack = std::min(out.obstacle_slack, slack);
+    } else {
+      double& s = out.self[static_cast<std::size_t>(p.arm_a)];
+      s = std::min(s, d(i));
+      out.self_slack = std::min(out.self_slack, slack);
     }
   }
   return out;
@@ -59,6 +112,10 @@ std::string describe(const Violation& v) {
     case ViolationKind::ObstacleDistance:
       what = "obstacle distance " + std::to_string(v.value) + " m < d_min";
       break;
+    case ViolationKind::SelfDistance:
+      what = "distance between two links of an arm " + std::to_string(v.value) +
+             " m < self_d_min";
+      break;
     case ViolationKind::JointLimit:
       what = "joint beyond its limit by " + std::to_string(v.value) + " rad";
       break;
@@ -73,6 +130,7 @@ Violations& Violations::operator+=(const Violations& o) {
   if (!first && o.first) first = o.first;
   d_min_arms += o.d_min_arms;
   d_min_obstacle += o.d_min_obstacle;
+  d_min_self += o.d_min_self;
   joint_limits += o.joint_limits;
   velocity_bound += o.velocity_bound;
   velocity_bound_arms += o.velocity_bound_arms;
@@ -81,15 +139,40 @@ Violations& Violations::operator+=(const Violations& o) {
 
 GroundTruth::GroundTruth(const std::vector<ArmModel<double>>& arms,
                          std::vector<Obstacle> obstacles,
-                         const VpcOptions& o)
+                         const VpcOptions& o,
+                         const std::vector<std::optional<std::vector<DisabledPair>>>& self_disabled)
     : options_(o) {
-  DistanceSetOptions dopt;
-  dopt.inter_arm = o.arm_distances;
-  dopt.obstacles = o.obstacle_distances;
-  dopt.link_radius = o.link_radius;
-  std::vector<const ArmModel<double>*> models;
-  for (const auto& a : arms) models.push_back(&a);
-  set_ = std::make_unique<DistanceSet>(models, std::move(obstacles), dopt);
+  std::vector<LinkGeometry<double>> links;
+  std::vector<std::vector<DisabledPair>> disabled;
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    const ArmModel<double>& m = arms[a];
+    models_.push_back(&m);
+    links.push_back(detail::arm_link_geometry(m, o));
+    const bool self = o.self_collision && o.collision_model != CollisionModel::PaperSegments;
+    if (!self) {
+      disabled.emplace_back();
+    } else if (a < self_disabled.size() && self_disabled[a]) {
+      disabled.push_back(*self_disabled[a]);
+    } else {
+      disabled.push_back(disabled_self_pairs(m, links.back(), o.self_d_min));
+    }
+    velocity_bound_.push_back(m.velocity_limits().cwiseMin(o.velocity_bound_first));
+  }
+  set_ = std::make_unique<DistanceSet>(models_, links, obstacles,
+                                       detail::distance_set_options(o, disabled));
+  if (has_shapes(arms)) {
+    ShapeTruthOptions so;
+    so.inter_arm = o.arm_distances;
+    so.obstacles = o.obstacle_distances;
+    so.self_collision = o.self_collision;
+    so.d_min = o.d_min;
+    so.self_d_min = o.self_d_min;
+    so.paper_radius = o.link_radius;
+    so.rules = o.clearances;
+    so.self_disabled = disabled;
+    shapes_ = std::make_unique<ShapeTruth>(models_, std::move(obstacles), so);
+  }
+  counts_shapes_ = o.collision_model != CollisionModel::PaperSegments;
 }
 
 GroundTruth::~GroundTruth() = default;
@@ -102,7 +185,9 @@ TrueState GroundTruth::measure(const Simulator& sim) const {
     data.push_back(&sim.data(a));
     s.joint_margin.push_back(joint_margin(sim.model(a), sim.q(a)));
   }
-  s.d = smallest_distances(*set_, data, sim.time());
+  s.model = smallest_distances(*set_, data, sim.time());
+  if (shapes_) s.shapes = from_shapes(shapes_->measure(data, sim.time()));
+  s.d = on_shapes() ? s.shapes : s.model;
   return s;
 }
 
@@ -111,14 +196,17 @@ Violations GroundTruth::check_state(const TrueState& s) const {
   const auto note = [&](ViolationKind kind, double value) {
     if (!v.first) v.first = Violation{kind, value, s.t};
   };
-  const double d_lim = options_.d_min - kDistanceTolerance;
-  if (options_.arm_distances && s.d.arms < d_lim) {
+  if (options_.arm_distances && s.d.arms_slack < -kDistanceTolerance) {
     ++v.d_min_arms;
     note(ViolationKind::ArmDistance, s.d.arms);
   }
-  if (options_.obstacle_distances && s.d.min_obstacle() < d_lim) {
+  if (options_.obstacle_distances && s.d.obstacle_slack < -kDistanceTolerance) {
     ++v.d_min_obstacle;
     note(ViolationKind::ObstacleDistance, s.d.min_obstacle());
+  }
+  if (s.d.self_slack < -kDistanceTolerance) {
+    ++v.d_min_self;
+    note(ViolationKind::SelfDistance, s.d.min_self());
   }
   if (options_.joint_limits && s.min_joint_margin() < -kJointTolerance) {
     ++v.joint_limits;
@@ -129,15 +217,23 @@ Violations GroundTruth::check_state(const TrueState& s) const {
 
 CommandCheck GroundTruth::check_command(const std::vector<VecX>& dq, double t) const {
   CommandCheck c;
-  const double bound = options_.velocity_bound_first + kVelocityTolerance;
-  for (const VecX& d : dq) {
-    const double m = !d.allFinite() ? std::numeric_limits<double>::infinity()
+  double excess = -std::numeric_limits<double>::infinity();  // the worst |dq_i| - bound_i
+  for (std::size_t a = 0; a < dq.size(); ++a) {
+    const VecX& d = dq[a];
+    const bool finite = d.allFinite();
+    const double m = !finite ? std::numeric_limits<double>::infinity()
                      : d.size() > 0 ? d.cwiseAbs().maxCoeff()
                                     : 0.0;
     c.max_abs_dq = std::max(c.max_abs_dq, m);
-    if (m > bound) ++c.violations.velocity_bound_arms;
+    const bool sized = a < velocity_bound_.size() && velocity_bound_[a].size() == d.size();
+    const double over = !finite ? std::numeric_limits<double>::infinity()
+                        : !sized ? m - options_.velocity_bound_first
+                        : d.size() > 0 ? (d.cwiseAbs() - velocity_bound_[a]).maxCoeff()
+                                       : -1.0;
+    excess = std::max(excess, over);
+    if (over > kVelocityTolerance) ++c.violations.velocity_bound_arms;
   }
-  if (c.max_abs_dq > bound) {
+  if (excess > kVelocityTolerance) {
     ++c.violations.velocity_bound;
     c.violations.first = Violation{ViolationKind::VelocityBound, c.max_abs_dq, t};
   }
@@ -148,6 +244,9 @@ void GroundTruthRecord::add(const TrueState& s, const Violations& v) {
   violations += v;
   min_d_arms = std::min(min_d_arms, s.d.arms);
   min_d_obstacle = std::min(min_d_obstacle, s.d.min_obstacle());
+  min_d_self = std::min(min_d_self, s.d.min_self());
+  take_least(shapes, s.shapes);
+  take_least(model, s.model);
   min_joint_margin = std::min(min_joint_margin, s.min_joint_margin());
 }
 
@@ -160,6 +259,9 @@ GroundTruthRecord& GroundTruthRecord::operator+=(const GroundTruthRecord& o) {
   violations += o.violations;
   min_d_arms = std::min(min_d_arms, o.min_d_arms);
   min_d_obstacle = std::min(min_d_obstacle, o.min_d_obstacle);
+  min_d_self = std::min(min_d_self, o.min_d_self);
+  take_least(shapes, o.shapes);
+  take_least(model, o.model);
   min_joint_margin = std::min(min_joint_margin, o.min_joint_margin);
   max_abs_dq = std::max(max_abs_dq, o.max_abs_dq);
   return *this;

@@ -211,6 +211,7 @@ std::string first_violation(const vpc::app::Violation& v) {
   using K = vpc::app::ViolationKind;
   const char* what = v.kind == K::ArmDistance        ? "d_arms < d_min"
                      : v.kind == K::ObstacleDistance ? "d_obstacle < d_min"
+                     : v.kind == K::SelfDistance     ? "d_self < self_d_min"
                      : v.kind == K::JointLimit       ? "joint limit"
                                                      : "|dq| > velocity_bound_first";
   return std::string(what) + " at t = " + num(v.t) + " s";
@@ -264,6 +265,22 @@ std::string summary_json(const vpc::app::Scenario& sc,
   w.numbers(goal.angle_deg);
   w.member("min_d_arms", totals.truth.min_d_arms);
   w.member("min_d_obstacle", totals.truth.min_d_obstacle);
+  w.member("min_d_self", totals.truth.min_d_self);
+  w.member("clearance_of", sc.controller.collision_model == vpc::CollisionModel::PaperSegments
+                               ? "paper_segments"
+                               : "urdf_shapes");
+  // The true clearance between the URDF's own shapes (where the arms have any), and the
+  // controller's own representation's (capsules or segments), per kind of pair.
+  for (const auto& [key, d] : {std::pair<const char*, const vpc::app::TrueDistances*>{
+                                   "true_clearance_m", &totals.truth.shapes},
+                               {"controller_clearance_m", &totals.truth.model}}) {
+    w.key(key);
+    w.begin_object(Layout::Inline);
+    w.member("arms", d->arms);
+    w.member("obstacle", d->min_obstacle());
+    w.member("self", d->min_self());
+    w.end_object();
+  }
   w.member("max_abs_dq", totals.truth.max_abs_dq);
   w.member("min_joint_limit_margin", totals.truth.min_joint_margin);
   w.member("max_image_excess", totals.max_image_excess);
