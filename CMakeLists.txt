@@ -31,13 +31,16 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLopt CONFIG REQUIRED)    # NLopt::nlopt; nlopt.hpp needs only the C library
 find_package(urdfdom CONFIG REQUIRED)  # urdfdom::urdfdom_model
 find_package(fcl CONFIG REQUIRED)      # fcl (0.7 exports no namespace)
+find_package(assimp CONFIG REQUIRED)   # assimp::assimp (mesh files: parsers/mesh_file.hpp)
+find_package(tinyxml2 CONFIG REQUIRED) # tinyxml2::tinyxml2 (SRDF: parsers/srdf.hpp)
 
 add_library(vpc INTERFACE)
 add_library(vpc::vpc ALIAS vpc)
 target_compile_features(vpc INTERFACE cxx_std_17)
 target_include_directories(vpc INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(vpc INTERFACE Eigen3::Eigen NLopt::nlopt urdfdom::urdfdom_model fcl)
+target_link_libraries(vpc INTERFACE Eigen3::Eigen NLopt::nlopt urdfdom::urdfdom_model fcl
+                                    assimp::assimp tinyxml2::tinyxml2)
 
 # Warnings and sanitizers for the project's own targets only: never exported to consumers.
 # VPC_WARNING_FLAGS: GCC's and clang's set (the install test compiles its consumer with them too).

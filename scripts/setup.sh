@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake g++ clang libclang-rt-14-dev
-  libeigen3-dev libnlopt-cxx-dev liburdfdom-dev libfcl-dev
+  libeigen3-dev libnlopt-cxx-dev liburdfdom-dev libfcl-dev libassimp-dev libtinyxml2-dev
   libgtest-dev libbenchmark-dev
   libyaml-cpp-dev python3 python3-matplotlib python3-pil graphviz
   coinor-libipopt-dev   # the peer solver of vpc_bench only; graphviz draws docs/figures/data_flow.png
