@@ -1,6 +1,7 @@
 #include "scenario_arms.hpp"
 
 #include <memory>
+#include <utility>
 
 #include <vpc/camera/pinhole_camera.hpp>
 #include <vpc/core/error.hpp>
@@ -215,23 +216,35 @@ ScenarioArm read_arm_links(const Reader& r,
            "every arm must share the base frame F_b; arms[0].base_link is '" +
                sc.arms.front().base_link + "'");
   }
-  try {
-    UrdfLog log;  // the file parsed once already: nothing new to report.
-    arm.model = std::make_shared<const ArmModel<double>>(
-        parse_urdf_chain_string(model.xml, arm.base_link, arm.camera_link, model.path));
-  } catch (const vpc::Error& e) {
-    // Name the link the model rejects when the message says which one it is.
+  // Name the link the model rejects when the message says which one it is.
+  const auto chain_error = [&](const vpc::Error& e) {
     const std::string why = strip_vpc_prefix(e.what());
     const char* key = why.find("base link") != std::string::npos  ? "base_link"
                       : why.find("tip link") != std::string::npos ? "camera_link"
                                                                   : nullptr;
     r.fail(key ? child_path(p, key) : p, key ? a[key] : a,
            "cannot build the chain " + arm.base_link + " -> " + arm.camera_link + ": " + why);
+  };
+  ChainDescription chain;
+  try {
+    UrdfLog log;  // the file parsed once already: nothing new to report.
+    UrdfOptions options;
+    options.collision = false;  // the runner models the links as segments: kinematics only
+    chain = parse_urdf_chain_string(model.xml, arm.base_link, arm.camera_link, options, model.path);
+  } catch (const vpc::Error& e) {
+    chain_error(e);
   }
-  if (arm.model->dof() == 0) {
+  if (chain.joints.empty()) {
     r.fail(child_path(p, "camera_link"), a["camera_link"],
            "the chain " + arm.base_link + " -> " + arm.camera_link +
                " has no moving joint; an arm needs at least one");
+  }
+  try {
+    // The camera link must be an optical frame (CameraAxes::Auto: named *_optical_frame).
+    arm.model = std::make_shared<const ArmModel<double>>(
+        apply_camera_axes(std::move(chain), CameraAxes::Auto));
+  } catch (const vpc::Error& e) {
+    chain_error(e);
   }
   if (sc.joint_convention == JointConvention::Pr2Paper && arm.model->dof() != kPr2ArmDof) {
     r.fail(child_path(p, "camera_link"), a["camera_link"],

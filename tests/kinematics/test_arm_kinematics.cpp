@@ -198,8 +198,10 @@ TEST(ArmKinematics, PointJacobianMatchesFiniteDifferences) {
 }
 
 TEST(ArmKinematics, PrismaticJoint) {
-  const auto model =
-      vpc::ArmModel<double>::from_urdf_file(kArmModels + "/planar_prismatic.urdf", "base", "tip");
+  vpc::UrdfOptions xforward;  // `tip` looks along its x axis
+  xforward.camera_axes = vpc::CameraAxes::XForward;
+  const auto model = vpc::ArmModel<double>::from_urdf_file(kArmModels + "/planar_prismatic.urdf",
+                                                           "base", "tip", xforward);
   ASSERT_EQ(model.dof(), 2);
   EXPECT_EQ(model.joint_type(1), vpc::JointType::Prismatic);
   vpc::ArmData<double> data(model);
@@ -212,6 +214,23 @@ TEST(ArmKinematics, PrismaticJoint) {
   vpc::Mat6X J;
   vpc::camera_jacobian(model, data, J);
   EXPECT_MATRIX_NEAR(J, numerical_camera_jacobian(model, q, 1e-6), 1e-8);
+}
+
+TEST(ArmKinematics, LinksMustHangFromABodyOfTheChain) {
+  vpc::ChainDescription chain =
+      vpc::parse_urdf_chain_file(kArmModels + "/planar_2dof.urdf", "base", "camera_optical_frame");
+  ASSERT_FALSE(chain.links.empty());
+  EXPECT_NO_THROW(vpc::ArmModel<double>{chain});
+  chain.links.back().body = 2;  // two joints: bodies -1 .. 1
+  try {
+    vpc::ArmModel<double>{chain};
+    ADD_FAILURE() << "no error";
+  } catch (const vpc::ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("link 'camera_optical_frame' has body 2; expected a body "
+                                         "in -1 .. 1"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(ArmKinematics, FloatAgreesWithDouble) {

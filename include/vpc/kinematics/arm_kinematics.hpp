@@ -26,10 +26,12 @@ template <typename Scalar = double>
 class ArmModel {
  public:
   /// Builds the model from a chain read by parse_urdf_chain_file() or parse_urdf_chain_string(),
-  /// or assembled by hand.
+  /// or assembled by hand; its tip is taken as the camera's optical frame as it is (see
+  /// apply_camera_axes()).
   /// @throws vpc::ModelError if the chain breaks the invariants of ChainDescription (a non-finite
   ///         transform, an axis that is not a unit vector, lower > upper or a NaN limit, a
-  ///         velocity limit that is not > 0), naming the joint.
+  ///         velocity limit that is not > 0, a link whose body is not in [-1, dof) or whose
+  ///         body_T_link is not finite), naming the joint or link.
   explicit ArmModel(ChainDescription chain) : chain_(std::move(chain)) {
     validate(chain_);
     const Index n = static_cast<Index>(chain_.joints.size());
@@ -49,17 +51,29 @@ class ArmModel {
     last_T_tip_ = chain_.last_T_tip.template cast<Scalar>();
   }
 
-  /// Reads the chain base_link -> tip_link from a URDF file. @throws vpc::ModelError.
+  /// @brief Reads the arm base_link -> tip_link from a URDF file: its chain and the collision
+  /// shapes of its links (parse_urdf_chain_file()), its tip made the camera's optical frame as
+  /// options.camera_axes states (apply_camera_axes(); the default, CameraAxes::Auto, accepts a tip
+  /// named `*optical_frame` or `*_optical` only).
+  /// @throws vpc::ModelError as parse_urdf_chain_file() and apply_camera_axes().
   static ArmModel from_urdf_file(const std::string& path,
                                  const std::string& base_link,
-                                 const std::string& tip_link) {
-    return ArmModel(parse_urdf_chain_file(path, base_link, tip_link));
+                                 const std::string& tip_link,
+                                 const UrdfOptions& options = {}) {
+    return ArmModel(apply_camera_axes(parse_urdf_chain_file(path, base_link, tip_link, options),
+                                      options.camera_axes));
   }
-  /// Reads the chain base_link -> tip_link from a URDF in memory. @throws vpc::ModelError.
+  /// @brief As from_urdf_file(), from a URDF in memory (relative mesh names need
+  /// options.base_dir); `source_name` names it in messages.
+  /// @throws vpc::ModelError as parse_urdf_chain_string() and apply_camera_axes().
   static ArmModel from_urdf_string(const std::string& xml,
                                    const std::string& base_link,
-                                   const std::string& tip_link) {
-    return ArmModel(parse_urdf_chain_string(xml, base_link, tip_link));
+                                   const std::string& tip_link,
+                                   const UrdfOptions& options = {},
+                                   const std::string& source_name = "<string>") {
+    return ArmModel(
+        apply_camera_axes(parse_urdf_chain_string(xml, base_link, tip_link, options, source_name),
+                          options.camera_axes));
   }
 
   /// Number of variable joints.
@@ -135,6 +149,17 @@ class ArmModel {
         detail::raise<ModelError>(
             where, joint + " has velocity_limit = " + detail::to_text(j.velocity_limit) +
                        "; expected a value > 0 (inf for none)");
+      }
+    }
+    for (const LinkCollision& l : chain.links) {
+      if (l.body < -1 || l.body >= static_cast<Index>(chain.joints.size()) ||
+          !l.body_T_link.matrix().allFinite()) {
+        detail::raise<ModelError>(
+            where, in + ": link '" + l.link + "' has body " + std::to_string(l.body) +
+                       (l.body_T_link.matrix().allFinite() ? "" : " and a non-finite body_T_link") +
+                       "; expected a body in -1 .. " +
+                       std::to_string(static_cast<long>(chain.joints.size()) - 1) +
+                       " (-1: the base) and a finite body_T_link");
       }
     }
     if (!chain.last_T_tip.matrix().allFinite()) {

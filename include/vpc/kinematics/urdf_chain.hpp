@@ -1,13 +1,16 @@
 /// @file
 /// @brief Reads a serial kinematic chain from a URDF file or string with urdfdom: the joints
-/// between a base link and a tip link, fixed joints folded into their neighbours.
+/// between a base link and a tip link, fixed joints folded into their neighbours, and the
+/// collision shapes of the links that move with it.
 ///
-/// This is the only header of the library that includes urdfdom. The result, ChainDescription, is
-/// plain data (Eigen only); ArmModel (arm_kinematics.hpp) is built from it.
+/// urdfdom is included here and in parsers/urdf_collision.hpp, which reads the `<collision>`
+/// elements (meshes through parsers/mesh_file.hpp, assimp). The result, ChainDescription, is plain
+/// data (Eigen and the standard library); ArmModel (arm_kinematics.hpp) is built from it, and
+/// checks there that its tip is a camera's optical frame (CameraAxes).
 #pragma once
 
 #include <cmath>
-#include <fstream>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -18,6 +21,9 @@
 #include <vpc/core/error.hpp>
 #include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/detail/file_read.hpp>
+#include <vpc/parsers/mesh_file.hpp>
+#include <vpc/parsers/urdf_collision.hpp>
 
 namespace vpc {
 
@@ -50,31 +56,84 @@ struct ChainDescription {
   std::string base_link;               ///< frame all results are expressed in.
   std::string tip_link;                ///< end of the chain (for vpc: the camera optical frame).
   std::vector<ChainJoint> joints;      ///< the variable joints, base to tip.
-  Pose last_T_tip = Pose::Identity();  ///< last joint frame (or base if no joint) to the tip link.
+  Pose last_T_tip = Pose::Identity();  ///< last joint frame (or base if no joint) to the tip
+                                       ///< link (to its optical frame after CameraAxes::XForward).
   /// Every link that moves with the chain or its base, with its collision shapes: the base link
   /// and the links fixed to it, each link of the chain, and the links fixed to those (a gripper,
   /// a camera housing, a tool), in chain order. Links reached through a variable joint off the
-  /// chain (another arm, a finger) are not in it.
+  /// chain (another arm, a finger) are not in it. Each link's shapes are empty when it has no
+  /// `<collision>`, or when the chain was read with UrdfOptions::collision = false.
   std::vector<LinkCollision> links;
 };
 
-namespace detail {
+/// @brief How the axes of a chain's tip link relate to its camera, whose frame vpc takes as an
+/// optical frame (ROS REP 103 `*_optical_frame`): z forward along the optical axis, x right, y
+/// down in the image.
+enum class CameraAxes {
+  Auto,      ///< the tip must be named as an optical frame (`*optical_frame`, `*_optical`), and is
+             ///< used as is; any other name is refused (state Optical or XForward instead).
+  Optical,   ///< the tip's z axis is the optical axis, x right, y down: used as is.
+  XForward,  ///< the tip's x axis looks forward, z up (a ROS camera link, a tool frame): vpc
+             ///< appends the fixed rotation to its optical frame, rpy = (-pi/2, 0, -pi/2).
+};
 
-inline Pose to_pose(const urdf::Pose& p) {
+/// @brief How a URDF is read. The defaults read the collision shapes, with no ROS package.
+struct UrdfOptions {
+  PackageMap packages;    ///< folders of the ROS packages `package://NAME/...` mesh names use.
+  std::string base_dir;   ///< folder of relative mesh names; empty: the URDF file's folder (a
+                          ///< URDF given as a string then accepts no relative mesh name).
+  bool collision = true;  ///< read the `<collision>` shapes (false: kinematics only; `links`
+                          ///< still lists the links, with empty shapes).
+  CameraAxes camera_axes = CameraAxes::Auto;  ///< the tip's axes, for ArmModel::from_urdf_*
+                                              ///< (the chain parsers read a chain to any link).
+};
+
+/// True if `link` is named as an optical frame: it ends in "optical_frame" or "_optical".
+inline bool is_optical_frame_name(const std::string& link) {
+  const auto ends_with = [&](const std::string& suffix) {
+    return link.size() >= suffix.size() &&
+           link.compare(link.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  return ends_with("optical_frame") || ends_with("_optical");
+}
+
+/// The optical frame of an x-forward, z-up camera link: tip_T_optical = rpy(-pi/2, 0, -pi/2), i.e.
+/// the optical z, x, y axes are the tip's x, -y, -z axes (written exactly).
+inline Pose xforward_T_optical() {
   Pose T = Pose::Identity();
-  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
-  T.translation() = Vec3(p.position.x, p.position.y, p.position.z);
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   return T;
 }
 
-inline std::string where_in(const std::string& source) { return "URDF '" + source + "'"; }
+/// @brief Makes the chain's tip the camera's optical frame, as `axes` states its convention.
+/// ArmModel::from_urdf_file() and from_urdf_string() call it; call it yourself before ArmModel's
+/// constructor for a chain read with parse_urdf_chain_*().
+/// @return the chain, with last_T_tip followed by xforward_T_optical() for CameraAxes::XForward,
+///         unchanged otherwise.
+/// @throws vpc::ModelError for CameraAxes::Auto when the tip is not named as an optical frame
+///         (is_optical_frame_name()), naming the tip link and what to do.
+inline ChainDescription apply_camera_axes(ChainDescription chain, CameraAxes axes) {
+  if (axes == CameraAxes::XForward) {
+    chain.last_T_tip = chain.last_T_tip * xforward_T_optical();
+  } else if (axes == CameraAxes::Auto && !is_optical_frame_name(chain.tip_link)) {
+    detail::raise<ModelError>(
+        "apply_camera_axes",
+        detail::where_in(chain.source) + ": tip link '" + chain.tip_link +
+            "' is not named as an optical frame; expected the camera's optical frame (z forward, "
+            "x right, y down; a name ending in 'optical_frame' or '_optical', ROS REP 103) as the "
+            "tip, or its convention stated: UrdfOptions::camera_axes = CameraAxes::Optical (its z "
+            "axis is the optical axis) or CameraAxes::XForward (its x axis looks forward, z up)");
+  }
+  return chain;
+}
+
+namespace detail {
 
 inline ChainDescription chain_from_model(const urdf::ModelInterface& model,
                                          const std::string& source,
                                          const std::string& base_link,
-                                         const std::string& tip_link) {
+                                         const std::string& tip_link,
+                                         const CollisionSource& shapes) {
   const char* where = "urdf_chain";
   const std::string in = where_in(source);
   if (!model.getLink(base_link)) {
@@ -92,6 +151,10 @@ inline ChainDescription chain_from_model(const urdf::ModelInterface& model,
   // Walk from the tip up to the base, collecting the joints on the way.
   std::vector<urdf::JointConstSharedPtr> path;
   while (link->name != base_link) {
+    if (path.size() > model.links_.size()) {  // UrdfXml refuses cycles; a second guard
+      raise<ModelError>(where,
+                        in + ": the links above '" + tip_link + "' form a cycle; expected a tree");
+    }
     if (!link->parent_joint) {
       raise<ModelError>(where, in + ": tip link '" + tip_link + "' is not below base link '" +
                                    base_link + "' (reached root '" + link->name + "')");
@@ -165,22 +228,29 @@ inline ChainDescription chain_from_model(const urdf::ModelInterface& model,
     chain.joints.push_back(cj);
   }
   chain.last_T_tip = pending;
+  chain.links = chain_links(model, source, base_link, {path.rbegin(), path.rend()}, shapes);
   return chain;
 }
 
 }  // namespace detail
 
-/// @brief Reads the chain base_link -> tip_link of a URDF held in memory.
+/// @brief Reads the chain base_link -> tip_link of a URDF held in memory, and the collision
+/// shapes of the links that move with it (ChainDescription::links).
 /// @param[in] xml          URDF text.
 /// @param[in] base_link    name of the base link (results are expressed in its frame).
 /// @param[in] tip_link     name of the tip link; must be a descendant of base_link.
+/// @param[in] options      mesh folders and packages, whether to read the shapes (camera_axes is
+///                         not used here: see apply_camera_axes()).
 /// @param[in] source_name  name used in error messages.
 /// @throws vpc::ModelError if the XML does not parse, a link is absent, the tip is not below the
-///         base, or a joint on the chain is not revolute, continuous, prismatic or fixed.
+///         base, a joint on the chain is not revolute, continuous, prismatic or fixed, or a
+///         collision shape is invalid or its mesh cannot be read (read_link_collision()).
 inline ChainDescription parse_urdf_chain_string(const std::string& xml,
                                                 const std::string& base_link,
                                                 const std::string& tip_link,
+                                                const UrdfOptions& options,
                                                 const std::string& source_name = "<string>") {
+  const detail::UrdfXml checked(xml, source_name);  // before urdfdom: it loops on a cycle
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) {
     detail::raise<ModelError>(
@@ -188,22 +258,35 @@ inline ChainDescription parse_urdf_chain_string(const std::string& xml,
                           ": the XML does not parse as a URDF robot; expected a valid <robot> "
                           "description (urdfdom prints the reason on the console)");
   }
-  return detail::chain_from_model(*model, source_name, base_link, tip_link);
+  return detail::chain_from_model(
+      *model, source_name, base_link, tip_link,
+      {options.collision, options.base_dir, &options.packages, &checked});
 }
 
-/// @brief Reads the chain base_link -> tip_link of a URDF file.
-/// @throws vpc::ModelError if the file cannot be read, and as parse_urdf_chain_string().
+/// @brief As the overload above, with the default UrdfOptions (shapes read, no package, no
+/// base folder for relative mesh names).
+inline ChainDescription parse_urdf_chain_string(const std::string& xml,
+                                                const std::string& base_link,
+                                                const std::string& tip_link,
+                                                const std::string& source_name = "<string>") {
+  return parse_urdf_chain_string(xml, base_link, tip_link, UrdfOptions{}, source_name);
+}
+
+/// @brief Reads the chain base_link -> tip_link of a URDF file; relative mesh names are relative
+/// to the file's folder unless options.base_dir says otherwise.
+/// @throws vpc::ModelError if the file cannot be read (missing, not a regular file, over 64 MiB),
+///         and as parse_urdf_chain_string().
 inline ChainDescription parse_urdf_chain_file(const std::string& path,
                                               const std::string& base_link,
-                                              const std::string& tip_link) {
-  std::ifstream file(path);
-  if (!file) {
-    detail::raise<ModelError>(
-        "urdf_chain", detail::where_in(path) + ": cannot open the file (missing or unreadable)");
+                                              const std::string& tip_link,
+                                              const UrdfOptions& options = {}) {
+  const std::string text = detail::read_file_bounded(path, "urdf_chain", "URDF");
+  UrdfOptions own = options;
+  if (own.base_dir.empty()) {
+    own.base_dir = std::filesystem::path(path).parent_path().string();
+    if (own.base_dir.empty()) own.base_dir = ".";
   }
-  std::stringstream text;
-  text << file.rdbuf();
-  return parse_urdf_chain_string(text.str(), base_link, tip_link, path);
+  return parse_urdf_chain_string(text, base_link, tip_link, own, path);
 }
 
 }  // namespace vpc
