@@ -57,7 +57,7 @@ function(vpc_add_tests)
 endfunction()
 
 # One folder per header group, mirroring include/vpc/.
-foreach(_dir core camera kinematics prediction geometry control simulation integration apps)
+foreach(_dir core camera kinematics parsers prediction geometry control simulation integration apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
     add_subdirectory(${_dir})
   endif()

@@ -25,6 +25,9 @@
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
 #include <vpc/kinematics/urdf_chain.hpp>
+#include <vpc/parsers/mesh_file.hpp>
+#include <vpc/parsers/srdf.hpp>
+#include <vpc/parsers/urdf_collision.hpp>
 #include <vpc/prediction/feature_predictor.hpp>
 #include <vpc/simulation/closed_loop.hpp>
 #include <vpc/simulation/fault_injection.hpp>
