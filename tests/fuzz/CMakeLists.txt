@@ -27,3 +27,15 @@ target_compile_options(fuzz_scenario PRIVATE ${_fuzz_compile_options})
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
 target_compile_definitions(fuzz_scenario
                            PRIVATE VPC_FUZZ_BASE_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
+
+# The URDF reader with its collision shapes, and the mesh reader: the library's headers alone
+# (assimp, tinyxml2 and urdfdom are Debian's builds, linked as they are).
+add_executable(fuzz_urdf fuzz_urdf.cpp)
+target_compile_definitions(fuzz_urdf
+                           PRIVATE VPC_FUZZ_MESH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/seeds_mesh")
+add_executable(fuzz_mesh fuzz_mesh.cpp)
+foreach(_target fuzz_urdf fuzz_mesh)
+  target_link_libraries(${_target} PRIVATE vpc::vpc)
+  target_compile_options(${_target} PRIVATE ${_fuzz_compile_options})
+  target_link_options(${_target} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()
