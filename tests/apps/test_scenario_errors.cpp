@@ -515,6 +515,10 @@ TEST_F(ScenarioFiles, BadModelFilesAreNamed) {
   expect_error(edited("camera_link: r_camera_optical_frame", "camera_link: torso_lift_link"),
                "arms[0].camera_link",
                "the chain torso_lift_link -> torso_lift_link has no moving joint");
+  // The camera link must be an optical frame (CameraAxes::Auto).
+  expect_error(edited("camera_link: r_camera_optical_frame", "camera_link: r_gripper_tool_frame"),
+               "arms[0].camera_link",
+               "tip link 'r_gripper_tool_frame' is not named as an optical frame");
 }
 
 // Without a simulation section the default duration is checked against controller.dt, and the

@@ -256,6 +256,8 @@ TEST(ResolveResource, EveryFormOfName) {
   EXPECT_EQ(vpc::resolve_resource("package://ur_description/meshes/ur5/base.stl", "", packages),
             "/opt/ur/meshes/ur5/base.stl");
   EXPECT_EQ(vpc::resolve_resource("package://gripper/palm.obj", "", packages), "rel/grip/palm.obj");
+  EXPECT_EQ(vpc::resolve_resource("package://gripper//palm.obj", "", packages),
+            "rel/grip//palm.obj");  // inside the package's folder, not /palm.obj
 }
 
 TEST(ResolveResource, ErrorsNameTheFileAndTheFix) {

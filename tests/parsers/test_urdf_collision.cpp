@@ -2,7 +2,9 @@
 // which links move with the chain and on which body, each shape kind with its origin, meshes
 // resolved and scaled, and the errors that name the URDF, the link and the element.
 #include <cmath>
+#include <filesystem>
 #include <initializer_list>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -257,6 +259,15 @@ TEST(UrdfCollision, DimensionsMustBeFiniteAndPositive) {
   expect_urdf_error(one_link("<sphere radius=\"-2\"/>"), {at + " <sphere>: radius = -2"});
   expect_urdf_error(one_link("<mesh filename=\"/a.stl\" scale=\"0 1 1\"/>"),
                     {at + " <mesh filename='/a.stl'>: scale = (0, 1, 1)"});
+}
+
+// Each origin is finite, their sum is not: the link's body_T_link would be.
+TEST(UrdfCollision, FixedTransformsMustStayFinite) {
+  const std::string xml = R"(<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
+    <joint name="ba" type="fixed"><parent link="base"/><child link="a"/><origin xyz="1e308 0 0"/>
+    </joint><joint name="ab" type="fixed"><parent link="a"/><child link="b"/>
+    <origin xyz="1e308 0 0"/></joint></robot>)";
+  expect_urdf_error(xml, {"URDF 'bad.urdf': link 'b'", "non-finite transform"});
 }
 
 // urdfdom drops a <collision> whose numbers do not parse and keeps the model: vpc refuses it.

@@ -4,9 +4,10 @@
 /// collision shapes of the links that move with it.
 ///
 /// urdfdom is included here and in parsers/urdf_collision.hpp, which reads the `<collision>`
-/// elements (meshes through parsers/mesh_file.hpp, assimp). The result, ChainDescription, is plain
-/// data (Eigen and the standard library); ArmModel (arm_kinematics.hpp) is built from it, and
-/// checks there that its tip is a camera's optical frame (CameraAxes).
+/// elements (meshes through parsers/mesh_file.hpp, assimp) and checks with tinyxml2 what urdfdom
+/// lets through (joints that form a cycle, a `<collision>` it drops). The result, ChainDescription,
+/// is plain data (Eigen and the standard library); ArmModel (arm_kinematics.hpp) is built from it,
+/// and checks there that its tip is a camera's optical frame (CameraAxes).
 #pragma once
 
 #include <cmath>
@@ -242,9 +243,11 @@ inline ChainDescription chain_from_model(const urdf::ModelInterface& model,
 /// @param[in] options      mesh folders and packages, whether to read the shapes (camera_axes is
 ///                         not used here: see apply_camera_axes()).
 /// @param[in] source_name  name used in error messages.
-/// @throws vpc::ModelError if the XML does not parse, a link is absent, the tip is not below the
-///         base, a joint on the chain is not revolute, continuous, prismatic or fixed, or a
-///         collision shape is invalid or its mesh cannot be read (read_link_collision()).
+/// @throws vpc::ModelError if the XML does not parse, the joints do not form a tree (a cycle, a
+///         link with two parent joints), a link is absent, the tip is not below the base, a joint
+///         on the chain is not revolute, continuous, prismatic or fixed, or a collision shape of a
+///         listed link does not parse, is invalid or its mesh cannot be read
+///         (read_link_collision()).
 inline ChainDescription parse_urdf_chain_string(const std::string& xml,
                                                 const std::string& base_link,
                                                 const std::string& tip_link,

@@ -7,7 +7,8 @@
 /// each a parser exposed to the file's bytes; vpc hands it only the three that robot descriptions
 /// use, identified by the file's extension, and serves it the one file it was asked for (already
 /// read, bounded in size): a file the mesh refers to (an OBJ's material library, a texture) is not
-/// opened.
+/// opened. A COLLADA file is checked with tinyxml2 before assimp reads it
+/// (detail/collada_check.hpp says why).
 #pragma once
 
 #include <algorithm>
@@ -97,7 +98,8 @@ inline std::string resolve_resource(const std::string& filename,
         detail::raise<ModelError>(where, in + ": package '" + name +
                                              "' maps to an empty folder name; expected its folder");
       }
-      return (std::filesystem::path(it->second) / rest.substr(slash + 1)).string();
+      // Joined as text: a path operator/ would let "package://p//abs" escape to "/abs".
+      return it->second + "/" + rest.substr(slash + 1);
     }
     detail::raise<ModelError>(where,
                               in + ": URI scheme '" + scheme + "://' is not supported; " + forms);
@@ -267,9 +269,10 @@ inline std::vector<Vec3> scene_corners(const aiScene& scene,
 /// @return the mesh, with TriangleMesh's invariants (closed, finite, every vertex used).
 /// @throws vpc::ModelError naming the file if it is missing or unreadable, larger than
 ///         kMaxMeshFileBytes (64 MiB), empty, of another extension, not of its extension's format
-///         (assimp's reason), holds no triangle or more than kMaxMeshTriangles, has a non-finite
-///         coordinate, or is not closed (the message counts the edges that bound one triangle only,
-///         or more than two); or if `scale` is not finite and > 0.
+///         (assimp's reason, or for COLLADA the checks of detail::check_collada()), holds no
+///         triangle or more than kMaxMeshTriangles, has a non-finite coordinate, or is not closed
+///         (the message counts the edges that bound one triangle only, or more than two); or if
+///         `scale` is not finite and > 0.
 inline TriangleMesh read_mesh_file(const std::string& path, const Vec3& scale = Vec3::Ones()) {
   const char* where = "read_mesh_file";
   const std::string in = "mesh file '" + path + "'";

@@ -1,11 +1,12 @@
 /// @file
 /// @brief The collision geometry of a URDF chain: which links move with the chain (and which body
 /// of it moves each), and each link's `<collision>` shapes, read with urdfdom; mesh files through
-/// parsers/mesh_file.hpp.
+/// parsers/mesh_file.hpp. tinyxml2 reads the same text for what urdfdom lets through: joints that
+/// do not form a tree, and `<collision>` elements it drops.
 ///
 /// parse_urdf_chain_file() and parse_urdf_chain_string() (kinematics/urdf_chain.hpp) call these to
-/// fill ChainDescription::links; a user calls them only to read the shapes of a urdfdom model of
-/// their own.
+/// fill ChainDescription::links; a user calls read_link_collision() only to read the shapes of a
+/// urdfdom model of their own.
 #pragma once
 
 #include <cmath>
@@ -64,6 +65,8 @@ inline void check_dimension(const std::string& in, const char* what, double valu
 /// @param[in] source    the URDF's name, for messages.
 /// @param[in] base_dir  folder of relative mesh names (see resolve_resource()).
 /// @param[in] packages  package folders for `package://` mesh names.
+/// @param[in,out] cache meshes read so far, shared by the calls for one URDF (a file named by
+///                      several links is read once); nullptr: none shared.
 /// @return one CollisionShape per `<collision>`: a box's half extents (the URDF gives full
 ///         sizes), a cylinder's radius and length (along its z axis), a sphere's radius, or a
 ///         mesh read with read_mesh_file() and the URDF's `scale`; each with its `<origin>`.
@@ -294,6 +297,16 @@ inline std::vector<LinkCollision> chain_links(const urdf::ModelInterface& model,
   const auto add = [&](const std::string& name, Index body, const Pose& body_T_link) {
     const urdf::LinkConstSharedPtr link = model.getLink(name);
     if (!link) raise<ModelError>("urdf_collision", where_in(source) + ": no link '" + name + "'");
+    if (links.size() >= model.links_.size()) {  // UrdfXml refuses cycles; a second guard
+      raise<ModelError>("urdf_collision", where_in(source) + ": link '" + name +
+                                              "' is reached twice; expected a tree of links");
+    }
+    if (!body_T_link.matrix().allFinite()) {
+      raise<ModelError>("urdf_collision",
+                        where_in(source) + ": link '" + name +
+                            "': the fixed joints from its body give a non-finite transform; "
+                            "expected finite <origin> values whose sums stay finite");
+    }
     LinkCollision lc;
     lc.link = name;
     lc.body = body;
