@@ -16,7 +16,9 @@ const std::string kUr5Models = VPC_MODELS_DIR;
 constexpr double kUr5Pi = 3.14159265358979323846;
 
 vpc::ArmModel<double> ur5_to(const std::string& tip) {
-  return vpc::ArmModel<double>::from_urdf_file(kUr5Models + "/ur5.urdf", "base_link", tip);
+  vpc::UrdfOptions o;
+  o.camera_axes = vpc::CameraAxes::Optical;  // also the flange, tool0, as the chain's tip
+  return vpc::ArmModel<double>::from_urdf_file(kUr5Models + "/ur5.urdf", "base_link", tip, o);
 }
 
 vpc::Pose ur5_pose(const vpc::ArmModel<double>& model, const vpc::VecX& q) {

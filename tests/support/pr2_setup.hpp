@@ -17,7 +17,17 @@ inline const std::string& models_dir() {
   return dir;
 }
 
+/// One PR2 arm of models/pr2_arms.urdf, kinematics only: the tests of the paper's problem model
+/// its links as the paper's segments (the default collision model on an arm without shapes).
 inline ArmModel<double> pr2_arm(const std::string& side) {
+  UrdfOptions kinematics;
+  kinematics.collision = false;
+  return ArmModel<double>::from_urdf_file(models_dir() + "/pr2_arms.urdf", "torso_lift_link",
+                                          side + "_camera_optical_frame", kinematics);
+}
+
+/// One PR2 arm of models/pr2_arms.urdf with its collision shapes.
+inline ArmModel<double> pr2_arm_shapes(const std::string& side) {
   return ArmModel<double>::from_urdf_file(models_dir() + "/pr2_arms.urdf", "torso_lift_link",
                                           side + "_camera_optical_frame");
 }
