@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include <vpc/geometry/capsule_fit.hpp>
+#include <vpc/geometry/shape_points.hpp>
 
 #include "support/input_validation.hpp"
 #include "support/random.hpp"
@@ -247,6 +249,50 @@ TEST(CapsuleFit, SplitsAnLShapedLinkOnly) {
   const std::vector<Capsule> one = vpc::fit_capsules(l_shape, 1);
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(vpc::capsule_volume(one[0]), single);
+}
+
+}  // namespace
+
+namespace {
+
+// Whether p is inside the union of the capsules (to 1e-12).
+bool inside_union(const std::vector<Capsule>& parts, const Vec3& p) {
+  for (const Capsule& c : parts) {
+    if (fit_segment_distance(p, c.a, c.b) <= c.radius + 1e-12) return true;
+  }
+  return false;
+}
+
+// A shape's points are one piece: an L of two cylinders splits between the cylinders, never
+// inside one, so the union encloses their whole surfaces, not only the rims the points sample;
+// a single long cylinder stays one capsule however many are allowed.
+TEST(CapsuleFit, SplitsBetweenShapesNeverInsideOne) {
+  vpc::CollisionShape tube;
+  tube.kind = vpc::ShapeKind::Cylinder;
+  tube.radius = 0.03;
+  tube.length = 0.6;
+  vpc::CollisionShape housing = tube;
+  housing.radius = 0.06;
+  housing.length = 0.2;
+  const vpc::Pose along_x(Eigen::Translation3d(0.3, 0, 0) *
+                          Eigen::AngleAxisd(0.5 * kFitPi, Vec3::UnitY()));
+  const vpc::Pose across(Eigen::Translation3d(0.66, 0, 0));
+  PointSet l_shape;
+  vpc::append_shape_points(tube, along_x, "tube", l_shape);
+  vpc::append_shape_points(housing, across, "housing", l_shape);
+  const std::vector<Capsule> parts = vpc::fit_capsules(l_shape, 4);
+  ASSERT_EQ(parts.size(), 2u);
+  vpc::test::Random rng(7);
+  for (const auto& [shape, pose] : {std::pair{tube, along_x}, std::pair{housing, across}}) {
+    for (int k = 0; k < 10000; ++k) {
+      const double a = rng.uniform(0, 2 * kFitPi), z = rng.uniform(-0.5, 0.5) * shape.length;
+      const Vec3 p = pose * Vec3(shape.radius * std::cos(a), shape.radius * std::sin(a), z);
+      ASSERT_TRUE(inside_union(parts, p)) << p.transpose();
+    }
+  }
+  PointSet straight;
+  vpc::append_shape_points(tube, along_x, "tube", straight);
+  EXPECT_EQ(vpc::fit_capsules(straight, 4).size(), 1u);
 }
 
 }  // namespace

@@ -27,6 +27,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -383,13 +384,15 @@ inline Capsule fit_capsule(const PointSet& set, const CapsuleFitOptions& options
 /// one capsule fits loosely (a tube with a joint housing at an offset).
 ///
 /// Greedy binary splitting. Each part (a subset of the balls; a ball belongs to one part) has
-/// its own enclosing capsule, so the union encloses every ball. A part's best split is searched
-/// along each of its three principal axes at options.split_cuts evenly spaced cuts of its
-/// projection, each side scored by a quick fit (the capsule on its principal axis), and the best
-/// cut fitted fully. The split with the largest volume reduction over all parts is kept only if
-/// it reduces the TOTAL volume of the link's capsules by at least options.split_gain (25 %):
-/// each extra capsule adds a distance row per pair of the controller, so it must buy a large
-/// part of the enclosed volume; splitting stops at the first split that does not.
+/// its own enclosing capsule, so the union encloses every ball; a piece of the set
+/// (PointSet::pieces: the points of one shape) is never split, so that the union also encloses
+/// every shape, not only its vertices. A part's best split is searched along each of its three
+/// principal axes at options.split_cuts evenly spaced cuts of its pieces' mean projections, each
+/// side scored by a quick fit (the capsule on its principal axis), and the best cut fitted fully.
+/// The split with the largest volume reduction over all parts is kept only if it reduces the TOTAL
+/// volume of the link's capsules by at least options.split_gain (25 %): each extra capsule adds a
+/// member to each of its rows in the controller, so it must buy a large part of the enclosed
+/// volume; splitting stops at the first split that does not.
 /// @param[in] set           the balls, one frame.
 /// @param[in] max_capsules  largest number of capsules (>= 1; 1 gives {fit_capsule(set)}).
 /// @param[in] options       optimiser and splitting options.
@@ -421,17 +424,26 @@ inline std::vector<Capsule> fit_capsules(const PointSet& set,
     PointSet best_left, best_right;
     for (Index k = 0; k < 3; ++k) {
       const Vec3 axis = frame.axes.col(k);
+      // Each piece goes whole to the side of the mean projection of its points.
+      std::map<int, std::pair<double, int>> mean;  // piece -> (sum of projections, count)
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (const Vec3& p : part.set.points) {
-        lo = std::min(lo, p.dot(axis));
-        hi = std::max(hi, p.dot(axis));
+      for (std::size_t i = 0; i < part.set.size(); ++i) {
+        const double t = part.set.points[i].dot(axis);
+        auto& m = mean[part.set.piece(i)];
+        m.first += t;
+        m.second += 1;
+      }
+      for (const auto& [piece, m] : mean) {
+        lo = std::min(lo, m.first / m.second);
+        hi = std::max(hi, m.first / m.second);
       }
       for (int cut = 1; cut <= options.split_cuts; ++cut) {
         const double threshold = lo + (hi - lo) * cut / (options.split_cuts + 1);
         PointSet left, right;
         for (std::size_t i = 0; i < part.set.size(); ++i) {
-          (part.set.points[i].dot(axis) <= threshold ? left : right)
-              .add(part.set.points[i], part.set.radii[i]);
+          const auto& m = mean[part.set.piece(i)];
+          (m.first / m.second <= threshold ? left : right)
+              .add_to_piece(part.set.points[i], part.set.radii[i], part.set.piece(i));
         }
         if (left.empty() || right.empty()) continue;
         const double score = capsule_volume(detail::fit_capsule_validated(left, options, 0)) +

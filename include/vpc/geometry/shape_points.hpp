@@ -37,21 +37,48 @@ namespace vpc {
 struct PointSet {
   std::vector<Vec3> points;   ///< centres, metres.
   std::vector<double> radii;  ///< radius of each point, metres (0 for vertices).
+  /// Per point, the shape it comes from: fit_capsules() never splits one shape between two
+  /// capsules, since a capsule that encloses a solid's vertices encloses the solid, but two that
+  /// share them need not (a cylinder's rims in two capsules leave its middle out). Empty: each
+  /// point is a piece of its own.
+  std::vector<int> pieces;
 
-  /// Appends point p with radius `radius` (0 by default).
-  void add(const Vec3& p, double radius = 0.0) {
+  /// Appends point p with radius `radius` (0 by default), a piece of its own.
+  void add(const Vec3& p, double radius = 0.0) { add_to_piece(p, radius, new_piece()); }
+  /// Appends point p with radius `radius` to piece `piece` (an id from new_piece()).
+  void add_to_piece(const Vec3& p, double radius, int piece) {
+    own_pieces();
     points.push_back(p);
     radii.push_back(radius);
+    pieces.push_back(piece);
   }
-  /// Appends every ball of `other`.
+  /// A new piece id.
+  int new_piece() {
+    own_pieces();
+    int next = 0;
+    for (const int k : pieces) next = std::max(next, k + 1);
+    return next;
+  }
+  /// The piece of point i.
+  int piece(std::size_t i) const { return pieces.empty() ? static_cast<int>(i) : pieces[i]; }
+  /// Appends every ball of `other`, its pieces kept apart from this set's.
   void append(const PointSet& other) {
-    points.insert(points.end(), other.points.begin(), other.points.end());
-    radii.insert(radii.end(), other.radii.begin(), other.radii.end());
+    const int offset = new_piece();
+    for (std::size_t i = 0; i < other.size(); ++i) {
+      add_to_piece(other.points[i], other.radii[i], offset + other.piece(i));
+    }
   }
   /// Number of balls.
   std::size_t size() const { return points.size(); }
   /// True when there is no ball.
   bool empty() const { return points.empty(); }
+
+ private:
+  // Gives every point a piece id where none was given (points and radii filled by hand).
+  void own_pieces() {
+    for (std::size_t i = pieces.size(); i < points.size(); ++i)
+      pieces.push_back(static_cast<int>(i));
+  }
 };
 
 /// Options of the enumeration.
@@ -69,6 +96,9 @@ inline void validate_point_set(const char* where, const PointSet& set) {
   VPC_CHECK(!set.points.empty(), where, "points is empty; expected at least one point");
   VPC_CHECK_SIZE(where, "radii", static_cast<long>(set.points.size()),
                  static_cast<long>(set.radii.size()));
+  VPC_CHECK(set.pieces.empty() || set.pieces.size() == set.points.size(), where,
+            "pieces has " + std::to_string(set.pieces.size()) + " entries; expected none or one " +
+                "per point (" + std::to_string(set.points.size()) + ")");
   for (std::size_t i = 0; i < set.points.size(); ++i) {
     VPC_CHECK(set.points[i].allFinite(), where,
               "points[" + std::to_string(i) + "] = " + detail::vector_text(set.points[i]) +
@@ -234,15 +264,16 @@ inline void append_shape_points(const CollisionShape& shape,
                 "; expected at least 3");
   VPC_CHECK(frame_T_shape.matrix().allFinite(), kWhere,
             name + ": frame_T_shape is not finite; expected a finite rigid transform");
+  const int piece = out.new_piece();  // a shape's points are never split (see PointSet)
   switch (shape.kind) {
     case ShapeKind::Box:
       for (int c = 0; c < 8; ++c) {
         const Vec3 corner((c & 1) ? 1.0 : -1.0, (c & 2) ? 1.0 : -1.0, (c & 4) ? 1.0 : -1.0);
-        out.add(frame_T_shape * corner.cwiseProduct(shape.half_extents));
+        out.add_to_piece(frame_T_shape * corner.cwiseProduct(shape.half_extents), 0.0, piece);
       }
       break;
     case ShapeKind::Sphere:
-      out.add(frame_T_shape.translation(), shape.radius);
+      out.add_to_piece(frame_T_shape.translation(), shape.radius, piece);
       break;
     case ShapeKind::Cylinder: {
       const int n = options.cylinder_sides;
@@ -251,14 +282,15 @@ inline void append_shape_points(const CollisionShape& shape,
       for (const double z : {-0.5 * shape.length, 0.5 * shape.length}) {
         for (int k = 0; k < n; ++k) {
           const double angle = 2.0 * pi * k / n;
-          out.add(frame_T_shape *
-                  Vec3(vertex_radius * std::cos(angle), vertex_radius * std::sin(angle), z));
+          out.add_to_piece(frame_T_shape * Vec3(vertex_radius * std::cos(angle),
+                                                vertex_radius * std::sin(angle), z),
+                           0.0, piece);
         }
       }
       break;
     }
     case ShapeKind::Mesh:
-      for (const Vec3& v : shape.mesh->vertices) out.add(frame_T_shape * v);
+      for (const Vec3& v : shape.mesh->vertices) out.add_to_piece(frame_T_shape * v, 0.0, piece);
       break;
   }
 }
