@@ -47,10 +47,12 @@ Vec3 Random::unit_vector() {
 
 Robot load_pr2(const std::string& urdf_file) {
   Robot r;
-  r.arms.push_back(
-      ArmModel<double>::from_urdf_file(urdf_file, "torso_lift_link", "r_camera_optical_frame"));
-  r.arms.push_back(
-      ArmModel<double>::from_urdf_file(urdf_file, "torso_lift_link", "l_camera_optical_frame"));
+  UrdfOptions kinematics;  // the campaign's PR2 scenes keep the paper's segments
+  kinematics.collision = false;
+  r.arms.push_back(ArmModel<double>::from_urdf_file(urdf_file, "torso_lift_link",
+                                                    "r_camera_optical_frame", kinematics));
+  r.arms.push_back(ArmModel<double>::from_urdf_file(urdf_file, "torso_lift_link",
+                                                    "l_camera_optical_frame", kinematics));
   return r;
 }
 

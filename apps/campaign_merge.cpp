@@ -167,12 +167,14 @@ void read_truth(const JsonDoc& d, app::GroundTruthRecord& t) {
   app::Violations& v = t.violations;
   v.d_min_arms = d.integer("violations.d_min_arms");
   v.d_min_obstacle = d.integer("violations.d_min_obstacle");
+  v.d_min_self = d.integer("violations.d_min_self");
   v.joint_limits = d.integer("violations.joint_limits");
   v.velocity_bound = d.integer("violations.velocity_bound");
   const std::string g = "statistics.ground_truth.";
   v.velocity_bound_arms = d.integer(g + "velocity_bound_arms");
   t.min_d_arms = d.real(g + "min_d_arms");
   t.min_d_obstacle = d.real(g + "min_d_obstacle");
+  t.min_d_self = d.real(g + "min_d_self");
   t.min_joint_margin = d.real(g + "min_joint_margin");
   t.max_abs_dq = d.real(g + "max_abs_dq");
   const YAML::Node first = d.at(g + "first");
@@ -182,7 +184,8 @@ void read_truth(const JsonDoc& d, app::GroundTruthRecord& t) {
   bool known = false;
   for (app::ViolationKind k :
        {app::ViolationKind::ArmDistance, app::ViolationKind::ObstacleDistance,
-        app::ViolationKind::JointLimit, app::ViolationKind::VelocityBound}) {
+        app::ViolationKind::SelfDistance, app::ViolationKind::JointLimit,
+        app::ViolationKind::VelocityBound}) {
     if (kind != violation_kind_key(k)) continue;
     f.kind = k;
     known = true;

@@ -82,6 +82,7 @@ void statistics(JsonWriter& w, const std::string& key, const Summary& s) {
   w.begin_object(kInline);
   w.member("min_d_arms", s.truth.min_d_arms);
   w.member("min_d_obstacle", s.truth.min_d_obstacle);
+  w.member("min_d_self", s.truth.min_d_self);
   w.member("min_joint_margin", s.truth.min_joint_margin);
   w.member("max_abs_dq", s.truth.max_abs_dq);
   w.member("velocity_bound_arms", s.truth.violations.velocity_bound_arms);
@@ -129,6 +130,8 @@ const char* violation_kind_key(app::ViolationKind k) {
       return "arm_distance";
     case app::ViolationKind::ObstacleDistance:
       return "obstacle_distance";
+    case app::ViolationKind::SelfDistance:
+      return "self_distance";
     case app::ViolationKind::JointLimit:
       return "joint_limit";
     case app::ViolationKind::VelocityBound:
@@ -187,6 +190,7 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
   w.member("d_min", v.d_min());
   w.member("d_min_arms", v.d_min_arms);
   w.member("d_min_obstacle", v.d_min_obstacle);
+  w.member("d_min_self", v.d_min_self);
   w.member("joint_limits", v.joint_limits);
   w.member("velocity_bound", v.velocity_bound);
   w.member("total", v.total());
@@ -202,6 +206,7 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
   w.begin_object(kInline);
   w.member("min_d_arms", s.truth.min_d_arms);
   w.member("min_d_obstacle", s.truth.min_d_obstacle);
+  w.member("min_d_self", s.truth.min_d_self);
   w.member("min_joint_margin", s.truth.min_joint_margin);
   w.member("max_abs_dq", s.truth.max_abs_dq);
   w.end_object();

@@ -34,7 +34,9 @@ int main(int argc, char** argv) {
   const std::vector<vpc::Obstacle> obstacles = {
       vpc::Obstacle::sphere(vpc::Vec3(0.55, -0.3, 0.2), 0.0, "branch")};
 
-  vpc::VpcController controller(tasks, obstacles);  // the defaults: the paper's figures
+  vpc::VpcOptions options;  // the defaults: the paper's figures,
+  options.collision_model = vpc::CollisionModel::PaperSegments;  // and its link segments (Fig. 1)
+  vpc::VpcController controller(tasks, obstacles, options);
   vpc::Simulator sim(arms, targets);
   sim.reset({vpc::VecX::Zero(7), vpc::VecX::Zero(7)});
   vpc::ClosedLoopOptions loop;

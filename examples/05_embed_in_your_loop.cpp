@@ -85,7 +85,9 @@ int main(int argc, char** argv) {
                      vpc::VecX::Constant(4, 1.0)});
   }
 
-  vpc::VpcController controller(tasks, branch);  // the default options
+  vpc::VpcOptions options;  // the default options, with the paper's link segments (Fig. 1):
+  options.collision_model = vpc::CollisionModel::PaperSegments;  // section 5's figures
+  vpc::VpcController controller(tasks, branch, options);
   const double dt = controller.problem().options().dt;
   const vpc::DistanceSet check({&tasks[0].model, &tasks[1].model}, branch);
   std::vector<vpc::ArmMeasurement> m(2);
