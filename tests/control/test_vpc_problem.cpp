@@ -448,4 +448,36 @@ TEST(VpcProblem, SetObstaclesRebuildsTheDistanceRows) {
   EXPECT_MATRIX_NEAR_REL(J, J_num, 1e-6);
 }
 
+// The pairs the self-collision rows leave out: computed from the model as disabled_self_pairs()
+// computes them, or the task's own list; none without self-collision rows.
+TEST(VpcProblem, SelfDisabledIsTheListTheRowsUse) {
+  const vpc::VecX q_star = vpc::test::pr2_urdf(vpc::pr2_paper_q_star_5_2(), 0);
+  vpc::ArmModel<double> model = vpc::test::pr2_arm_shapes("r");
+  const vpc::SquareTarget t = vpc::test::target_at(model, q_star);
+  vpc::VpcOptions o;  // Capsules, self-collision on
+  const vpc::VpcProblem computed({{model, t.s_star, t.z_star}}, {}, o);
+  const std::vector<vpc::DisabledPair> expected = vpc::disabled_self_pairs(
+      model, vpc::link_capsules(model, vpc::CollisionModel::Capsules, o.link_radius), o.self_d_min);
+  ASSERT_FALSE(expected.empty());
+  ASSERT_EQ(computed.self_disabled(0).size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(computed.self_disabled(0)[i].link1, expected[i].link1);
+    EXPECT_EQ(computed.self_disabled(0)[i].link2, expected[i].link2);
+    EXPECT_EQ(computed.self_disabled(0)[i].reason, expected[i].reason);
+  }
+  const std::vector<vpc::DisabledPair> own{{"r_upper_arm_link", "r_forearm_link", "User"}};
+  const vpc::VpcProblem given({{model, t.s_star, t.z_star, own}}, {}, o);
+  ASSERT_EQ(given.self_disabled(0).size(), 1u);
+  EXPECT_EQ(given.self_disabled(0)[0].reason, "User");
+  // More pairs get rows with the shorter list.
+  EXPECT_GT(given.distance_set().size(), computed.distance_set().size());
+  o.collision_model = vpc::CollisionModel::PaperSegments;
+  EXPECT_TRUE(vpc::VpcProblem({{model, t.s_star, t.z_star, own}}, {}, o).self_disabled(0).empty());
+  o.collision_model = vpc::CollisionModel::Capsules;
+  o.self_collision = false;
+  EXPECT_TRUE(vpc::VpcProblem({{model, t.s_star, t.z_star}}, {}, o).self_disabled(0).empty());
+  EXPECT_THROW(computed.self_disabled(1), vpc::InvalidArgument);
+  EXPECT_THROW(computed.self_disabled(-1), vpc::InvalidArgument);
+}
+
 }  // namespace

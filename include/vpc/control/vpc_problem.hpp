@@ -113,6 +113,13 @@ class VpcProblem {
     return rows_[static_cast<std::size_t>(r)];
   }
   const DistanceSet& distance_set() const { return *distances_; }
+  /// The URDF link pairs of arm a that no self-collision row checks: ArmTask::self_disabled, or
+  /// the pairs computed from the model (disabled_self_pairs()); empty when the problem has no
+  /// self-collision rows (self_collision off, or CollisionModel::PaperSegments). Throws
+  /// InvalidArgument for an arm out of range.
+  const std::vector<DisabledPair>& self_disabled(Index a) const {
+    return self_disabled_[checked_arm("VpcProblem::self_disabled", a)];
+  }
   /// Box bounds of eq. (13): the first free input's, then the later ones'.
   const std::vector<double>& lower_bounds() const { return lower_; }
   const std::vector<double>& upper_bounds() const { return upper_; }
