@@ -87,6 +87,36 @@ TEST(Srdf, ErrorsNameTheSourceTheLineAndTheFix) {
   }
 }
 
+// The links of a URDF, in file order, are the known links of its SRDF; a broken URDF is named.
+TEST(Srdf, UrdfLinkNamesAreTheKnownLinks) {
+  const std::string urdf =
+      "<robot name=\"r\">\n  <link name=\"base_link\"/>\n  <joint name=\"j\" type=\"fixed\">"
+      "<parent link=\"base_link\"/><child link=\"tool\"/></joint>\n  <link name=\"tool\"/>\n"
+      "</robot>";
+  const std::vector<std::string> names = vpc::urdf_link_names_string(urdf, "r.urdf");
+  EXPECT_EQ(names, (std::vector<std::string>{"base_link", "tool"}));
+  EXPECT_EQ(vpc::read_srdf_disabled_pairs_string(
+                "<robot><disable_collisions link1=\"tool\" link2=\"base_link\"/></robot>", names)
+                .size(),
+            1u);
+  vpc::test::TempDir dir;
+  vpc::test::write_text(dir.file("r.urdf"), urdf);
+  EXPECT_EQ(vpc::urdf_link_names(dir.file("r.urdf")), names);
+  const auto expect_error = [](const std::string& xml, const std::string& needle) {
+    try {
+      vpc::urdf_link_names_string(xml, "r.urdf");
+      ADD_FAILURE() << "no error for " << xml;
+    } catch (const vpc::ModelError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error("<robot name=\"r\">\n<link name=\"a\">\n</robot>",
+               "URDF 'r.urdf', line 2: the XML does not parse");
+  expect_error("<sdf/>", "URDF 'r.urdf': the root element is <sdf>; expected <robot>");
+  expect_error("<robot>\n\n<link/></robot>", "URDF 'r.urdf', line 3: <link> has no name");
+  EXPECT_THROW(vpc::urdf_link_names(dir.file("none.urdf")), vpc::ModelError);
+}
+
 TEST(Srdf, WriteThenReadGivesThePairsBack) {
   const std::vector<vpc::DisabledPair> pairs{{"base_link", "shoulder_link", "Adjacent"},
                                              {"forearm_link", "a&b<\"c'>", "Never & <never>"},

@@ -5,7 +5,8 @@
 /// Only `<robot><disable_collisions link1=".." link2=".." reason=".."/>` is read; the other SRDF
 /// elements (group, group_state, end_effector, virtual_joint, passive_joint, ...) are ignored.
 /// write_srdf() writes such a file, so that a computed list of pairs can be written out, edited by
-/// hand and read back, as MoveIt's setup assistant does.
+/// hand and read back, as MoveIt's setup assistant does. urdf_link_names() lists the links of the
+/// robot's URDF, the names an SRDF of it may use.
 #pragma once
 
 #include <algorithm>
@@ -124,6 +125,52 @@ inline std::vector<DisabledPair> read_srdf_disabled_pairs(
     const std::string& path, const std::vector<std::string>& known_links) {
   return read_srdf_disabled_pairs_string(detail::read_file_bounded(path, "srdf", "SRDF"),
                                          known_links, path);
+}
+
+/// @brief The names of every `<link>` of a URDF held in memory, in file order: the known links
+/// read_srdf_disabled_pairs_string() checks an SRDF of that robot against.
+/// @param[in] xml          URDF text.
+/// @param[in] source_name  name used in error messages.
+/// @throws vpc::ModelError naming the source if the XML does not parse (with tinyxml2's line and
+///         reason), its root is not `<robot>`, or a `<link>` (named by its line) has no name.
+inline std::vector<std::string> urdf_link_names_string(
+    const std::string& xml, const std::string& source_name = "<string>") {
+  const char* where = "urdf_link_names";
+  const std::string in = "URDF '" + source_name + "'";
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    const char* why = doc.ErrorStr();
+    detail::raise<ModelError>(where, in + ", line " + std::to_string(doc.ErrorLineNum()) +
+                                         ": the XML does not parse (" +
+                                         (why != nullptr ? why : "unknown reason") +
+                                         "); expected a well-formed <robot> URDF");
+  }
+  const tinyxml2::XMLElement* robot = doc.RootElement();
+  if (robot == nullptr || std::string(robot->Name()) != "robot") {
+    detail::raise<ModelError>(
+        where,
+        in + ": the root element is " +
+            (robot == nullptr ? std::string("missing") : "<" + std::string(robot->Name()) + ">") +
+            "; expected <robot>");
+  }
+  std::vector<std::string> names;
+  for (const tinyxml2::XMLElement* e = robot->FirstChildElement("link"); e != nullptr;
+       e = e->NextSiblingElement("link")) {
+    const char* name = e->Attribute("name");
+    if (name == nullptr || *name == '\0') {
+      detail::raise<ModelError>(where, in + ", line " + std::to_string(e->GetLineNum()) +
+                                           ": <link> has no name; expected name=\"...\"");
+    }
+    names.emplace_back(name);
+  }
+  return names;
+}
+
+/// @brief The names of every `<link>` of a URDF file, in file order (urdf_link_names_string()).
+/// @throws vpc::ModelError if the file is missing, unreadable or over 64 MiB, and as
+///         urdf_link_names_string().
+inline std::vector<std::string> urdf_link_names(const std::string& path) {
+  return urdf_link_names_string(detail::read_file_bounded(path, "urdf_link_names", "URDF"), path);
 }
 
 /// @brief An SRDF holding `pairs` as `<disable_collisions>` elements, each with its reason, under
