@@ -101,33 +101,46 @@ FileText read_bounded_file(const std::string& path, std::size_t max_bytes, bool 
   return file;
 }
 
-ModelText read_model_file(const Reader& r, const YAML::Node& top) {
+std::string joined_path(const Reader& r, const std::string& given) {
   namespace fs = std::filesystem;
-  const YAML::Node n = r.required(top, "", "model_file");
-  const std::string text = r.string(n, "model_file");
-  if (text.empty()) r.fail("model_file", n, "empty path; expected the URDF file of the robot");
-  const fs::path given = text;
-  const fs::path resolved = given.is_absolute() ? given : fs::path(r.base_dir()) / given;
-  ModelText model;
-  FileText file = read_bounded_file(resolved.string(), kMaxModelBytes, true);
-  if (!file.error.empty()) {
-    r.fail("model_file", n,
-           "model file '" + resolved.string() + "' " + file.error +
-               (given.is_absolute() ? std::string()
-                                    : " (resolved relative to the scenario's directory)"));
-  }
-  model.xml = std::move(file.text);
+  const fs::path g = given;
+  return (g.is_absolute() ? g : fs::path(r.base_dir()) / g).string();
+}
+
+std::string absolute_path(const std::string& path) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  const fs::path canonical = fs::weakly_canonical(resolved, ec);
-  model.path = (ec ? fs::absolute(resolved, ec) : canonical).string();
-  if (model.path.empty()) model.path = resolved.string();
+  const fs::path canonical = fs::weakly_canonical(path, ec);
+  std::string out = (ec ? fs::absolute(path, ec) : canonical).string();
+  return out.empty() ? path : out;
+}
+
+std::string relative_note(const std::string& given) {
+  return std::filesystem::path(given).is_absolute()
+             ? std::string()
+             : std::string(" (resolved relative to the scenario's directory)");
+}
+
+ModelText read_model_file(const Reader& r, const YAML::Node& n, const std::string& key) {
+  const std::string text = r.string(n, key);
+  if (text.empty()) r.fail(key, n, "empty path; expected the URDF file of the robot");
+  const std::string joined = joined_path(r, text);
+  FileText file = read_bounded_file(joined, kMaxModelBytes, true);
+  if (!file.error.empty()) {
+    r.fail(key, n, "model file '" + joined + "' " + file.error + relative_note(text));
+  }
+  ModelText model;
+  model.path = absolute_path(joined);
+  model.xml = std::move(file.text);
   UrdfLog log;
-  if (!urdf::parseURDF(model.xml)) {
-    r.fail("model_file", n,
+  const urdf::ModelInterfaceSharedPtr robot = urdf::parseURDF(model.xml);
+  if (!robot) {
+    r.fail(key, n,
            "model file '" + model.path + "' is not a valid URDF robot" +
                (log.first_error().empty() ? std::string() : ": " + log.first_error()));
   }
-  for (const std::string& w : log.warnings()) model.warnings.push_back("model_file: " + w);
+  model.robot = robot->getName();
+  for (const std::string& w : log.warnings()) model.warnings.push_back(key + ": " + w);
   return model;
 }
 

@@ -1,7 +1,7 @@
 /// @file
-/// @brief Reading the files a scenario names (internal to the scenario reader): bounded file
-/// reads, the model file checked to parse as a URDF robot, and UrdfLog, which captures what
-/// urdfdom reports through console_bridge.
+/// @brief Reading the files a scenario names (internal to the scenario reader): paths resolved
+/// against the scenario's folder, bounded file reads, model files checked to parse as a URDF
+/// robot, and UrdfLog, which captures what urdfdom reports through console_bridge.
 #pragma once
 
 #include <cstddef>
@@ -47,15 +47,27 @@ struct FileText {
 /// @param[in] regular_only  reject anything but a regular file (a pipe could block forever).
 FileText read_bounded_file(const std::string& path, std::size_t max_bytes, bool regular_only);
 
-/// The model file: its absolute path and its text, checked to parse as a URDF robot.
+/// A path a scenario gives (a model file, an SRDF, a package folder): `given` if absolute, else
+/// joined to the reader's base folder (the scenario file's folder).
+std::string joined_path(const Reader& r, const std::string& given);
+
+/// `path` made absolute, and canonical where it exists (for scenario.json).
+std::string absolute_path(const std::string& path);
+
+/// " (resolved relative to the scenario's directory)" for a relative `given`, else "".
+std::string relative_note(const std::string& given);
+
+/// A model file: its absolute path and its text, checked to parse as a URDF robot.
 struct ModelText {
   std::string path;                   ///< absolute path.
   std::string xml;                    ///< the URDF text.
+  std::string robot;                  ///< the URDF's robot name.
   std::vector<std::string> warnings;  ///< urdfdom's warnings, as scenario warnings.
 };
 
-/// Resolves `model_file` relative to the reader's base folder (the scenario file's folder), reads
-/// it and checks that urdfdom parses it.
-ModelText read_model_file(const Reader& r, const YAML::Node& top);
+/// Reads the model file that node `n` at key path `key` names (`model_file` or
+/// `arms[i].model_file`), relative to the reader's base folder (the scenario file's folder), and
+/// checks that urdfdom parses it.
+ModelText read_model_file(const Reader& r, const YAML::Node& n, const std::string& key);
 
 }  // namespace vpc::app::detail

@@ -1,16 +1,13 @@
 #include "scenario_arms.hpp"
 
-#include <memory>
 #include <utility>
 
 #include <vpc/camera/pinhole_camera.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
-#include <vpc/kinematics/urdf_chain.hpp>
 #include <vpc/simulation/square_target.hpp>
 
-#include "model_file.hpp"
 #include "report_format.hpp"
 #include "yaml_reader.hpp"
 
@@ -193,66 +190,6 @@ ScenarioTarget read_points(const Reader& r,
 }
 
 }  // namespace
-
-ScenarioArm read_arm_links(const Reader& r,
-                           const YAML::Node& a,
-                           std::size_t i,
-                           const ModelText& model,
-                           const Scenario& sc) {
-  const std::string p = index_path("arms", i);
-  r.check_map(a, p, keys_of("arms[]"));
-  ScenarioArm arm;
-  arm.name = a["name"].IsDefined() ? r.string(a["name"], child_path(p, "name"))
-                                   : "arm" + std::to_string(i);
-  for (const ScenarioArm& other : sc.arms) {
-    if (other.name == arm.name) {
-      r.fail(child_path(p, "name"), a["name"], "duplicate arm name '" + arm.name + "'");
-    }
-  }
-  arm.base_link = r.string(r.required(a, p, "base_link"), child_path(p, "base_link"));
-  arm.camera_link = r.string(r.required(a, p, "camera_link"), child_path(p, "camera_link"));
-  if (!sc.arms.empty() && arm.base_link != sc.arms.front().base_link) {
-    r.fail(child_path(p, "base_link"), a["base_link"],
-           "every arm must share the base frame F_b; arms[0].base_link is '" +
-               sc.arms.front().base_link + "'");
-  }
-  // Name the link the model rejects when the message says which one it is.
-  const auto chain_error = [&](const vpc::Error& e) {
-    const std::string why = strip_vpc_prefix(e.what());
-    const char* key = why.find("base link") != std::string::npos  ? "base_link"
-                      : why.find("tip link") != std::string::npos ? "camera_link"
-                                                                  : nullptr;
-    r.fail(key ? child_path(p, key) : p, key ? a[key] : a,
-           "cannot build the chain " + arm.base_link + " -> " + arm.camera_link + ": " + why);
-  };
-  ChainDescription chain;
-  try {
-    UrdfLog log;  // the file parsed once already: nothing new to report.
-    UrdfOptions options;
-    options.collision = false;  // the runner models the links as segments: kinematics only
-    chain = parse_urdf_chain_string(model.xml, arm.base_link, arm.camera_link, options, model.path);
-  } catch (const vpc::Error& e) {
-    chain_error(e);
-  }
-  if (chain.joints.empty()) {
-    r.fail(child_path(p, "camera_link"), a["camera_link"],
-           "the chain " + arm.base_link + " -> " + arm.camera_link +
-               " has no moving joint; an arm needs at least one");
-  }
-  try {
-    // The camera link must be an optical frame (CameraAxes::Auto: named *_optical_frame).
-    arm.model = std::make_shared<const ArmModel<double>>(
-        apply_camera_axes(std::move(chain), CameraAxes::Auto));
-  } catch (const vpc::Error& e) {
-    chain_error(e);
-  }
-  if (sc.joint_convention == JointConvention::Pr2Paper && arm.model->dof() != kPr2ArmDof) {
-    r.fail(child_path(p, "camera_link"), a["camera_link"],
-           "joint_convention pr2_paper needs 7-joint PR2 arms; the chain " + arm.base_link +
-               " -> " + arm.camera_link + " has " + std::to_string(arm.model->dof()));
-  }
-  return arm;
-}
 
 std::vector<std::optional<VecX>> read_joint_vectors(const Reader& r,
                                                     const YAML::Node& top,

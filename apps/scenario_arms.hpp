@@ -1,6 +1,6 @@
 /// @file
-/// @brief The arms of a scenario (internal to the scenario reader): their chains, their joint
-/// vectors and their targets, with what each camera sees at q_init.
+/// @brief The arms of a scenario (internal to the scenario reader): their joint vectors and their
+/// targets, with what each camera sees at q_init (scenario_robot.hpp reads their robots).
 #pragma once
 
 #include <cstddef>
@@ -18,15 +18,6 @@
 namespace vpc::app::detail {
 
 class Reader;
-struct ModelText;
-
-/// Reads the links of arms[i] (`a`) and builds its model; `sc` holds the arms read before it and
-/// the joint convention. Joint vectors and target come later.
-ScenarioArm read_arm_links(const Reader& r,
-                           const YAML::Node& a,
-                           std::size_t i,
-                           const ModelText& model,
-                           const Scenario& sc);
 
 /// @brief Reads `key` (q_init or q_star) of every arm of `sc`: per arm, or stacked at the top
 /// level, converted to the URDF convention and checked against the joint limits.

@@ -7,6 +7,53 @@
 
 namespace vpc::app {
 
+namespace {
+
+using Layout = JsonWriter::Layout;
+
+/// A side of a clearance: the arm's name and the link, null for any.
+void write_side(JsonWriter& w, const Scenario& sc, const LinkMatch& m) {
+  w.key("arm");
+  if (m.arm < 0) {
+    w.null();
+  } else {
+    w.value(sc.arms[static_cast<std::size_t>(m.arm)].name);
+  }
+  w.key("link");
+  if (m.link.empty()) {
+    w.null();
+  } else {
+    w.value(m.link);
+  }
+}
+
+/// `clearances`, each with its arms by name.
+void write_clearances(JsonWriter& w, const Scenario& sc) {
+  w.key("clearances");
+  w.begin_array();
+  for (const PairRule& rule : sc.controller.clearances) {
+    w.begin_object(Layout::Inline);
+    write_side(w, sc, rule.a);
+    if (rule.obstacle.empty()) {
+      w.key("with");
+      w.begin_object(Layout::Inline);
+      write_side(w, sc, rule.b);
+      w.end_object();
+    } else {
+      w.member("obstacle", rule.obstacle);
+    }
+    if (rule.d_min) {
+      w.member("d_min", *rule.d_min);
+    } else {
+      w.member("exclude", true);
+    }
+    w.end_object();
+  }
+  w.end_array();
+}
+
+}  // namespace
+
 std::string to_json(const Scenario& sc) {
   JsonWriter w;
   w.begin_object();
@@ -14,6 +61,10 @@ std::string to_json(const Scenario& sc) {
   w.member("description", sc.description);
   w.member("source_file", sc.source_file);
   w.member("model_file", sc.model_file);
+  w.key("packages");
+  w.begin_object(Layout::Inline);
+  for (const auto& [name, folder] : sc.packages) w.member(name, folder);
+  w.end_object();
   w.member("joint_convention", to_string(sc.joint_convention));
   w.member("model_comparison", sc.model_comparison);
   w.member("total_dof", static_cast<long long>(sc.total_dof()));
@@ -24,8 +75,38 @@ std::string to_json(const Scenario& sc) {
     const ArmModel<double>& m = *a.model;
     w.begin_object();
     w.member("name", a.name);
+    w.member("model_file", a.model_file);
+    w.member("robot", a.robot);
     w.member("base_link", a.base_link);
     w.member("camera_link", a.camera_link);
+    w.member("camera_axes", to_string(a.camera_axes));
+    w.key("base_pose");
+    w.begin_object(Layout::Inline);
+    w.key("xyz");
+    w.numbers(a.base_xyz);
+    w.key("rpy");
+    w.numbers(a.base_rpy);
+    w.end_object();
+    w.key("srdf");
+    if (a.srdf.empty()) {
+      w.null();
+    } else {
+      w.value(a.srdf);
+    }
+    w.key("self_disabled");  // the SRDF's pairs of this arm; null: computed by the controller
+    if (a.self_disabled) {
+      w.begin_array();
+      for (const DisabledPair& d : *a.self_disabled) {
+        w.begin_object(Layout::Inline);
+        w.member("link1", d.link1);
+        w.member("link2", d.link2);
+        w.member("reason", d.reason);
+        w.end_object();
+      }
+      w.end_array();
+    } else {
+      w.null();
+    }
     w.member("dof", static_cast<long long>(m.dof()));
     w.key("joint_names");
     std::vector<std::string> names;
@@ -106,6 +187,7 @@ std::string to_json(const Scenario& sc) {
   }
   w.end_array();
 
+  write_clearances(w, sc);
   w.member("preset", sc.preset);
   write_controller(w, "controller", sc);
   write_solver(w, "solver", sc.solver);

@@ -13,18 +13,13 @@
 #include "options.hpp"
 #include "report_format.hpp"
 #include "scenario_arms.hpp"
+#include "scenario_clearances.hpp"
+#include "scenario_robot.hpp"
 #include "yaml_reader.hpp"
 
 namespace vpc::app::detail {
 
 namespace {
-
-/// Rotation of URDF roll-pitch-yaw angles: R = Rz(yaw) Ry(pitch) Rx(roll).
-Mat3 rpy_rotation(const Vec3& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-      .toRotationMatrix();
-}
 
 /// Reads one entry of `obstacles`.
 Obstacle read_obstacle(const Reader& r,
@@ -90,15 +85,28 @@ Obstacle read_obstacle(const Reader& r,
   }
 }
 
-/// Rejects a scenario whose controller would exceed kMaxControllerBytes.
+/// Rejects a scenario whose distance pairs cannot be built (a clearance naming a link or an
+/// obstacle that does not exist) or whose controller would exceed kMaxControllerBytes.
 void check_controller_size(const Reader& r, const YAML::Node& top, const Scenario& sc) {
   ControllerSize size;
   try {
     size = controller_size(sc);
   } catch (const vpc::Error& e) {
-    r.fail(
-        "obstacles", lookup(top, "obstacles"),
-        "cannot build the distance pairs of the arms and obstacles: " + strip_vpc_prefix(e.what()));
+    const std::string why = strip_vpc_prefix(e.what());
+    // A clearance naming a link or an obstacle that does not exist: the rule's own key.
+    const std::string tag = "clearances[";
+    const std::size_t at = why.find(tag);
+    const YAML::Node rules = lookup(top, "clearances");
+    if (at != std::string::npos && rules.IsSequence()) {
+      const std::size_t k = std::stoul(why.substr(at + tag.size()));
+      if (k < rules.size()) {
+        const std::size_t colon = why.find("): ", at);
+        r.fail(index_path("clearances", k), rules[k],
+               colon == std::string::npos ? why : why.substr(colon + 3));
+      }
+    }
+    r.fail("obstacles", lookup(top, "obstacles"),
+           "cannot build the distance pairs of the arms and obstacles: " + why);
   }
   if (size.bytes > kMaxControllerBytes) {
     const auto mb = [](double b) { return std::to_string(static_cast<long long>(b / 1048576.0)); };
@@ -129,9 +137,13 @@ Scenario resolve(const Reader& r, const YAML::Node& top, Scenario sc) {
                                     : std::filesystem::path(r.file()).stem().string();
   if (top["description"].IsDefined()) sc.description = r.string(top["description"], "description");
   sc.model_comparison = r.boolean_or(top, "", "model_comparison", sc.model_comparison);
-  const ModelText model = read_model_file(r, top);
-  sc.model_file = model.path;
-  sc.warnings.insert(sc.warnings.end(), model.warnings.begin(), model.warnings.end());
+  const TopModel model = read_top_model(r, top);
+  if (model.model) {
+    sc.model_file = model.model->path;
+    sc.warnings.insert(sc.warnings.end(), model.model->warnings.begin(),
+                       model.model->warnings.end());
+  }
+  sc.packages = read_packages(r, top);
   if (top["joint_convention"].IsDefined()) {
     sc.joint_convention =
         r.choice(top["joint_convention"], "joint_convention", {"urdf", "pr2_paper"}) == "pr2_paper"
@@ -185,8 +197,11 @@ Scenario resolve(const Reader& r, const YAML::Node& top, Scenario sc) {
         "arms", arms,
         std::to_string(arms.size()) + " arms; a scenario has at most " + std::to_string(kMaxArms));
   }
+  check_model_files(r, arms, model);
   for (std::size_t i = 0; i < arms.size(); ++i) {
-    sc.arms.push_back(read_arm_links(r, arms[i], i, model, sc));
+    ArmRobot robot = read_arm_robot(r, arms[i], i, model, sc);
+    sc.arms.push_back(std::move(robot.arm));
+    sc.warnings.insert(sc.warnings.end(), robot.warnings.begin(), robot.warnings.end());
   }
   const std::vector<std::optional<VecX>> q_init = read_joint_vectors(r, top, arms, "q_init", sc);
   for (std::size_t i = 0; i < arms.size(); ++i) sc.arms[i].q_init = *q_init[i];
@@ -215,6 +230,7 @@ Scenario resolve(const Reader& r, const YAML::Node& top, Scenario sc) {
       sc.obstacles.push_back(read_obstacle(r, n[i], index_path("obstacles", i), i));
     }
   }
+  sc.controller.clearances = read_clearances(r, top, sc);
   check_controller_size(r, top, sc);
   return sc;
 }

@@ -1,11 +1,19 @@
 #include "scenario_types.hpp"
 
 #include <vpc/constraints/collision.hpp>
+#include <vpc/control/collision_setup.hpp>
+#include <vpc/geometry/self_collision.hpp>
 
 namespace vpc::app {
 
 const char* to_string(JointConvention c) {
   return c == JointConvention::Pr2Paper ? "pr2_paper" : "urdf";
+}
+
+const char* to_string(CameraAxes axes) {
+  return axes == CameraAxes::Optical    ? "optical"
+         : axes == CameraAxes::XForward ? "x_forward"
+                                        : "auto";
 }
 
 Index Scenario::total_dof() const {
@@ -28,9 +36,21 @@ ControllerSize controller_size(const Scenario& sc) {
   const VpcOptions& c = sc.controller;
   const double np = c.horizon;
   std::vector<const ArmModel<double>*> models;
+  std::vector<LinkGeometry<double>> links;
+  std::vector<std::vector<DisabledPair>> self_disabled;
   double rows_per_step = 0.0, dof = 0.0, predictors = 0.0;
+  const bool self = c.self_collision && c.collision_model != CollisionModel::PaperSegments;
   for (const ScenarioArm& a : sc.arms) {
     models.push_back(a.model.get());
+    // The distance set of VpcProblem: the same capsules and self-collision pairs.
+    links.push_back(detail::arm_link_geometry(*a.model, c));
+    if (!self) {
+      self_disabled.emplace_back();
+    } else if (a.self_disabled) {
+      self_disabled.push_back(*a.self_disabled);
+    } else {
+      self_disabled.push_back(disabled_self_pairs(*a.model, links.back(), c.self_d_min));
+    }
     const double n = static_cast<double>(a.model->dof());
     const double f = static_cast<double>(a.target.s_star.size());
     if (c.joint_limits) rows_per_step += 2.0 * n;
@@ -38,12 +58,10 @@ ControllerSize controller_size(const Scenario& sc) {
     dof += n;
     predictors += (f * np) * (n * np);
   }
-  DistanceSetOptions dopt;
-  dopt.inter_arm = c.arm_distances;
-  dopt.obstacles = c.obstacle_distances;
-  dopt.link_radius = c.link_radius;
   ControllerSize size;
-  size.distances = DistanceSet(models, sc.obstacles, dopt).size();
+  size.distances = DistanceSet(models, std::move(links), sc.obstacles,
+                               detail::distance_set_options(c, self_disabled))
+                       .size();
   const double rows = np * (rows_per_step + static_cast<double>(size.distances)) +
                       (c.terminal ? static_cast<double>(sc.arms.size()) : 0.0);
   const double vars = np * dof;

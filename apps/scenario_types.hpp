@@ -14,9 +14,12 @@
 #include <vpc/control/controller_options.hpp>
 #include <vpc/control/ibvs_controller.hpp>
 #include <vpc/control/vpc_options.hpp>
+#include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/geometry/obstacle.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
+#include <vpc/kinematics/urdf_chain.hpp>
+#include <vpc/parsers/mesh_file.hpp>
 #include <vpc/simulation/closed_loop_types.hpp>
 
 namespace vpc::app {
@@ -60,18 +63,32 @@ struct ScenarioTarget {
   VecX z_star;                           ///< desired depths (N, metres, > 0).
 };
 
+/// Name of a CameraAxes as written in the file ("auto", "optical", "x_forward").
+const char* to_string(CameraAxes axes);
+
 /// One resolved arm.
 struct ScenarioArm {
-  std::string name;                               ///< label (`right`, `left`, ...).
-  std::string base_link;                          ///< F_b, the same for every arm.
-  std::string camera_link;                        ///< the camera (tip) frame, z_c = optical axis.
-  std::shared_ptr<const ArmModel<double>> model;  ///< chain base_link -> camera_link; never null.
-  VecX q_init;                                    ///< initial joints, URDF convention.
-  std::optional<VecX> q_star;                     ///< desired joints, URDF convention, if given.
-  ScenarioTarget target;                          ///< target and desired features.
-  std::vector<ScenarioTarget> next_targets;       ///< `targets`: the ones after it (pick after
-                                                  ///< pick), taken once it held the one before.
-  VecX s_init;  ///< features of the target at q_init (2N, normalised).
+  std::string name;              ///< label (`right`, `left`, ...).
+  std::string model_file;        ///< absolute path of its URDF (its own, or the top-level one).
+  std::string robot;             ///< the URDF's robot name.
+  std::string base_link;         ///< the chain's base link, placed in F_b at base_xyz, base_rpy.
+  std::string camera_link;       ///< the chain's tip: the camera, as camera_axes states.
+  Vec3 base_xyz = Vec3::Zero();  ///< `base_pose.xyz`: the base link's origin in F_b, metres.
+  Vec3 base_rpy = Vec3::Zero();  ///< `base_pose.rpy`: its URDF roll-pitch-yaw in F_b, rad.
+  CameraAxes camera_axes = CameraAxes::Auto;  ///< how the camera link's axes are read.
+  /// Chain base_link -> camera_link, with the URDF's collision shapes, placed in F_b
+  /// (world_T_base() from base_pose); never null.
+  std::shared_ptr<const ArmModel<double>> model;
+  std::string srdf;  ///< absolute path of `srdf`; "" if none.
+  /// The SRDF's disabled pairs between two links of this arm (given to the ArmTask and the
+  /// ground truth); nullopt without an SRDF: the controller computes them from the model.
+  std::optional<std::vector<DisabledPair>> self_disabled;
+  VecX q_init;                               ///< initial joints, URDF convention.
+  std::optional<VecX> q_star;                ///< desired joints, URDF convention, if given.
+  ScenarioTarget target;                     ///< target and desired features.
+  std::vector<ScenarioTarget> next_targets;  ///< `targets`: the ones after it (pick after
+                                             ///< pick), taken once it held the one before.
+  VecX s_init;                               ///< features of the target at q_init (2N, normalised).
   VecX z_init;  ///< depths of the target points at q_init (N, metres, > 0).
 };
 
@@ -81,16 +98,18 @@ struct Scenario {
   std::string name;         ///< `name`, default: the file's stem.
   std::string description;  ///< `description`, free text.
   std::string source_file;  ///< the scenario file, as given to load_scenario().
-  std::string model_file;   ///< absolute path of the URDF (checked to exist).
+  std::string model_file;   ///< absolute path of the top-level URDF; "" when every arm has its own.
+  PackageMap packages;  ///< `packages`: package name -> absolute folder (each checked to exist).
   JointConvention joint_convention = JointConvention::Urdf;  ///< how joint vectors were written.
   std::vector<ScenarioArm> arms;                             ///< at least one.
   std::vector<Obstacle> obstacles;                           ///< static obstacles in F_b.
   std::string preset;  ///< `preset`: "" (the library's defaults) or "paper_exact".
   ControllerKind kind = ControllerKind::Vpc;  ///< `controller.kind`.
   IbvsOptions ibvs;                           ///< `controller.ibvs_gain` (kind ibvs).
-  VpcOptions controller;                      ///< `controller`: the options of the VPC problem.
-  ControllerOptions solver;                   ///< `solver`: NLopt and controller options.
-  SimulationConfig simulation;                ///< `simulation`: closed-loop options, noise.
+  VpcOptions controller;     ///< `controller`: the options of the VPC problem, with the top-level
+                             ///< `clearances` in controller.clearances (arms by 0-based index).
+  ControllerOptions solver;  ///< `solver`: NLopt and controller options.
+  SimulationConfig simulation;         ///< `simulation`: closed-loop options, noise.
   bool model_comparison = false;       ///< §5.1: also compare the prediction models along the run.
   std::vector<std::string> overrides;  ///< the `key.path=value` overrides that were applied.
   std::vector<std::string> warnings;   ///< non-fatal remarks (e.g. a feature outside the image).
@@ -121,6 +140,8 @@ inline constexpr std::size_t kMaxArms = 8;            ///< entries of `arms`.
 inline constexpr std::size_t kMaxTargetPoints = 100;  ///< points of one target.
 inline constexpr std::size_t kMaxObstacles = 100;     ///< entries of `obstacles`.
 inline constexpr std::size_t kMaxTargets = 100;       ///< entries of one arm's `targets`.
+inline constexpr std::size_t kMaxClearances = 1000;   ///< entries of `clearances`.
+inline constexpr std::size_t kMaxPackages = 100;      ///< entries of `packages`.
 /// Dense matrices of the controller, estimated by controller_size(): 1 GiB.
 inline constexpr double kMaxControllerBytes = 1024.0 * 1024.0 * 1024.0;
 /// @}
@@ -137,8 +158,10 @@ struct ControllerSize {
                         ///< (variables² each) and each arm's prediction Jacobian.
 };
 
-/// @brief Estimates the controller of `sc` (see ControllerSize).
-/// @throws vpc::Error if the distance pairs cannot be built from the arms and obstacles.
+/// @brief Estimates the controller of `sc` (see ControllerSize), with the distance set its
+/// VpcProblem builds (the same capsules, clearances and self-collision pairs).
+/// @throws vpc::Error if the distance pairs cannot be built from the arms and obstacles (a
+///         clearance naming a link or an obstacle that does not exist, names `clearances[i]`).
 ControllerSize controller_size(const Scenario& sc);
 
 }  // namespace vpc::app

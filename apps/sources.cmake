@@ -12,7 +12,9 @@ set(VPC_APP_SCENARIO_SOURCES
     ${VPC_APP_DIR}/yaml_reader.cpp
     ${VPC_APP_DIR}/scenario_overrides.cpp
     ${VPC_APP_DIR}/model_file.cpp
+    ${VPC_APP_DIR}/scenario_robot.cpp
     ${VPC_APP_DIR}/scenario_arms.cpp
+    ${VPC_APP_DIR}/scenario_clearances.cpp
     ${VPC_APP_DIR}/scenario_resolver.cpp
     ${VPC_APP_DIR}/scenario_reader.cpp
     ${VPC_APP_DIR}/scenario_json.cpp)

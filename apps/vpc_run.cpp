@@ -343,6 +343,25 @@ std::string summary_json(const vpc::app::Scenario& sc,
   return w.str();
 }
 
+/// Writes each arm's pairs left out of self-collision, as the problem uses them, to
+/// `<out>/self_collision_<arm>.srdf`: a file to edit and give back with the arm's `srdf` key.
+/// Nothing is written when the problem has no self-collision rows.
+void write_self_collision_lists(const vpc::app::Scenario& sc,
+                                const vpc::VpcProblem& problem,
+                                const fs::path& out) {
+  const vpc::VpcOptions& o = sc.controller;
+  if (!o.self_collision || o.collision_model == vpc::CollisionModel::PaperSegments) return;
+  for (std::size_t a = 0; a < sc.arms.size(); ++a) {
+    const fs::path file = out / ("self_collision_" + slug(sc.arms[a].name) + ".srdf");
+    try {
+      std::ofstream(file) << vpc::write_srdf(sc.arms[a].robot,
+                                             problem.self_disabled(static_cast<vpc::Index>(a)));
+    } catch (const vpc::Error& e) {  // a name XML cannot carry
+      std::cerr << "vpc_run: warning: " << file.string() << " not written: " << e.what() << "\n";
+    }
+  }
+}
+
 int run(const Args& args) {
   const vpc::app::Scenario sc = vpc::app::load_scenario(args.scenario, args.sets);
   for (const std::string& w : sc.warnings) std::cerr << "vpc_run: warning: " << w << "\n";
@@ -364,8 +383,10 @@ int run(const Args& args) {
   std::vector<vpc::SimulatedTarget> targets;
   std::vector<vpc::VecX> q0;
   vpc::Index ns = 0;
+  std::vector<std::optional<std::vector<vpc::DisabledPair>>> self_disabled;
   for (const vpc::app::ScenarioArm& arm : sc.arms) {
-    tasks.push_back({*arm.model, arm.target.s_star, arm.target.z_star});
+    tasks.push_back({*arm.model, arm.target.s_star, arm.target.z_star, arm.self_disabled});
+    self_disabled.push_back(arm.self_disabled);
     models.push_back(*arm.model);
     targets.push_back({arm.target.points, {}});
     q0.push_back(arm.q_init);
@@ -377,7 +398,7 @@ int run(const Args& args) {
   so.seed = static_cast<unsigned>(sc.simulation.seed);  // 0 ... 2^32 - 1, checked by the reader
   vpc::Simulator sim(models, targets, so);
   sim.reset(q0);
-  const vpc::app::GroundTruth ground_truth(models, sc.obstacles, o);
+  const vpc::app::GroundTruth ground_truth(models, sc.obstacles, o, self_disabled);
 
   std::ofstream log(out / "log.csv");
   log << log_header(models, ns);
@@ -434,17 +455,13 @@ int run(const Args& args) {
   std::optional<vpc::StrategyCounters> counters;
   if (sc.kind == vpc::app::ControllerKind::Ibvs) {
     vpc::IbvsController controller(tasks, o, sc.ibvs);
-    // IBVS has no distance rows: the records' distances are those VPC would bound.
-    std::vector<const vpc::ArmModel<double>*> arms;
-    for (const auto& m : models) arms.push_back(&m);
-    vpc::DistanceSetOptions d;
-    d.inter_arm = o.arm_distances;
-    d.obstacles = o.obstacle_distances;
-    d.link_radius = o.link_radius;
-    const vpc::DistanceSet truth(arms, sc.obstacles, d);
-    result = vpc::run_closed_loop(controller, sim, truth, sc.simulation.loop, on_step, sequences);
+    // IBVS has no distance rows: the records' distances are those VPC would bound (its capsules
+    // or segments, the pairs and clearances of the options).
+    result = vpc::run_closed_loop(controller, sim, ground_truth.distance_set(), sc.simulation.loop,
+                                  on_step, sequences);
   } else {
     vpc::VpcController controller(tasks, sc.obstacles, o, sc.solver);
+    write_self_collision_lists(sc, controller.problem(), out);
     result = vpc::run_closed_loop(controller, sim, sc.simulation.loop, on_step, sequences);
     counters = controller.counters();
   }

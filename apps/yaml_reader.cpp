@@ -35,13 +35,17 @@ bool is_word(const std::string& s) {
 const std::vector<std::pair<std::string, std::vector<std::string>>>& section_keys() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> sections = {
       {"",
-       {"name", "description", "model_file", "joint_convention", "arms", "q_init", "q_star",
-        "obstacles", "preset", "controller", "solver", "simulation", "model_comparison"}},
+       {"name", "description", "model_file", "packages", "joint_convention", "arms", "q_init",
+        "q_star", "obstacles", "clearances", "preset", "controller", "solver", "simulation",
+        "model_comparison"}},
       {"controller", controller_keys()},
       {"controller.constraints", constraint_keys()},
       {"solver", solver_keys()},
       {"simulation", simulation_keys()},
-      {"arms[]", {"name", "base_link", "camera_link", "q_init", "q_star", "target", "targets"}},
+      {"arms[]",
+       {"name", "model_file", "base_link", "camera_link", "camera_axes", "base_pose", "srdf",
+        "q_init", "q_star", "target", "targets"}},
+      {"arms[].base_pose", {"xyz", "rpy"}},
       {"arms[].target", {"square", "points", "s_star", "z_star"}},
       {"arms[].targets[]", {"square", "points", "s_star", "z_star", "q_star"}},
       {"arms[].target.square", {"side", "depth"}},
@@ -50,6 +54,8 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& section_key
       {"obstacles[].box", {"center", "rpy", "half_extents"}},
       {"obstacles[].cylinder", {"center", "rpy", "radius", "length"}},
       {"obstacles[].capsule", {"center", "rpy", "radius", "length"}},
+      {"clearances[]", {"arm", "link", "with", "obstacle", "d_min", "exclude"}},
+      {"clearances[].with", {"arm", "link"}},
   };
   return sections;
 }

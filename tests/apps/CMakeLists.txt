@@ -1,7 +1,8 @@
 # The scenario reader of vpc_run (apps/scenario.hpp, in the library vpc_app); needs the apps
 # folder (VPC_BUILD_APPS).
 if(TARGET vpc_app)
-  vpc_add_test(test_scenario test_scenario.cpp test_scenario_errors.cpp)
+  vpc_add_test(test_scenario test_scenario.cpp test_scenario_errors.cpp test_scenario_robots.cpp
+               test_scenario_clearances.cpp)
   target_link_libraries(test_scenario PRIVATE vpc_app)
   target_compile_definitions(test_scenario
                              PRIVATE VPC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
@@ -82,6 +83,15 @@ if(TARGET vpc_run)
   bad_case(broken_urdf "broken_urdf.yaml: model_file: model file '" "broken.urdf' is not a valid URDF robot: Error reading end tag.")
   bad_case(unknown_link "unknown_link.yaml: arms[0].camera_link: cannot build the chain" "tip link 'r_camera' not found")
   bad_case(no_joint_chain "no_joint_chain.yaml: arms[0].camera_link: the chain torso_lift_link -> torso_lift_link has no moving joint")
+  # The robots: a model file per arm, their places, camera axes, packages and SRDF files; the
+  # clearances (a link the arm does not have is refused before the run starts).
+  bad_case(no_arm_model "no_arm_model.yaml: arms[1].model_file: missing required key: there is no top-level model_file")
+  bad_case(base_links_unplaced "base_links_unplaced.yaml: arms[1].base_link: base link 'torso_lift_link' differs from arms[0].base_link 'base_link' and neither arm has a base_pose")
+  bad_case(missing_package "missing_package.yaml: packages.ur_description: folder '" "no_such_folder' does not exist (resolved relative to the scenario's directory)")
+  bad_case(camera_axes_auto "camera_axes_auto.yaml: arms[0].camera_link: tip link 'ee_link' is not named as an optical frame" "arms[0].camera_axes: optical")
+  bad_case(srdf_unknown_link "srdf_unknown_link.yaml: arms[0].srdf: SRDF '" "ur5_typo.srdf', line 4: <disable_collisions> link2 = 'forarm_link' is not a link of the robot")
+  bad_case(clearance_unknown_arm "clearance_unknown_arm.yaml: clearances[0].arm: unknown arm 'rihgt'; the arms are right; did you mean 'right'?")
+  bad_case(clearance_unknown_link "clearance_unknown_link.yaml: clearances[0]: no arm 1 has a link 'r_forarm_link' with collision geometry")
   vpc_run_test(missing_file 2 "${_bad}/nonexistent.yaml" "nonexistent.yaml: the scenario file does not exist")
   vpc_run_test(folder_as_file 2 "${_bad}" "bad: the scenario file is a folder, not a file")
 
@@ -130,6 +140,29 @@ if(TARGET vpc_run)
                "${PROJECT_SOURCE_DIR}/examples/scenarios/5.2-collision-free.yaml;--out;${_out52};--set;simulation.duration=0.5;--quiet"
                "did not converge" ${_out52}/summary.json)
   set_tests_properties(vpc_run_counts_separated_solves PROPERTIES FIXTURES_SETUP run_5_2)
+  # Two UR5 arms placed on one cell: vpc_run writes each arm's self-collision list, and a second
+  # run reads the first arm's back (srdf).
+  set(_ur5 ${CMAKE_CURRENT_BINARY_DIR}/run-two-ur5)
+  vpc_run_test(writes_self_collision 0
+               "${CMAKE_CURRENT_SOURCE_DIR}/two_ur5.yaml;--out;${_ur5};--quiet;--no-plots"
+               "" ${_ur5}/self_collision_west.srdf ${_ur5}/self_collision_east.srdf
+               ${_ur5}/summary.json)
+  set_tests_properties(vpc_run_writes_self_collision PROPERTIES FIXTURES_SETUP run_two_ur5)
+  vpc_run_test(reads_self_collision 0
+               "${CMAKE_CURRENT_SOURCE_DIR}/two_ur5.yaml;--out;${_ur5}-srdf;--quiet;--no-plots;--set;arms[0].srdf=${_ur5}/self_collision_west.srdf"
+               "" ${_ur5}-srdf/self_collision_west.srdf)
+  set_tests_properties(vpc_run_reads_self_collision PROPERTIES FIXTURES_REQUIRED run_two_ur5
+                                                               FIXTURES_SETUP run_two_ur5_srdf)
+  # The shipped UR5 scenarios converge with no ground-truth violation on the URDF's shapes (exit
+  # code 0). The deadline of 1 s per step lets the evaluation cap end every solve, so the verdict
+  # does not depend on the machine's load.
+  foreach(_ur5_file ur5-harvest-two-arms ur5-crossing)
+    set(_ur5_out ${CMAKE_CURRENT_BINARY_DIR}/run-${_ur5_file})
+    vpc_run_test(${_ur5_file} 0
+                 "${PROJECT_SOURCE_DIR}/examples/scenarios/${_ur5_file}.yaml;--out;${_ur5_out};--quiet;--no-plots;--set;solver.max_time_s=1.0"
+                 "" ${_ur5_out}/summary.json)
+    set_tests_properties(vpc_run_${_ur5_file} PROPERTIES TIMEOUT 600)
+  endforeach()
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
     add_test(NAME vpc_run_summary_counters
@@ -137,6 +170,15 @@ if(TARGET vpc_run)
                      "import json,sys; s=json.load(open(sys.argv[1])); c=s['solver_counters']; assert c['separated_solves'] >= s['steps'] > 0 and c['separated_fallbacks'] == 0 and c['coupled_holds'] == 0 and c['evaluations'] > 0, c"
                      ${_out52}/summary.json)
     set_tests_properties(vpc_run_summary_counters PROPERTIES FIXTURES_REQUIRED run_5_2)
+    # The list read back is the list the controller uses: the second run writes the same file,
+    # and its scenario.json holds the SRDF's pairs for west only.
+    add_test(NAME vpc_run_self_collision_round_trip
+             COMMAND ${Python3_EXECUTABLE} -c
+                     "import json,sys; a=open(sys.argv[1]).read(); b=open(sys.argv[2]).read(); assert a == b and a.count('<disable_collisions') > 5, (a, b); s=json.load(open(sys.argv[3])); w, e = s['arms']; assert w['srdf'] == sys.argv[1] and len(w['self_disabled']) == a.count('<disable_collisions') and e['self_disabled'] is None, s['arms']"
+                     ${_ur5}/self_collision_west.srdf ${_ur5}-srdf/self_collision_west.srdf
+                     ${_ur5}-srdf/scenario.json)
+    set_tests_properties(vpc_run_self_collision_round_trip
+                         PROPERTIES FIXTURES_REQUIRED "run_two_ur5;run_two_ur5_srdf")
   endif()
 endif()
 

@@ -45,6 +45,9 @@ TEST(Scenario, PaperFilesHaveThePapersValues) {
     EXPECT_EQ(sc.arms[1].camera_link, "l_camera_optical_frame");
     EXPECT_TRUE(std::filesystem::exists(sc.model_file));
     EXPECT_TRUE(std::filesystem::path(sc.model_file).is_absolute());
+    EXPECT_EQ(sc.arms[0].model_file, sc.model_file);
+    EXPECT_EQ(sc.arms[1].model_file, sc.model_file);
+    EXPECT_TRUE(sc.arms[0].model->at_origin() && sc.arms[1].model->at_origin());
     const vpc::VpcOptions& c = sc.controller;
     EXPECT_EQ(c.horizon, 5);
     EXPECT_DOUBLE_EQ(c.dt, 0.05);
@@ -53,6 +56,8 @@ TEST(Scenario, PaperFilesHaveThePapersValues) {
     EXPECT_EQ(c.image_min, Vec2(-4, -4));
     EXPECT_EQ(c.image_max, Vec2(4, 4));
     EXPECT_DOUBLE_EQ(c.d_min, 0.1);
+    // The paper's segments (Fig. 1): the figures' distances, not the PR2's shapes.
+    EXPECT_EQ(c.collision_model, vpc::CollisionModel::PaperSegments);
     EXPECT_TRUE(c.joint_limits && c.image_bounds && c.arm_distances && c.obstacle_distances &&
                 c.terminal);
     // Sections 5.2-5.5 take the library's defaults (with their two small cost terms, row
@@ -337,7 +342,15 @@ TEST(Scenario, JsonIsValidAndComplete) {
                           "\"center\": [0.79, -0.27, -0.08]",
                           "\"dof\": 7",
                           "\"model\": \"local_rk4\"",
-                          "\"depth\": \"desired\""}) {
+                          "\"depth\": \"desired\"",
+                          "\"packages\": {}",
+                          "\"robot\": \"pr2_arms\"",
+                          "\"camera_axes\": \"auto\"",
+                          "\"base_pose\": {\"xyz\": [0, 0, 0], \"rpy\": [0, 0, 0]}",
+                          "\"srdf\": null",
+                          "\"self_disabled\": null",
+                          "\"clearances\": []",
+                          "\"collision_model\": \"paper_segments\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
   // Continuous joints have no limits: null, never inf.
