@@ -40,6 +40,8 @@ obstacles: []
 # every row given to the solver), controlled with the global model and the real depth. Its steps
 # take 20-70 ms: a deadline of 1 s lets every solve end at the evaluation cap (60), so that the
 # comparison is the same on any machine.
+# The preset also models the links as the paper's segments (Fig. 1):
+# controller.collision_model = paper_segments.
 preset: paper_exact
 controller: {model: global, depth: real}
 solver: {max_time_s: 1.0}

@@ -39,6 +39,10 @@ obstacles: []
 # give) with the library's fast, convergent strategy and a 20 ms deadline per step
 # (docs/design.md). A scenario sets only what differs; `preset: paper_exact` gives the paper's
 # literal problem (its cost alone, every row given to the solver).
+# The links are the paper's segments between the joint origins (Fig. 1), as in its figures: the
+# distance rows keep them D_min apart and the ground truth measures them, not the PR2's collision
+# shapes (docs/scenarios.md, "Collision models").
+controller: {collision_model: paper_segments}
 
 # About 4 s at |dq| <= 0.2 rad/s (largest joint move pi/4 = 0.785 rad): 15 s leaves room.
 simulation: {duration: 15, convergence_tolerance: 1e-4, stop_when_converged: true}

@@ -42,5 +42,9 @@ obstacles:
     capsule: {center: [0.95, 0.0, -0.1], rpy: [0, 0, 0], radius: 0.02, length: 0.4}
 
 # The library's defaults (the paper's section 5 figures, the fast strategy, a 20 ms deadline).
+# The links are the paper's segments (Fig. 1), as the section 5 files: the capsules fitted to the
+# PR2's shapes of the two arms (each arm's chain holds the torso) are closer than d_min at q_init,
+# and the controller would find its first state infeasible (docs/scenarios.md, "Collision models").
+controller: {collision_model: paper_segments}
 # A fruit is held within 1e-3 (about 1 mm on the fruit at 1 m) for 0.5 s, then the next one is set.
 simulation: {duration: 60, convergence_tolerance: 1e-3, dwell_s: 0.5, stop_when_converged: true}
