@@ -113,8 +113,7 @@ std::string describe(const Violation& v) {
       what = "obstacle distance " + std::to_string(v.value) + " m < d_min";
       break;
     case ViolationKind::SelfDistance:
-      what = "distance between two links of an arm " + std::to_string(v.value) +
-             " m < self_d_min";
+      what = "distance between two links of an arm " + std::to_string(v.value) + " m < self_d_min";
       break;
     case ViolationKind::JointLimit:
       what = "joint beyond its limit by " + std::to_string(v.value) + " rad";
@@ -147,7 +146,7 @@ GroundTruth::GroundTruth(const std::vector<ArmModel<double>>& arms,
   for (std::size_t a = 0; a < arms.size(); ++a) {
     const ArmModel<double>& m = arms[a];
     models_.push_back(&m);
-    links.push_back(detail::arm_link_geometry(m, o));
+    links.push_back(vpc::detail::arm_link_geometry(m, o));
     const bool self = o.self_collision && o.collision_model != CollisionModel::PaperSegments;
     if (!self) {
       disabled.emplace_back();
@@ -159,7 +158,7 @@ GroundTruth::GroundTruth(const std::vector<ArmModel<double>>& arms,
     velocity_bound_.push_back(m.velocity_limits().cwiseMin(o.velocity_bound_first));
   }
   set_ = std::make_unique<DistanceSet>(models_, links, obstacles,
-                                       detail::distance_set_options(o, disabled));
+                                       vpc::detail::distance_set_options(o, disabled));
   if (has_shapes(arms)) {
     ShapeTruthOptions so;
     so.inter_arm = o.arm_distances;
@@ -221,13 +220,13 @@ CommandCheck GroundTruth::check_command(const std::vector<VecX>& dq, double t) c
   for (std::size_t a = 0; a < dq.size(); ++a) {
     const VecX& d = dq[a];
     const bool finite = d.allFinite();
-    const double m = !finite ? std::numeric_limits<double>::infinity()
+    const double m = !finite        ? std::numeric_limits<double>::infinity()
                      : d.size() > 0 ? d.cwiseAbs().maxCoeff()
                                     : 0.0;
     c.max_abs_dq = std::max(c.max_abs_dq, m);
     const bool sized = a < velocity_bound_.size() && velocity_bound_[a].size() == d.size();
-    const double over = !finite ? std::numeric_limits<double>::infinity()
-                        : !sized ? m - options_.velocity_bound_first
+    const double over = !finite        ? std::numeric_limits<double>::infinity()
+                        : !sized       ? m - options_.velocity_bound_first
                         : d.size() > 0 ? (d.cwiseAbs() - velocity_bound_[a]).maxCoeff()
                                        : -1.0;
     excess = std::max(excess, over);

@@ -4,6 +4,9 @@ if(TARGET vpc_app)
   vpc_add_test(test_scenario test_scenario.cpp test_scenario_errors.cpp test_scenario_robots.cpp
                test_scenario_clearances.cpp)
   target_link_libraries(test_scenario PRIVATE vpc_app)
+  if(VPC_UNITY_BUILD)  # one translation unit: the vpc headers are compiled once
+    set_target_properties(test_scenario PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
   target_compile_definitions(test_scenario
                              PRIVATE VPC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 endif()
@@ -187,6 +190,9 @@ endif()
 if(TARGET vpc_app)
   vpc_add_test(test_campaign test_campaign.cpp test_campaign_merge.cpp)
   target_link_libraries(test_campaign PRIVATE vpc_app)
+  if(VPC_UNITY_BUILD)  # one translation unit: the controller's headers are compiled once
+    set_target_properties(test_campaign PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
   target_compile_definitions(test_campaign
                              PRIVATE VPC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 endif()
