@@ -6,7 +6,14 @@ foreach(_src ${_vpc_examples})
   target_link_libraries(${_name} PRIVATE vpc::vpc vpc_warnings)
   target_compile_definitions(${_name} PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")
   if(VPC_BUILD_TESTS)
-    add_test(NAME example_${_name} COMMAND ${_name})
+    if(_name STREQUAL "06_your_own_robot")
+      # Two models/ur5.urdf arms, three goal pairs (one crossing), checked on the URDF's shapes.
+      # The 1 s deadline leaves every solve to its evaluation cap: the verdict does not depend
+      # on the machine's load.
+      add_test(NAME example_${_name} COMMAND ${_name} --pairs 3 --deadline 1 --min-converged 3)
+    else()
+      add_test(NAME example_${_name} COMMAND ${_name})
+    endif()
     set_tests_properties(example_${_name} PROPERTIES TIMEOUT 300)
   endif()
 endforeach()

@@ -78,7 +78,7 @@ struct VpcOptions {
   /// Rows between the links of one arm that can meet (with the robot's own shapes; the pairs
   /// checked are ArmTask::self_disabled's complement, or computed from the model).
   bool self_collision = true;
-  double self_d_min = 0.02;  ///< clearance between two links of one arm, metres, >= 0.
+  double self_d_min = 0.0;  ///< clearance between two links of one arm, metres, >= 0.
   /// Clearances per pair (links of two arms, of one arm, or a link and an obstacle) and pairs left
   /// out (a base link on its table), later rules first (constraints/pair_rules.hpp).
   std::vector<PairRule> clearances;

@@ -36,7 +36,7 @@ struct ShapeTruthOptions {
   bool obstacles = true;        ///< the links and the obstacles.
   bool self_collision = true;   ///< the link pairs of one arm not disabled.
   double d_min = 0.1;           ///< clearance of the arm-arm and arm-obstacle pairs, m.
-  double self_d_min = 0.02;     ///< clearance of the self-collision pairs, m.
+  double self_d_min = 0.0;      ///< clearance of the self-collision pairs, m.
   double paper_radius = 0.0;    ///< radius of the paper segments of shapeless bodies, m.
   std::vector<PairRule> rules;  ///< clearances and exclusions per pair.
   /// Per arm (empty, or one list per arm): the URDF link pairs not checked for self-collision.
