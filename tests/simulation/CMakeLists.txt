@@ -1,1 +1,1 @@
-vpc_add_tests(test_simulator.cpp test_fault_injection.cpp)
+vpc_add_tests(test_simulator.cpp test_fault_injection.cpp test_shape_model_loop.cpp)
