@@ -1,9 +1,7 @@
 // The NLopt adapter maps every outcome to a status and never throws (small problems with known
 // answers).
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -161,48 +159,92 @@ TEST(NloptSolver, NoTimeLeftIsMaxTimeWithoutAnEvaluation) {
   }
 }
 
-// Quadratic whose every evaluation takes at least `pause` (an expensive iteration).
+// A clock of the test's own: it stands still but where a problem advances it.
+struct TestClock {
+  double now = 0.0;
+  vpc::StepClock clock() {
+    return [this] { return now; };
+  }
+};
+
+// Quadratic whose every evaluation takes `pause` seconds on a test clock (an expensive iteration).
 struct SlowQuadratic : Quadratic {
-  std::chrono::microseconds pause{2000};
+  TestClock* clock = nullptr;
+  double pause = 2e-3;
   double objective(const double* x, double* g) {
-    std::this_thread::sleep_for(pause);
+    clock->now += pause;
     return Quadratic::objective(x, g);
   }
 };
 
-// NLopt checks its time limit only after an evaluation. The adapter keeps the last run's longest
-// iteration back from the next budget: with 2 ms or more per evaluation and a budget of that
-// iteration + 1 ms, NLopt gets 1 ms and stops after the first evaluation (given the whole budget
-// it would start a second one at 2 ms). A budget shorter than that iteration does not start; it
-// would halve a stretched iteration, but not this one, the only one measured (the floor,
-// IterationEstimate). A run measures it again, and one of two measurements, the lower, is the
-// floor.
-TEST(NloptSolver, EachRunKeepsTheLastRunsLongestIterationBack) {
+// A run reads the time on its deadline's clock, before each evaluation: with 2 ms per evaluation
+// and 5 ms to its deadline, it evaluates at 0, 2 and 4 ms and stops before the evaluation at 6 ms,
+// with MaxTime and the best point so far, on any machine. The longest time between two
+// evaluations is the iteration the next runs keep back: given that iteration + 1 ms, NLopt gets
+// 1 ms and stops after the first evaluation. A budget shorter than that iteration does not start,
+// however many runs skip it (IterationEstimate). A run measures it again, and of two
+// measurements the lower is the estimate.
+TEST(NloptSolver, ARunStopsAtItsClocksDeadlineAndKeepsTheLastRunsLongestIterationBack) {
+  TestClock t;
+  const vpc::StepClock clock = t.clock();
   SlowQuadratic p;
+  p.clock = &t;
   vpc::NloptSolver solver(2, 1, vpc::SolverOptions{});
   EXPECT_EQ(solver.iteration_s(), 0.0);
   std::vector<double> x = {0, 0};
-  const auto first = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
-  ASSERT_GE(first.evaluations, 2);
+  const auto first =
+      solver.solve(p, x, {-10, -10}, {10, 10}, vpc::Deadline{&clock, 5e-3, &clock}, 100);
+  EXPECT_EQ(first.status, vpc::SolverStatus::MaxTime);
+  EXPECT_EQ(first.evaluations, 3);
+  EXPECT_NEAR(first.time_s, 6e-3, 1e-12);  // the clock's time when the run stopped
+  EXPECT_LE(x[0] + x[1], 2.0 + 1e-9);    // a point it evaluated, feasible
   const double iteration = solver.iteration_s();
-  EXPECT_GE(iteration, 2e-3);
+  EXPECT_NEAR(iteration, 2e-3, 1e-12);
   x = {0, 0};
-  const auto second = solver.solve(p, x, {-10, -10}, {10, 10}, iteration + 1e-3);
+  const auto second =
+      solver.solve(p, x, {-10, -10}, {10, 10}, vpc::Deadline{&clock, t.now + 3e-3, &clock}, 100);
   EXPECT_EQ(second.status, vpc::SolverStatus::MaxTime);
   EXPECT_EQ(second.evaluations, 1);
   for (int i = 0; i < 3; ++i) {
-    const auto skipped = solver.solve(p, x, {-10, -10}, {10, 10}, 0.5 * solver.iteration_s());
+    const auto skipped =
+        solver.solve(p, x, {-10, -10}, {10, 10}, vpc::Deadline{&clock, t.now + 1e-3, &clock}, 100);
     EXPECT_EQ(skipped.status, vpc::SolverStatus::MaxTime);
     EXPECT_EQ(skipped.evaluations, 0);
   }
   EXPECT_EQ(solver.iteration_s(), iteration);
   EXPECT_TRUE(solver.fits(solver.iteration_s(), 1));  // a caller's check before a run
   EXPECT_FALSE(solver.fits(0.5 * solver.iteration_s(), 1));
-  p.pause = std::chrono::microseconds(0);
+  p.pause = 1e-4;
   x = {0, 0};
-  const auto third = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
-  ASSERT_GE(third.evaluations, 2);
-  EXPECT_LT(solver.iteration_s(), 1e-3);
+  const auto third =
+      solver.solve(p, x, {-10, -10}, {10, 10}, vpc::Deadline{&clock, t.now + kBudget, &clock}, 100);
+  ASSERT_EQ(third.status, vpc::SolverStatus::Converged);
+  EXPECT_NEAR(solver.iteration_s(), 1e-4, 1e-12);  // the lower of the two measured
+}
+
+// The evaluation cap of a run is the lower of its argument and SolverOptions::max_evaluations; a
+// cap below one returns at once with MaxEvaluations, the point untouched. A run stopped by it
+// ends at the same point whatever the clock says.
+TEST(NloptSolver, AnEvaluationCapStopsARunAtTheSamePointOnAnyClock) {
+  Quadratic p;
+  vpc::SolverOptions o;
+  o.max_evaluations = 2;
+  vpc::NloptSolver solver(2, 1, o);
+  std::vector<double> x = {3, 4};
+  const auto none = solver.solve(p, x, {-10, -10}, {10, 10}, vpc::Deadline{}.in(kBudget), 0);
+  EXPECT_EQ(none.status, vpc::SolverStatus::MaxEvaluations);
+  EXPECT_EQ(none.evaluations, 0);
+  EXPECT_EQ(x, (std::vector<double>{3, 4}));
+  const auto capped = solver.solve(p, x, {-10, -10}, {10, 10}, vpc::Deadline{}.in(kBudget), 50);
+  EXPECT_EQ(capped.status, vpc::SolverStatus::MaxEvaluations);
+  EXPECT_EQ(capped.evaluations, 2);
+  TestClock t;
+  const vpc::StepClock clock = t.clock();
+  vpc::NloptSolver other(2, 1, o);
+  std::vector<double> y = {3, 4};
+  const auto again = other.solve(p, y, {-10, -10}, {10, 10}, vpc::Deadline{&clock, kBudget}, 50);
+  EXPECT_EQ(again.evaluations, 2);
+  EXPECT_EQ(x, y);
 }
 
 // Quadratic's row repeated `k` times: the same problem, with more rows.
@@ -234,16 +276,28 @@ TEST(NloptSolver, TheIterationKeptBackGrowsWithTheRowsAndAnAssumedOneCountsBefor
   const auto skipped = solver.solve(p, x, {-10, -10}, {10, 10}, 1.5e-3);  // 1 row would start
   EXPECT_EQ(skipped.status, vpc::SolverStatus::MaxTime);
   EXPECT_EQ(skipped.evaluations, 0);
-  const auto run = solver.solve(p, x, {-10, -10}, {10, 10}, kBudget);
+  TestClock t;
+  const vpc::StepClock clock = t.clock();
+  SlowQuadratic timed;  // 1 ms per evaluation on the test clock, 6 rows as p
+  timed.clock = &t;
+  timed.pause = 1e-3;
+  struct Timed6 : RepeatedRows {
+    SlowQuadratic* q = nullptr;
+    double objective(const double* x, double* g) { return q->objective(x, g); }
+  } run6;
+  run6.k = 6;
+  run6.q = &timed;
+  const auto run =
+      solver.solve(run6, x, {-10, -10}, {10, 10}, vpc::Deadline{&clock, kBudget, &clock}, 60);
   ASSERT_EQ(run.status, vpc::SolverStatus::Converged) << run.nlopt_code;
   EXPECT_NEAR(x[0], 0.5, 1e-6);
   const double measured = solver.iteration_s();
-  EXPECT_GT(measured, 0.0);
+  EXPECT_NEAR(measured, 1e-3, 1e-12);
   solver.assume_iteration(1.0, 1);
   EXPECT_EQ(solver.iteration_s(), measured);
   EXPECT_DOUBLE_EQ(solver.iteration_s(6), measured);  // measured with 6 rows
   EXPECT_DOUBLE_EQ(solver.iteration_s(16), measured * 20.0 / 10.0);
-  solver.skip();  // a caller's run that did not start: down to the floor, the measurement
+  solver.skip();  // a caller's run that did not start: a measured estimate stays
   EXPECT_DOUBLE_EQ(solver.iteration_s(), measured);
 }
 

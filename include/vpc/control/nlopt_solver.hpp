@@ -9,7 +9,6 @@
 #pragma once
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <string>
@@ -17,6 +16,7 @@
 
 #include <nlopt.h>
 
+#include <vpc/control/step_clock.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/detail/iteration_estimate.hpp>
@@ -27,7 +27,7 @@ namespace vpc {
 enum class SolverStatus {
   Converged,  ///< NLOPT_SUCCESS, FTOL/XTOL/STOPVAL reached: a local optimum (check feasibility).
   MaxEvaluations,    ///< NLOPT_MAXEVAL_REACHED: the evaluation cap stopped the run.
-  MaxTime,           ///< NLOPT_MAXTIME_REACHED: the time budget stopped the run.
+  MaxTime,           ///< the time budget stopped the run (its clock passed the run's end).
   RoundoffLimited,   ///< NLOPT_ROUNDOFF_LIMITED: no further progress in floating point; SLSQP
                      ///< gives it for singular subproblems, e.g. incompatible linearised
                      ///< constraints.
@@ -61,7 +61,7 @@ inline const char* to_string(SolverStatus s) {
 }
 
 /// Options of one NLopt run. Tolerances are on the problem's own (scaled) quantities; the time
-/// budget of a run is an argument of NloptSolver::solve().
+/// budget of a run and a lower cap on its evaluations are arguments of NloptSolver::solve().
 struct SolverOptions {
   nlopt_algorithm algorithm = NLOPT_LD_SLSQP;  ///< a gradient-based algorithm accepting inequality
                                                ///< constraints: LD_SLSQP, LD_MMA or LD_CCSAQ.
@@ -115,21 +115,20 @@ class NloptSolver {
 
   unsigned variables() const { return n_; }
   unsigned rows() const { return m_; }
-  /// One iteration's time, seconds, for the rows of the run that measured it: see
+  /// One iteration's time, seconds, for the rows of the run that measured it last: see
   /// iteration_s(rows); 0 before any run has measured one and none was assumed.
   double iteration_s() const { return iteration_.seconds(); }
   /// @brief The time of one iteration of a run with `rows` rows, kept back from its budget
-  /// (detail::IterationEstimate): the last run's longest time between two evaluations, scaled
-  /// up by the rows of SLSQP's least-squares subproblem (the rows and the 2n bound rows it
-  /// keeps) where they are more, halved by each run that did not start since (skip()), and
-  /// never below the lower median of the last 8 runs' measurements.
+  /// (detail::IterationEstimate): the lower median of the last 8 runs' longest times between two
+  /// evaluations (Deadline::work_now(): the thread's CPU time unless a caller gives a clock), each
+  /// scaled up by the rows of SLSQP's least-squares subproblem (the rows and the 2n bound rows it
+  /// keeps) where they are more; before any run, the assumed one (assume_iteration()).
   double iteration_s(unsigned rows) const { return iteration_.seconds(rows); }
   /// Whether one iteration of a run with `rows` rows fits in `seconds`.
   bool fits(double seconds, unsigned rows) const { return iteration_s(rows) <= seconds; }
   /// A run that does not start because its iteration does not fit (solve() with too short a
-  /// budget, or a caller's fits() check): halves the last measurement, down to the median of
-  /// the recent ones, so that an iteration stretched by the machine's load is soon forgotten
-  /// while a run of skips does not wear the estimate away.
+  /// budget, or a caller's fits() check): halves an assumed iteration, so that a guess too long
+  /// for the time left delays the first run and never keeps it from starting.
   void skip() { iteration_.skip(); }
   /// @brief Before any run has measured an iteration: one of `seconds` with `rows` rows, the
   /// caller's estimate (from a smaller problem's solver, for instance), so that the first run
@@ -138,20 +137,46 @@ class NloptSolver {
   const SolverOptions& options() const { return options_; }
 
   /// @brief Runs the solver from x (overwritten with the returned point) within [lower, upper],
-  /// within max_time_s seconds. NLopt checks its time limit only after each evaluation, so a run
-  /// would end up to one iteration past it: NLopt is given max_time_s less iteration_s(rows) for
-  /// the problem's rows, and a run ends past max_time_s only where an iteration takes longer
-  /// than that. Never throws: every outcome is a status; a budget not longer than that (or not
-  /// > 0) returns x unchanged with MaxTime and no evaluation, and counts as a skip().
+  /// within max_time_s seconds of std::chrono::steady_clock and options().max_evaluations
+  /// evaluations: solve(problem, x, lower, upper, Deadline{}.in(max_time_s),
+  /// options().max_evaluations).
   template <typename Problem>
   SolverOutcome solve(Problem& problem,
                       std::vector<double>& x,
                       const std::vector<double>& lower,
                       const std::vector<double>& upper,
                       double max_time_s) {
+    return solve(problem, x, lower, upper, Deadline{}.in(max_time_s), options_.max_evaluations);
+  }
+
+  /// @brief Runs the solver from x (overwritten with the returned point: the best one NLopt
+  /// found) within [lower, upper], until `deadline` on its clock and for at most
+  /// `max_evaluations` objective evaluations (and options().max_evaluations). The run reads the
+  /// time on the deadline's clock before each evaluation and stops before any evaluation that
+  /// would start past the end of its budget, so a run ends past that end by at most one
+  /// subproblem; its budget is the time left less iteration_s(rows) for the problem's rows, so a
+  /// run ends past the deadline only where an iteration takes longer than that. A run stopped by
+  /// the evaluation cap ends at the same point on any machine and under any load. Never throws:
+  /// every outcome is a status; a time budget not longer than one iteration (or not > 0) returns
+  /// x unchanged with MaxTime and no evaluation, and counts as a skip(); a cap < 1 returns x
+  /// unchanged with MaxEvaluations.
+  template <typename Problem>
+  SolverOutcome solve(Problem& problem,
+                      std::vector<double>& x,
+                      const std::vector<double>& lower,
+                      const std::vector<double>& upper,
+                      const Deadline& deadline,
+                      int max_evaluations) {
     SolverOutcome out;
     const unsigned m = static_cast<unsigned>(problem.rows());
-    const double budget = max_time_s - iteration_s(m);
+    const int cap = std::min(max_evaluations, options_.max_evaluations);
+    if (cap < 1) {
+      out.status = SolverStatus::MaxEvaluations;
+      out.nlopt_code = NLOPT_MAXEVAL_REACHED;
+      return out;
+    }
+    const double start = deadline.now();
+    const double budget = (deadline.at - start) - iteration_s(m);
     if (!(budget > 0)) {
       skip();
       out.status = SolverStatus::MaxTime;
@@ -161,8 +186,9 @@ class NloptSolver {
     Context<Problem> ctx;
     ctx.problem = &problem;
     ctx.solver = this;
-    const auto start = std::chrono::steady_clock::now();
-    nlopt_result rc = configure(lower, upper, budget);
+    ctx.clock = deadline;
+    ctx.end = start + budget;
+    nlopt_result rc = configure(lower, upper, cap);
     if (rc > 0) rc = nlopt_set_min_objective(opt_, &Context<Problem>::objective, &ctx);
     if (rc > 0 && m > m_) rc = NLOPT_INVALID_ARGS;  // more rows than the solver was built for
     if (rc > 0 && m > 0) {
@@ -172,13 +198,14 @@ class NloptSolver {
     double f = HUGE_VAL;
     if (rc > 0) rc = nlopt_optimize(opt_, x.data(), &f);
     nlopt_remove_inequality_constraints(opt_);
-    out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.time_s = deadline.now() - start;
     out.nlopt_code = static_cast<int>(rc);
     out.f = f;
     out.evaluations = ctx.evaluations;
     if (ctx.evaluations >= 2) iteration_.measure(ctx.longest_gap_s, m);
     out.message = ctx.error;
-    out.status = map(rc, !ctx.error.empty());
+    out.status =
+        ctx.timed_out && ctx.error.empty() ? SolverStatus::MaxTime : map(rc, !ctx.error.empty());
     return out;
   }
 
@@ -187,10 +214,13 @@ class NloptSolver {
   struct Context {
     Problem* problem = nullptr;
     NloptSolver* solver = nullptr;
+    Deadline clock;    // the clock the run reads
+    double end = 0.0;  // the clock's time at which the run's budget ends
+    bool timed_out = false;
     int evaluations = 0;
     std::string error;
-    std::chrono::steady_clock::time_point last;  // the last evaluation's start
-    double longest_gap_s = 0.0;                  // between two evaluations' starts
+    double last = 0.0;           // the last evaluation's start, on Deadline::work_now()
+    double longest_gap_s = 0.0;  // between two evaluations' starts
 
     void fail(const std::string& what) {
       if (error.empty()) error = what;
@@ -198,12 +228,17 @@ class NloptSolver {
     }
     static double objective(unsigned, const double* x, double* grad, void* data) {
       auto* self = static_cast<Context*>(data);
-      const auto now = std::chrono::steady_clock::now();
-      if (self->evaluations++ > 0) {
-        self->longest_gap_s =
-            std::max(self->longest_gap_s, std::chrono::duration<double>(now - self->last).count());
+      const double now = self->clock.now();
+      if (!(now < self->end)) {  // the budget is spent: stop before evaluating (NLopt keeps its
+        self->timed_out = true;  // best point so far)
+        nlopt_force_stop(self->solver->opt_);
+        return HUGE_VAL;
       }
-      self->last = now;
+      const double work = self->clock.work_now();
+      if (self->evaluations++ > 0) {
+        self->longest_gap_s = std::max(self->longest_gap_s, work - self->last);
+      }
+      self->last = work;
       try {
         const double f = self->problem->objective(x, grad);
         if (!std::isfinite(f)) {
@@ -242,17 +277,19 @@ class NloptSolver {
     }
   };
 
+  // The bounds, the evaluation cap and the tolerances of a run; no NLopt time limit (NLopt reads
+  // the machine's clock, the run reads its deadline's clock).
   nlopt_result configure(const std::vector<double>& lower,
                          const std::vector<double>& upper,
-                         double max_time_s) {
+                         int max_evaluations) {
     nlopt_result rc = NLOPT_SUCCESS;
     auto chain = [&rc](nlopt_result r) {
       if (rc > 0) rc = r;
     };
     chain(nlopt_set_lower_bounds(opt_, lower.data()));
     chain(nlopt_set_upper_bounds(opt_, upper.data()));
-    chain(nlopt_set_maxtime(opt_, max_time_s));
-    chain(nlopt_set_maxeval(opt_, options_.max_evaluations));
+    chain(nlopt_set_maxtime(opt_, 0.0));
+    chain(nlopt_set_maxeval(opt_, max_evaluations));
     chain(nlopt_set_ftol_rel(opt_, options_.ftol_rel));
     chain(nlopt_set_ftol_abs(opt_, options_.ftol_abs));
     chain(nlopt_set_xtol_rel(opt_, options_.xtol_rel));

@@ -1,7 +1,6 @@
 /// @file
 /// @brief How long one SLSQP iteration of a solver takes, kept from run to run (internal): the
-/// time NloptSolver keeps back from a run's budget, since NLopt checks its time limit only
-/// between iterations.
+/// time NloptSolver keeps back from a run's budget, since a run stops only between evaluations.
 #pragma once
 
 #include <algorithm>
@@ -18,12 +17,14 @@ namespace detail {
 /// (the rows and the 2n bound rows it keeps), whose dense algebra grows with them, and only
 /// upwards: a run with fewer rows keeps the callbacks' cost.
 ///
-/// State: the last measurement (`last_s_`, `last_rows_`), which a run that did not start
-/// (skip()) halves, so that an iteration stretched by the machine's load is soon forgotten; and
-/// the last kWindow measurements (`window_`), whose lower median is a floor the halving stops
-/// at. The floor is what keeps an estimate from wearing away over steps that skip a solver in a
-/// row: an iteration that typically takes longer than the time left is not started. Before any
-/// measurement, an assumed value (assume()) stands for both.
+/// State: the last kWindow measurements (`window_`, a ring), whose lower median, each scaled to
+/// the rows asked for, is the estimate: up to half the window stretched (an iteration the
+/// machine's load or a page fault delayed, a test clock that jumped) does not raise it, and an
+/// iteration that typically takes longer than the time left is not started, however many runs
+/// skip it. Before any measurement, an assumed value (assume(), `assumed_s_`) stands for it, and
+/// each run that does not start (skip()) halves it: a guess that does not fit (one scaled from
+/// an iteration the load stretched, say) delays the first run by a few steps, and never keeps it
+/// from starting.
 class IterationEstimate {
  public:
   static constexpr std::size_t kWindow = 8;
@@ -31,36 +32,36 @@ class IterationEstimate {
   explicit IterationEstimate(unsigned variables) : bound_rows_(2.0 * variables) {}
 
   /// Whether a run has measured an iteration, or one was assumed.
-  bool known() const { return count_ > 0; }
+  bool known() const { return count_ > 0 || assumed_s_ > 0; }
 
-  /// One iteration of a run with `rows` rows, seconds (0 while not known()): the last
-  /// measurement, halved by the skips since, but not below the lower median of the window.
+  /// One iteration of a run with `rows` rows, seconds: the lower median of the window's
+  /// measurements, each scaled to `rows`; before any, the assumed value scaled likewise (0 while
+  /// not known()).
   double seconds(unsigned rows) const {
-    return std::max(scaled(last_s_, last_rows_, rows), floor(rows));
+    return count_ > 0 ? median(rows) : scaled(assumed_s_, assumed_rows_, rows);
   }
-  /// The same for the rows of the last measurement.
-  double seconds() const { return seconds(last_rows_); }
+  /// The same for the rows of the last measurement (or of the assumed value).
+  double seconds() const {
+    return seconds(count_ > 0 ? window_[(next_ + kWindow - 1) % kWindow].rows : assumed_rows_);
+  }
 
   /// A run's longest time between two evaluations, with its rows. Replaces an assumed value.
   void measure(double seconds, unsigned rows) {
-    if (assumed_) count_ = next_ = 0;
-    assumed_ = false;
-    last_s_ = seconds;
-    last_rows_ = rows;
     window_[next_] = {seconds, rows};
     next_ = (next_ + 1) % kWindow;
     count_ = std::min(count_ + 1, kWindow);
+    assumed_s_ = 0.0;
   }
   /// Before any measurement: the caller's estimate (from a smaller problem's solver, for
   /// instance). Does nothing once one is known, or for a value not > 0.
   void assume(double seconds, unsigned rows) {
     if (known() || !(seconds > 0)) return;
-    measure(seconds, rows);
-    assumed_ = true;
+    assumed_s_ = seconds;
+    assumed_rows_ = rows;
   }
-  /// A run that did not start because its iteration did not fit: halves the last measurement,
-  /// down to the floor.
-  void skip() { last_s_ *= 0.5; }
+  /// A run that did not start because its iteration did not fit: halves an assumed value (a
+  /// measured estimate stays: it is what such iterations take).
+  void skip() { assumed_s_ *= 0.5; }
 
  private:
   struct Sample {
@@ -73,10 +74,8 @@ class IterationEstimate {
     return seconds * std::max(1.0, now / then);
   }
 
-  // The lower median of the window's measurements, each scaled to `rows`: one or two
-  // iterations stretched by the machine's load in the window do not raise it.
-  double floor(unsigned rows) const {
-    if (count_ == 0) return 0.0;
+  // The lower median of the window's measurements, each scaled to `rows`.
+  double median(unsigned rows) const {
     std::array<double, kWindow> v{};
     for (std::size_t i = 0; i < count_; ++i) {
       v[i] = scaled(window_[i].seconds, window_[i].rows, rows);
@@ -88,12 +87,11 @@ class IterationEstimate {
   }
 
   double bound_rows_;                     // 2n: the bound rows SLSQP's subproblem keeps
-  double last_s_ = 0.0;                   // the last measurement, halved by each skip() since
-  unsigned last_rows_ = 0;                // its rows
   std::array<Sample, kWindow> window_{};  // the last kWindow measurements (a ring)
   std::size_t next_ = 0;                  // where the next measurement goes in the ring
   std::size_t count_ = 0;                 // measurements in the ring
-  bool assumed_ = false;                  // the one value known is assume()'s
+  double assumed_s_ = 0.0;                // assume()'s value, halved by each skip() since
+  unsigned assumed_rows_ = 0;             // its rows
 };
 
 }  // namespace detail
