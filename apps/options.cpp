@@ -46,6 +46,7 @@ const std::vector<std::string>& constraint_keys() {
 
 const std::vector<std::string>& solver_keys() {
   static const std::vector<std::string> keys = {"algorithm",
+                                                "max_step_evaluations",
                                                 "max_time_s",
                                                 "max_evaluations",
                                                 "ftol_rel",
@@ -64,7 +65,8 @@ const std::vector<std::string>& solver_keys() {
                                                 "screening_box",
                                                 "arms",
                                                 "target_motion",
-                                                "target_motion_gain"};
+                                                "target_motion_gain",
+                                                "stall_escape"};
   return keys;
 }
 
@@ -159,6 +161,10 @@ ControllerOptions read_solver(const detail::Reader& r, const YAML::Node& n, Cont
         r.choice(n["algorithm"], child_path(p, "algorithm"), {"slsqp", "mma", "ccsaq"});
     o.algorithm = a == "slsqp" ? NLOPT_LD_SLSQP : a == "mma" ? NLOPT_LD_MMA : NLOPT_LD_CCSAQ;
   }
+  if (n["max_step_evaluations"].IsDefined()) {
+    s.max_step_evaluations = static_cast<int>(r.integer(
+        n["max_step_evaluations"], child_path(p, "max_step_evaluations"), 1, 100000000));
+  }
   s.max_time_s = r.number_or(n, p, "max_time_s", s.max_time_s, is_positive, "> 0 s");
   if (n["max_evaluations"].IsDefined()) {
     o.max_evaluations = static_cast<int>(
@@ -249,6 +255,11 @@ ControllerOptions read_solver(const detail::Reader& r, const YAML::Node& n, Cont
     }
     s.target_motion.reset();
   }
+  if (!r.boolean_or(n, p, "stall_escape", s.stall_escape.has_value())) {
+    s.stall_escape.reset();
+  } else if (!s.stall_escape) {
+    s.stall_escape = StallEscape{};
+  }
   return s;
 }
 
@@ -330,6 +341,7 @@ void write_solver(JsonWriter& w, const std::string& key, const ControllerOptions
   w.key(key);
   w.begin_object();
   w.member("algorithm", algorithm_name(o.algorithm));
+  w.member("max_step_evaluations", s.max_step_evaluations);
   w.member("max_time_s", s.max_time_s);
   w.member("max_evaluations", o.max_evaluations);
   w.member("ftol_rel", o.ftol_rel);
@@ -355,6 +367,7 @@ void write_solver(JsonWriter& w, const std::string& key, const ControllerOptions
   w.member("arms", arms_name(st.arms));
   w.member("target_motion", s.target_motion.has_value());
   if (s.target_motion) w.member("target_motion_gain", s.target_motion->gain);
+  w.member("stall_escape", s.stall_escape.has_value());
   w.end_object();
 }
 

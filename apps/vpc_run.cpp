@@ -203,6 +203,7 @@ struct Totals {
   std::vector<double> solve_ms;       ///< per controller step.
   long evaluations = 0;
   std::map<std::string, int> status_counts;
+  long stuck_steps = 0;           ///< steps after which the loop was stuck (StepResult::stuck).
   double max_image_excess = 0.0;  ///< largest measured feature beyond the image bounds.
 };
 
@@ -297,8 +298,12 @@ std::string summary_json(const vpc::app::Scenario& sc,
     w.member("separated_fallbacks", counters->separated_fallbacks);
     w.member("in_turn_solves", counters->in_turn_solves);
     w.member("coupled_holds", counters->coupled_holds);
+    w.member("stalls", counters->stalls);
+    w.member("escape_steps", counters->escape_steps);
   }
   w.end_object();
+  // Steps after which the loop was stuck pressed against a constraint (StepResult::stuck).
+  w.member("stuck_steps", totals.stuck_steps);
   w.key("status_counts");
   w.begin_object(Layout::Inline);
   for (const auto& [k, v] : totals.status_counts) w.member(k, v);
@@ -394,6 +399,7 @@ int run(const Args& args) {
     totals.solve_ms.push_back(1e3 * r.solve_time_s);
     totals.evaluations += r.evaluations;
     ++totals.status_counts[vpc::to_string(r.status)];
+    totals.stuck_steps += r.stuck ? 1 : 0;
     if (comparison) comparison->record(r);
     const int k = static_cast<int>(std::lround(r.t / o.dt));
     if (!args.quiet && k % static_cast<int>(std::lround(1.0 / o.dt)) == 0) {

@@ -1,6 +1,7 @@
 /// @file
-/// @brief The controller's options: the deadline of a step, then the solver strategy, each lever
-/// with the options only it has, and the preset of the paper's literal problem.
+/// @brief The controller's options: the budget and deadline of a step, then the solver strategy,
+/// each lever with the options only it has, the stall escape, and the preset of the paper's
+/// literal problem.
 ///
 /// ControllerOptions{} with VpcOptions{} is the fast, convergent controller behind the project's
 /// section 5 results (docs/design.md says what each lever buys). vpc::paper_exact() gives the
@@ -85,11 +86,35 @@ struct TargetMotion {
   double gain = 0.5;  ///< alpha in (0, 1]: d += alpha (s - s_predicted) / T_s at each step.
 };
 
+/// @brief Detecting a loop that has stalled pressed against a constraint, and escaping it.
+///
+/// A loop has stalled where, over `window` consecutive steps, each plan held a joint-limit or
+/// distance row active (eq. 14, 16) and the measured image error (the sum over the arms of
+/// |s - s*|^2) fell by less than `min_decrease`: the arms are held in a configuration from which
+/// no plan of the horizon improves on standing still (StepResult::stuck). The escape adds the
+/// limit-push term (VpcProblem::set_limit_push()) to the cost, which moves the joints pressed at
+/// their limits `push_margin` back inside them, so that the arms reach their goals through their
+/// redundancy; it lasts until the error is below `release` times its value at the stall, or
+/// for `max_periods`.
+struct StallEscape {
+  int window = 20;             ///< periods over which the error must fall, >= 1.
+  double min_decrease = 0.05;  ///< the fraction by which it must fall, in (0, 1).
+  double release = 0.5;        ///< the escape ends below this times the error at the stall, (0, 1).
+  int max_periods = 600;       ///< the escape's longest duration, periods, >= 1.
+  double push_weight = 1e-5;   ///< w of the limit-push term while escaping, > 0.
+  double push_margin = 0.5;    ///< its margin inside the joint limits (rad or m), > 0.
+};
+
 /// Options of VpcController beyond the problem's.
 struct ControllerOptions {
+  /// The budget of one whole step, in objective evaluations over all its NLopt runs (>= 1): it
+  /// ends a step at the same point on any machine (each run also stops at
+  /// solver.max_evaluations). The deadline max_time_s is the safety net.
+  int max_step_evaluations = 40;
   double max_time_s = 0.02;  ///< deadline of one whole step (every solve, the re-check, the
-                             ///< fallback), seconds, > 0; each solver run keeps one iteration
-                             ///< back from it (NloptSolver::iteration_s()).
+                             ///< fallback), seconds on the controller's clock
+                             ///< (VpcController::set_clock()), > 0; each solver run keeps one
+                             ///< iteration back from it (NloptSolver::iteration_s()).
   double feasibility_tolerance = 1e-6;  ///< largest violation accepted at the re-check, natural
                                         ///< units, >= 0.
   std::optional<TargetMotion> target_motion;  ///< nullopt: the targets are taken as static.
@@ -105,6 +130,7 @@ struct ControllerOptions {
   int outlier_reacquire_periods = 10;
   SolverStrategy strategy;  ///< the levers.
   SolverOptions solver;     ///< NLopt algorithm, evaluation cap of each run, tolerances.
+  std::optional<StallEscape> stall_escape = StallEscape{};  ///< nullopt: no stall detection.
 };
 
 /// A whole configuration: the problem's options and the controller's.
@@ -148,6 +174,30 @@ inline void validate(const ControllerOptions& o) {
   VPC_CHECK(o.solver.max_evaluations > 0, w,
             "solver.max_evaluations = " + std::to_string(o.solver.max_evaluations) +
                 "; expected > 0 (60 by default)");
+  VPC_CHECK(o.max_step_evaluations > 0, w,
+            "max_step_evaluations = " + std::to_string(o.max_step_evaluations) +
+                "; expected >= 1 evaluations per step (40 by default)");
+  if (o.stall_escape) {
+    const StallEscape& e = *o.stall_escape;
+    VPC_CHECK(e.window >= 1, w,
+              "stall_escape.window = " + std::to_string(e.window) +
+                  "; expected >= 1 periods (20 by default)");
+    VPC_CHECK(e.min_decrease > 0 && e.min_decrease < 1, w,
+              "stall_escape.min_decrease = " + to_text(e.min_decrease) +
+                  "; expected a fraction in (0, 1) (0.05 by default)");
+    VPC_CHECK(e.release > 0 && e.release < 1, w,
+              "stall_escape.release = " + to_text(e.release) +
+                  "; expected a fraction in (0, 1) (0.5 by default)");
+    VPC_CHECK(e.max_periods >= 1, w,
+              "stall_escape.max_periods = " + std::to_string(e.max_periods) +
+                  "; expected >= 1 periods (600 by default)");
+    VPC_CHECK(std::isfinite(e.push_weight) && e.push_weight > 0, w,
+              "stall_escape.push_weight = " + to_text(e.push_weight) +
+                  "; expected a finite weight > 0 (1e-5 by default)");
+    VPC_CHECK(std::isfinite(e.push_margin) && e.push_margin > 0, w,
+              "stall_escape.push_margin = " + to_text(e.push_margin) +
+                  "; expected a finite margin > 0 (rad or m, 0.5 by default)");
+  }
   VPC_CHECK(!o.target_motion || (o.target_motion->gain > 0 && o.target_motion->gain <= 1), w,
             "target_motion.gain = " + to_text(o.target_motion ? o.target_motion->gain : 0.0) +
                 "; expected a value in (0, 1] (0.5 by default)");

@@ -107,7 +107,10 @@ struct StepResult {
                          ///< `coupled` with one arm's cost under 1 % of another's (an arm idle
                          ///< at its goal): the next step solves the whole problem, not the arms
                          ///< in turn (ArmSplit::InTurn).
-  double solve_time_s = 0.0;                           ///< wall time of the step.
+  bool stuck = false;    ///< the loop has stalled pressed against d_min or a joint limit, or is
+                         ///< escaping such a stall (ControllerOptions::stall_escape): the next
+                         ///< step solves with the escape's term in the cost.
+  double solve_time_s = 0.0;  ///< time of the step on the controller's clock (wall time).
   SolverStatus solver_status = SolverStatus::Failure;  ///< the last NLopt run's status.
   int nlopt_code = 0;                                  ///< its raw return code.
   std::string message;                                 ///< explanation of a non-Solved status.

@@ -10,7 +10,6 @@
 #pragma once
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -20,14 +19,17 @@
 
 #include <vpc/control/controller_options.hpp>
 #include <vpc/control/resolved_rate.hpp>
+#include <vpc/control/step_clock.hpp>
 #include <vpc/control/step_result.hpp>
 #include <vpc/control/vpc_problem.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/detail/admissible.hpp>
+#include <vpc/detail/cold_start.hpp>
 #include <vpc/detail/latency.hpp>
 #include <vpc/detail/measurement_check.hpp>
 #include <vpc/detail/recheck.hpp>
+#include <vpc/detail/stall_watch.hpp>
 #include <vpc/detail/step_solver.hpp>
 #include <vpc/detail/vision_faults.hpp>
 
@@ -41,8 +43,13 @@ namespace vpc {
 /// one (which route the next step takes, detail/step_solver.hpp), which arms have a new target
 /// since it was made (they start cold), the strategy's counters, the features the model predicts
 /// for the next period (for unseen points and the target-motion estimate), each target's periods
-/// without a usable point and the last commands (for late measurements). Everything else is work
+/// without a usable point and the last commands (for late measurements), the stall watch
+/// (detail/stall_watch.hpp) and the clock the deadline is read on. Everything else is work
 /// space, sized at construction, so that a step after the first allocates nothing in vpc.
+///
+/// Movable, not copyable: the problem, which the solvers refer to, lives on the heap, so that a
+/// controller moved into an optional, a growing vector or by assignment steps exactly as the
+/// original would have. A moved-from controller may only be assigned to or destroyed.
 class VpcController {
  public:
   /// @throws vpc::InvalidArgument for bad options or tasks, naming the field.
@@ -50,20 +57,22 @@ class VpcController {
                 std::vector<Obstacle> obstacles,
                 const VpcOptions& options = {},
                 const ControllerOptions& controller = {})
-      : problem_(std::move(tasks), std::move(obstacles), options),
+      : problem_(std::make_unique<VpcProblem>(std::move(tasks), std::move(obstacles), options)),
         options_((detail::validate(controller), controller)),
-        n_(problem_.variables()),
+        n_(problem_->variables()),
         x_(VecX::Zero(n_)),
         x0_(VecX::Zero(n_)),
         x2_(VecX::Zero(n_)),
         plan_(VecX::Zero(n_)),
         candidate_(VecX::Zero(n_)),
-        fresh_(static_cast<std::size_t>(problem_.arms()), 1),
-        trusted_(static_cast<std::size_t>(problem_.arms()), 0),
-        vision_(problem_.arms()) {
-    solver_ = std::make_unique<detail::StepSolver>(problem_, options_, counters_);
-    for (Index a = 0; a < problem_.arms(); ++a) {
-      const ArmTask& t = problem_.task(a);
+        fresh_(static_cast<std::size_t>(problem_->arms()), 1),
+        trusted_(static_cast<std::size_t>(problem_->arms()), 0),
+        cold_(static_cast<std::size_t>(problem_->arms()), 0),
+        vision_(problem_->arms()),
+        stall_(options_.stall_escape ? options_.stall_escape->window : 0) {
+    solver_ = std::make_unique<detail::StepSolver>(*problem_, options_);
+    for (Index a = 0; a < problem_->arms(); ++a) {
+      const ArmTask& t = problem_->task(a);
       rates_.push_back(std::make_unique<ResolvedRate>(t.model, t.s_star.size() / 2));
       history_.push_back(std::make_unique<detail::CommandHistory>(t.model, t.s_star.size() / 2));
       late_.push_back(t.s_star);
@@ -83,14 +92,21 @@ class VpcController {
                       configuration.problem,
                       configuration.controller) {}
 
-  const VpcProblem& problem() const { return problem_; }
+  const VpcProblem& problem() const { return *problem_; }
   /// Number of arms, arm a's task (its current target), the period T_s.
-  Index arms() const { return problem_.arms(); }
-  const ArmTask& task(Index a) const { return problem_.task(a); }
-  double dt() const { return problem_.options().dt; }
+  Index arms() const { return problem_->arms(); }
+  const ArmTask& task(Index a) const { return problem_->task(a); }
+  double dt() const { return problem_->options().dt; }
   const ControllerOptions& options() const { return options_; }
   /// How often each lever of the strategy acted.
-  const StrategyCounters& counters() const { return counters_; }
+  const StrategyCounters& counters() const { return solver_->counters(); }
+
+  /// @brief Reads the deadline (ControllerOptions::max_time_s) and StepResult::solve_time_s on
+  /// `clock` from the next step on; an empty one restores std::chrono::steady_clock. A test
+  /// gives a clock that jumps past the deadline to cut the steps it chooses, deterministically;
+  /// the evaluation budget (max_step_evaluations) reads no clock, and the iteration a run keeps
+  /// back is measured on the thread's CPU time.
+  void set_clock(StepClock clock) { clock_ = std::move(clock); }
   /// Whether a last feasible plan is held (warm start and fallback available).
   bool has_plan() const { return have_plan_; }
 
@@ -99,6 +115,7 @@ class VpcController {
     have_plan_ = false;
     hint_ = {};
     last_cost_ = kNoCost;
+    stall_.clear();
   }
 
   /// @brief Gives arm a (0-based) a new target, with as many points as the old one. The other
@@ -106,22 +123,25 @@ class VpcController {
   /// @throws vpc::InvalidArgument for an arm out of range or a bad target (size, finite, image
   /// bounds, depths > 0).
   void set_target(Index a, const VecX& s_star, const VecX& z_star) {
-    problem_.set_target(a, s_star, z_star);
+    problem_->set_target(a, s_star, z_star);
     fresh_[static_cast<std::size_t>(a)] = 1;    // a new fruit: its motion is estimated afresh
     trusted_[static_cast<std::size_t>(a)] = 0;  // and its points were never predicted
     last_cost_ = kNoCost;                       // and the plan's cost is not comparable
+    stall_.clear();                             // nor its image error
   }
 
   /// Arm a's estimate of its target's image velocity (ControllerOptions::target_motion; zero
   /// when off), as the last step used it.
-  const VecX& target_drift(Index a) const { return problem_.feature_drift(a); }
+  const VecX& target_drift(Index a) const { return problem_->feature_drift(a); }
 
   /// @brief Replaces the obstacles (any number); the plan is kept as the next warm start.
   /// Allocates (the rows of eq. 16 are rebuilt).
   /// @throws vpc::InvalidArgument as DistanceSet.
   void set_obstacles(std::vector<Obstacle> obstacles) {
-    problem_.set_obstacles(std::move(obstacles));
-    solver_ = std::make_unique<detail::StepSolver>(problem_, options_, counters_);
+    problem_->set_obstacles(std::move(obstacles));
+    const StrategyCounters counted = solver_->counters();
+    solver_ = std::make_unique<detail::StepSolver>(*problem_, options_);
+    solver_->counters() = counted;
     hint_ = {};
   }
 
@@ -151,7 +171,7 @@ class VpcController {
   /// @throws vpc::InvalidArgument for a plan of the wrong size or with a non-finite value.
   const Evaluation& evaluate(const Eigen::Ref<const VecX>& plan) {
     VPC_CHECK_SIZE("VpcController::evaluate", "plan (problem().variables())", n_, plan.size());
-    return problem_.evaluate(plan, false);
+    return problem_->evaluate(plan, false);
   }
 
   /// @brief One control step at time t from the measured state of every arm.
@@ -165,21 +185,26 @@ class VpcController {
   /// after the first allocates nothing in vpc (NLopt's C core allocates its own work arrays).
   /// The paper's loop: validate, start, solve, re-check, choose the command.
   void step(const std::vector<ArmMeasurement>& measurements, double t, StepResult& res) {
-    const auto start = detail::Clock::now();
-    const auto deadline = start + std::chrono::duration_cast<detail::Clock::duration>(
-                                      std::chrono::duration<double>(options_.max_time_s));
+    const Deadline clock{&clock_};
+    const double start = clock.now();
+    detail::StepBudget budget{{&clock_, start + options_.max_time_s},
+                              options_.max_step_evaluations};
     clear(res);
     if (accept(measurements, t, res)) {
+      escape();
       const bool warm = start_point(x0_);
-      if (res.held_arms > 0) vision_.hold(problem_, x0_);
-      Candidate c = solve(warm, deadline);
+      if (res.held_arms > 0) vision_.hold(*problem_, x0_);
+      Candidate c = solve(warm, budget);
       if (res.held_arms > 0) {
-        vision_.hold(problem_, x_);
-        c.check = detail::recheck(problem_, x_);
+        vision_.hold(*problem_, x_);
+        c.check = detail::recheck(*problem_, x_);
       }
       choose_command(c, res);
       if (res.held_arms > 0) vision_.report(options_.max_lost_periods, res);
       expect_next(res, t);
+      watch_stall(res);
+    } else {
+      stall_.clear();
     }
     for (std::size_t a = 0; a < history_.size(); ++a) {  // the commands, for late measurements
       if (!std::isfinite(t)) {
@@ -190,7 +215,7 @@ class VpcController {
         history_[a]->record(t, q_[a], res.command[a]);
       }
     }
-    res.solve_time_s = std::chrono::duration<double>(detail::Clock::now() - start).count();
+    res.solve_time_s = clock.now() - start;
   }
 
  private:
@@ -205,29 +230,29 @@ class VpcController {
   void clear(StepResult& res) const {
     res.status = StepStatus::SolverFailure;
     res.source = CommandSource::Zero;
-    res.command.resize(static_cast<std::size_t>(problem_.arms()));
-    for (Index a = 0; a < problem_.arms(); ++a) {
-      res.command[static_cast<std::size_t>(a)].setZero(problem_.task(a).model.dof());
+    res.command.resize(static_cast<std::size_t>(problem_->arms()));
+    for (Index a = 0; a < problem_->arms(); ++a) {
+      res.command[static_cast<std::size_t>(a)].setZero(problem_->task(a).model.dof());
     }
     res.plan.setZero(n_);
     res.cost = res.max_violation = res.terminal_violation = 0.0;
     res.worst_constraint.clear();
     res.evaluations = 0;
-    res.coupled = res.stalled = false;
+    res.coupled = res.stalled = res.stuck = false;
     res.solver_status = SolverStatus::Failure;
     res.nlopt_code = 0;
     res.message.clear();
     res.predicted_points = res.outliers = res.held_arms = 0;
-    res.held.assign(static_cast<std::size_t>(problem_.arms()), false);
+    res.held.assign(static_cast<std::size_t>(problem_->arms()), false);
   }
 
   // Validates the measurement and the measured state; false (with the status, a zero command and
   // no plan kept) if the step cannot solve.
   bool accept(const std::vector<ArmMeasurement>& m, double t, StepResult& res) {
-    const auto task_of = [this](Index a) -> const ArmTask& { return problem_.task(a); };
-    const bool real = problem_.options().depth == DepthPolicy::Real;
-    if (!detail::measurement_valid("[vpc] VpcController::step: ", problem_.arms(), task_of, real, m,
-                                   t, &res.message, true) ||
+    const auto task_of = [this](Index a) -> const ArmTask& { return problem_->task(a); };
+    const bool real = problem_->options().depth == DepthPolicy::Real;
+    if (!detail::measurement_valid("[vpc] VpcController::step: ", problem_->arms(), task_of, real,
+                                   m, t, &res.message, true) ||
         !bring_forward(m, t, res.message)) {
       res.status = StepStatus::InvalidInput;
       have_plan_ = false;
@@ -235,10 +260,10 @@ class VpcController {
       vision_.clear_holds();
       return false;
     }
-    const double dt = problem_.options().dt;
+    const double dt = problem_->options().dt;
     const bool follows = expected_valid_ && std::abs(t - expected_t_ - dt) <= 0.5 * dt;
     for (std::size_t a = 0; a < m.size(); ++a) {
-      const ArmTask& task = problem_.task(static_cast<Index>(a));
+      const ArmTask& task = problem_->task(static_cast<Index>(a));
       q_[a] = m[a].q;
       const VecX* predicted = follows && trusted_[a] != 0 ? &expected_[a] : nullptr;
       const detail::Sight sight =
@@ -250,12 +275,12 @@ class VpcController {
       res.held[a] = true;
       s_[a] = task.s_star;  // no image error: the solver leaves the arm where it is
     }
-    if (res.held_arms > 0 && have_plan_) vision_.hold(problem_, plan_);
-    problem_.set_state(q_, s_, z_, t);
-    problem_.set_terminal_active(true);
+    if (res.held_arms > 0 && have_plan_) vision_.hold(*problem_, plan_);
+    problem_->set_state(q_, s_, z_, t);
+    problem_->set_terminal_active(true);
     estimate_target_motion(t);
     try {
-      if (problem_.state_inside(options_.feasibility_tolerance, &res.message)) return true;
+      if (problem_->state_inside(options_.feasibility_tolerance, &res.message)) return true;
       res.status = StepStatus::StateInfeasible;
       res.message.insert(0, "[vpc] VpcController::step: ");
     } catch (const std::exception& e) {  // the rows cannot be evaluated at all
@@ -272,10 +297,10 @@ class VpcController {
   // the commands applied since its capture (into late_); false, with why, for a capture time
   // after t or not covered by the commands kept.
   bool bring_forward(const std::vector<ArmMeasurement>& m, double t, std::string& why) {
-    const bool real = problem_.options().depth == DepthPolicy::Real;
-    const double dt = problem_.options().dt;
+    const bool real = problem_->options().depth == DepthPolicy::Real;
+    const double dt = problem_->options().dt;
     for (std::size_t a = 0; a < m.size(); ++a) {
-      const ArmTask& task = problem_.task(static_cast<Index>(a));
+      const ArmTask& task = problem_->task(static_cast<Index>(a));
       for (Index i = 0; i < z_[a].size(); ++i) {
         z_[a](i) = !real ? task.z_star(i) : detail::point_seen(m[a], i) ? m[a].z(i) : z_[a](i);
       }
@@ -302,17 +327,17 @@ class VpcController {
   // after a step that did not predict this one).
   void estimate_target_motion(double t) {
     if (!options_.target_motion) return;
-    const double dt = problem_.options().dt;
+    const double dt = problem_->options().dt;
     const bool follows = expected_valid_ && std::abs(t - expected_t_ - dt) <= 0.5 * dt;
-    for (Index a = 0; a < problem_.arms(); ++a) {
+    for (Index a = 0; a < problem_->arms(); ++a) {
       const std::size_t k = static_cast<std::size_t>(a);
-      drift_[k] = problem_.feature_drift(a);
+      drift_[k] = problem_->feature_drift(a);
       if (follows && fresh_[k] == 0 && !vision_.held(k)) {
         drift_[k] += (options_.target_motion->gain / dt) * (s_[k] - expected_[k]);
       } else {
         drift_[k].setZero();
       }
-      problem_.set_feature_drift(a, drift_[k]);
+      problem_->set_feature_drift(a, drift_[k]);
     }
     expected_valid_ = false;
   }
@@ -322,11 +347,11 @@ class VpcController {
   // not move).
   void expect_next(const StepResult& res, double t) {
     try {
-      problem_.evaluate(res.plan, false);
-      for (Index a = 0; a < problem_.arms(); ++a) {
+      problem_->evaluate(res.plan, false);
+      for (Index a = 0; a < problem_->arms(); ++a) {
         const std::size_t k = static_cast<std::size_t>(a);
         if (vision_.held(k)) continue;
-        expected_[k] = problem_.predicted_features(a).head(problem_.task(a).s_star.size());
+        expected_[k] = problem_->predicted_features(a).head(problem_->task(a).s_star.size());
         trusted_[k] = 1;
       }
       expected_t_ = t;
@@ -344,67 +369,36 @@ class VpcController {
     const bool plan = have_plan_ && mode != WarmStart::None;
     bool warm = plan;
     x.setZero();
-    for (Index a = 0; a < problem_.arms(); ++a) {
+    for (Index a = 0; a < problem_->arms(); ++a) {
       const bool arm_warm = warm_arm(static_cast<std::size_t>(a));
       warm = warm && arm_warm;
-      const Index off = problem_.x_offset(a), nb = problem_.arm_variables(a);
-      const Index dof = problem_.task(a).model.dof();
-      if (arm_warm) problem_.blocking().shift(plan_.segment(off, nb), dof, x.segment(off, nb));
+      const Index off = problem_->x_offset(a), nb = problem_->arm_variables(a);
+      const Index dof = problem_->task(a).model.dof();
+      if (arm_warm) problem_->blocking().shift(plan_.segment(off, nb), dof, x.segment(off, nb));
     }
-    detail::make_admissible(problem_, x);
+    detail::make_admissible(*problem_, x);
     if (!warm) cold_start(x);
     if (warm && mode == WarmStart::ShiftedOrUnshifted) {
       candidate_ = plan_;
-      detail::make_admissible(problem_, candidate_);
-      const detail::Verdict shifted = detail::judge(problem_, x, options_.feasibility_tolerance),
-                            unshifted =
-                                detail::judge(problem_, candidate_, options_.feasibility_tolerance);
+      detail::make_admissible(*problem_, candidate_);
+      const detail::Verdict shifted = detail::judge(*problem_, x, options_.feasibility_tolerance),
+                            unshifted = detail::judge(*problem_, candidate_,
+                                                      options_.feasibility_tolerance);
       if (unshifted.feasible && (!shifted.feasible || unshifted.cost < shifted.cost)) {
         x = candidate_;
-        ++counters_.unshifted_starts;
+        ++solver_->counters().unshifted_starts;
       }
     }
     return warm;
   }
 
-  // The cold arms' part of x (the arms without a usable plan) from ColdStart::ResolvedRate: per
-  // arm the IBVS rate that would remove the image error over the horizon, cut to the first
-  // input's bound, each joint kept inside its limits to the end of the horizon, held by every
-  // free input. Kept only where the whole start meets every row (terminal rows aside): one
-  // evaluation without gradients and one small SVD per arm.
+  // The cold arms' part of x (the arms without a usable plan) from ColdStart::ResolvedRate
+  // (detail/cold_start.hpp).
   void cold_start(VecX& x) {
     if (options_.strategy.cold_start != ColdStart::ResolvedRate) return;
-    const VpcOptions& o = problem_.options();
-    const Index nc = problem_.blocking().control_horizon();
-    const double span = static_cast<double>(o.horizon) * o.dt;
-    candidate_ = x;
-    long arms = 0;
-    try {
-      for (Index a = 0; a < problem_.arms(); ++a) {
-        const std::size_t k = static_cast<std::size_t>(a);
-        if (warm_arm(k)) continue;
-        const ArmTask& t = problem_.task(a);
-        const Index off = problem_.x_offset(a), dof = t.model.dof();
-        const VecX& dq =
-            rates_[k]->command(q_[k], s_[k], z_[k], t.s_star, 1.0 / span, o.velocity_bound_first);
-        for (Index i = 0; i < dof; ++i) {
-          double u = dq(i);
-          if (o.joint_limits && !t.model.is_continuous(i)) {  // q0 + Np T_s u inside the limits
-            u = std::min(std::max(u, (problem_.joint_row_lower(a, i) - q_[k](i)) / span),
-                         (problem_.joint_row_upper(a, i) - q_[k](i)) / span);
-          }
-          for (Index b = 0; b < nc; ++b) candidate_(off + b * dof + i) = u;
-        }
-        ++arms;
-      }
-    } catch (const std::exception&) {
-      return;  // no resolved rate here (a degenerate state): the cold arms start from zero
-    }
-    detail::make_admissible(problem_, candidate_);
-    if (arms > 0 && detail::judge(problem_, candidate_, options_.feasibility_tolerance).feasible) {
-      x = candidate_;
-      counters_.resolved_rate_starts += arms;
-    }
+    for (std::size_t k = 0; k < cold_.size(); ++k) cold_[k] = warm_arm(k) ? 0 : 1;
+    solver_->counters().resolved_rate_starts += detail::resolved_rate_start(
+        *problem_, rates_, q_, s_, z_, cold_, options_.feasibility_tolerance, candidate_, x);
   }
 
   // Whether arm k starts from the previous plan.
@@ -414,29 +408,29 @@ class VpcController {
 
   // Solves from x0_ into x_ and re-checks; where the terminal constraint may be out of reach of
   // the horizon, solves again without it, so that the arms still make safe progress.
-  Candidate solve(bool warm, detail::Clock::time_point deadline) {
+  Candidate solve(bool warm, detail::StepBudget& budget) {
     const double tol = options_.feasibility_tolerance;
     Candidate c;
     x_ = x0_;
-    c.attempt = solver_->solve(x_, warm, hint_, deadline);
-    c.check = detail::recheck(problem_, x_);
-    if (!problem_.options().terminal || detail::is_broken(c.attempt.outcome.status) ||
-        (c.check.violation.value <= tol && c.check.terminal <= tol) ||
-        detail::seconds_until(deadline) <= kMinRetryS) {
+    c.attempt = solver_->solve(x_, warm, hint_, budget);
+    c.check = detail::recheck(*problem_, x_);
+    if (!problem_->options().terminal || detail::is_broken(c.attempt.outcome.status) ||
+        (c.check.violation.value <= tol && c.check.terminal <= tol) || budget.evaluations < 1 ||
+        budget.deadline.left() <= kMinRetryS) {
       return c;
     }
-    problem_.set_terminal_active(false);
+    problem_->set_terminal_active(false);
     Candidate d;
     d.terminal_dropped = true;
     x2_ = c.check.violation.value <= tol ? x_ : x0_;
-    d.attempt = solver_->solve(x2_, warm, hint_, deadline);
-    d.check = detail::recheck(problem_, x2_);
-    problem_.set_terminal_active(true);
+    d.attempt = solver_->solve(x2_, warm, hint_, budget);
+    d.check = detail::recheck(*problem_, x2_);
+    problem_->set_terminal_active(true);
     d.attempt.outcome.evaluations += c.attempt.outcome.evaluations;
     if (d.check.violation.value <= tol || d.check.violation.value < c.check.violation.value) {
       x_ = x2_;
       d.check =
-          detail::recheck(problem_, x_);  // the terminal violation, with the terminal rows back on
+          detail::recheck(*problem_, x_);  // the terminal violation, with the terminal rows back on
       d.terminal_dropped = true;
       return d;
     }
@@ -457,7 +451,7 @@ class VpcController {
     res.terminal_violation = c.check.terminal;
     double cost = std::numeric_limits<double>::infinity();
     try {
-      cost = problem_.evaluate(x_, false).cost;
+      cost = problem_->evaluate(x_, false).cost;
     } catch (const std::exception&) {
     }
     res.cost = cost;
@@ -479,21 +473,21 @@ class VpcController {
       res.coupled = hint_.coupled =
           solver_->splittable() && c.attempt.route != detail::SolveRoute::Apart &&
           options_.strategy.screening &&
-          detail::coupling_near_active(problem_, problem_.evaluate(x_, false),
+          detail::coupling_near_active(*problem_, problem_->evaluate(x_, false),
                                        options_.strategy.screening->margin);
       // With the arms in turn, a plan whose cost barely fell, or one near the other arm with an
       // arm idle at its goal (which its own solve never moves out of the way), stalled.
       res.stalled = hint_.stalled =
           solver_->in_turn() &&
           (!(cost < (1.0 - detail::kInTurnMinDecrease) * last_cost) ||
-           (res.coupled && detail::one_arm_idle(problem_.evaluate(x_, false))));
+           (res.coupled && detail::one_arm_idle(problem_->evaluate(x_, false))));
       last_cost_ = cost;
       if (capped) {
         res.status = StepStatus::TimeBudgetHit;
         res.message.append("solver stopped by ")
             .append(to_string(out.status))
             .append("; its point is feasible and applied");
-      } else if (problem_.options().terminal && (c.check.terminal > tol || c.terminal_dropped)) {
+      } else if (problem_->options().terminal && (c.check.terminal > tol || c.terminal_dropped)) {
         res.status = StepStatus::TerminalInfeasible;
         res.message.append(
             "the terminal constraint (eq. 17) cannot be met within the horizon; applying the best "
@@ -517,9 +511,9 @@ class VpcController {
       res.source = fallback();
     }
     if (res.source == CommandSource::Zero) return;
-    for (Index a = 0; a < problem_.arms(); ++a) {
+    for (Index a = 0; a < problem_->arms(); ++a) {
       res.command[static_cast<std::size_t>(a)] =
-          plan_.segment(problem_.x_offset(a), problem_.task(a).model.dof());
+          plan_.segment(problem_->x_offset(a), problem_->task(a).model.dof());
     }
     res.plan = plan_;
   }
@@ -528,13 +522,13 @@ class VpcController {
   // (it becomes the plan); else zero, and no plan is kept.
   CommandSource fallback() {
     if (!have_plan_) return CommandSource::Zero;
-    for (Index a = 0; a < problem_.arms(); ++a) {
-      const Index off = problem_.x_offset(a), nb = problem_.arm_variables(a);
-      problem_.blocking().shift(plan_.segment(off, nb), problem_.task(a).model.dof(),
-                                candidate_.segment(off, nb));
+    for (Index a = 0; a < problem_->arms(); ++a) {
+      const Index off = problem_->x_offset(a), nb = problem_->arm_variables(a);
+      problem_->blocking().shift(plan_.segment(off, nb), problem_->task(a).model.dof(),
+                                 candidate_.segment(off, nb));
     }
-    detail::make_admissible(problem_, candidate_);
-    if (detail::judge(problem_, candidate_, options_.feasibility_tolerance).feasible) {
+    detail::make_admissible(*problem_, candidate_);
+    if (detail::judge(*problem_, candidate_, options_.feasibility_tolerance).feasible) {
       plan_ = candidate_;
       return CommandSource::PreviousPlan;
     }
@@ -542,9 +536,32 @@ class VpcController {
     return CommandSource::Zero;
   }
 
+  // ControllerOptions::stall_escape: the limit-push term in the cost while the loop escapes a
+  // stall, none otherwise.
+  void escape() {
+    const bool on = options_.stall_escape && stall_.escaping();
+    if (on) ++solver_->counters().escape_steps;
+    problem_->set_limit_push(on ? options_.stall_escape->push_weight : 0.0,
+                             on ? options_.stall_escape->push_margin : 0.0);
+  }
+
+  // After a step that solved: its measured image error and whether its plan is pressed, into the
+  // stall watch. Steps with a held arm or without a plan are not pressed; expect_next() has
+  // evaluated the plan (expected_valid_), so that this evaluation is the cached one.
+  void watch_stall(StepResult& res) {
+    if (!options_.stall_escape) return;
+    const bool pressed = res.held_arms == 0 && res.source != CommandSource::Zero &&
+                         expected_valid_ &&
+                         detail::pressed(*problem_, problem_->evaluate(res.plan, false));
+    if (stall_.update(detail::image_error(*problem_, s_), pressed, *options_.stall_escape)) {
+      ++solver_->counters().stalls;
+    }
+    res.stuck = stall_.escaping();
+  }
+
   // Label of a violated row (building it allocates; called only for a violation that matters).
   std::string label(Index row) const {
-    if (row >= 0) return problem_.row_label(row);
+    if (row >= 0) return problem_->row_label(row);
     if (row == Violation::kBox) return "velocity bound (eq. 13)";
     if (row == Violation::kPrediction) return "prediction: a target point behind its camera";
     return "";
@@ -553,9 +570,8 @@ class VpcController {
   static constexpr double kMinRetryS = 1e-4;  // no terminal-free solve with less time left
   static constexpr double kNoCost = std::numeric_limits<double>::infinity();
 
-  VpcProblem problem_;
+  std::unique_ptr<VpcProblem> problem_;  // on the heap: the solvers refer to it
   ControllerOptions options_;
-  StrategyCounters counters_;
   std::unique_ptr<detail::StepSolver> solver_;
   Index n_;
   VecX x_, x0_, x2_;  // the solver's point, the start, the start of the terminal-free solve
@@ -566,6 +582,7 @@ class VpcController {
   double last_cost_ = kNoCost;   // the last plan's cost (kNoCost: none comparable)
   std::vector<char> fresh_;      // 1 for an arm whose target changed since the plan was made
   std::vector<char> trusted_;    // 1 for an arm whose expected_ predicts its current target
+  std::vector<char> cold_;       // 1 for an arm that starts cold (work space)
   detail::VisionFaults vision_;  // unseen points, outliers, lost targets
   std::vector<std::unique_ptr<ResolvedRate>> rates_;              // the cold start of each arm
   std::vector<std::unique_ptr<detail::CommandHistory>> history_;  // each arm's last commands
@@ -576,6 +593,8 @@ class VpcController {
   std::vector<VecX> expected_, drift_;
   double expected_t_ = 0.0;
   bool expected_valid_ = false;
+  detail::StallWatch stall_;  // ControllerOptions::stall_escape
+  StepClock clock_;           // empty: steady_seconds()
 };
 
 }  // namespace vpc

@@ -184,6 +184,23 @@ class VpcProblem {
   /// Arm a's target image velocity (set_feature_drift()).
   const VecX& feature_drift(Index a) const { return slot("VpcProblem::feature_drift", a).drift; }
 
+  /// @brief Adds to each arm's share of the cost w (margin - d)^2 for every predicted joint whose
+  /// distance d to a bound of its row is below `margin` (detail::LimitPush), which pushes the
+  /// joints back from their limits; it moves no goal whose joints are `margin` inside them. The
+  /// stall escape of VpcController turns it on; w = 0 (the default, the paper's cost) is off.
+  /// Invalidates the cache. @throws vpc::InvalidArgument for w or margin not finite and >= 0.
+  void set_limit_push(double w, double margin) {
+    VPC_CHECK(std::isfinite(w) && w >= 0.0 && std::isfinite(margin) && margin >= 0.0,
+              "VpcProblem::set_limit_push",
+              "w = " + detail::to_text(w) + ", margin = " + detail::to_text(margin) +
+                  "; expected finite values >= 0 (w = 0: off)");
+    limit_push_ = w;
+    limit_margin_ = margin;
+    invalidate();
+  }
+  /// The weight of the limit-push term (set_limit_push(); 0: off).
+  double limit_push() const { return limit_push_; }
+
   /// @brief Replaces the obstacles; the distance rows follow (rows() may change). Allocates.
   /// @throws vpc::InvalidArgument as DistanceSet.
   void set_obstacles(std::vector<Obstacle> obstacles) {
@@ -289,19 +306,9 @@ class VpcProblem {
           2.0 * sp->jacobian().transpose() * sp->jacobian();
     }
     H.diagonal().array() += 2.0 * options_.input_weight;
-    if (options_.input_rate_weight <= 0.0) return;
-    const double w2 = 2.0 * options_.input_rate_weight;
     for (const auto& sp : slots_) {
-      const Index n = sp->task.model.dof();
-      for (Index j = 1; j < blocking_.control_horizon(); ++j) {
-        const Index b = sp->x_offset + j * n, c = b - n;
-        for (Index i = 0; i < n; ++i) {
-          H(b + i, b + i) += w2;
-          H(c + i, c + i) += w2;
-          H(b + i, c + i) -= w2;
-          H(c + i, b + i) -= w2;
-        }
-      }
+      sp->add_rate_hessian(options_.input_rate_weight, blocking_.control_horizon(), H);
+      if (limit_push_ > 0.0) sp->limit_push_hessian(push(), blocking_, H);
     }
   }
 
@@ -403,6 +410,10 @@ class VpcProblem {
   double row_upper(const Slot& s, Index i) const {
     return s.task.model.upper_limits()(i) - joint_margin();
   }
+  detail::LimitPush push() const {
+    return {limit_push_, limit_margin_, joint_margin(), options_.horizon, options_.dt};
+  }
+
   // After a new state or new distance pairs: the distance margins are computed again when next
   // needed (they are zero, and stay current, for exact joints).
   void mark_margins_stale() { margins_current_ = options_.joint_noise_std == 0.0; }
@@ -457,14 +468,11 @@ class VpcProblem {
       }
       share += options_.input_weight * xa.squaredNorm();
       if (with_gradients) g += 2.0 * options_.input_weight * xa;
-      for (Index j = 1; options_.input_rate_weight > 0.0 && j < nc; ++j) {
-        const auto d = xa.segment(j * n, n) - xa.segment((j - 1) * n, n);
-        share += options_.input_rate_weight * d.squaredNorm();
-        if (with_gradients) {
-          g.segment(j * n, n) += 2.0 * options_.input_rate_weight * d;
-          g.segment((j - 1) * n, n) -= 2.0 * options_.input_rate_weight * d;
-        }
+      if (limit_push_ > 0.0) {
+        share += s.limit_push(push(), blocking_, with_gradients ? g.data() : nullptr);
       }
+      s.add_rate_term(xa, options_.input_rate_weight, nc, share,
+                      with_gradients ? g.data() : nullptr);
       ev.cost += share;
     }
     evaluate_rows(with_gradients);
@@ -576,6 +584,7 @@ class VpcProblem {
   Index nx_ = 0, nq_ = 0;
   double t_ = 0.0;
   bool terminal_active_ = true;
+  double limit_push_ = 0.0, limit_margin_ = 0.0;  // set_limit_push()
   std::vector<double> lower_, upper_;
   // The evaluation at cached_x_ (valid while cache_valid_), and the distances' work space.
   Evaluation eval_;

@@ -3,14 +3,24 @@
 /// work space of its evaluations.
 #pragma once
 
+#include <algorithm>
 #include <utility>
 
+#include <vpc/control/move_blocking.hpp>
 #include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/prediction/feature_predictor.hpp>
 
 namespace vpc::detail {
+
+/// The limit-push term of VpcProblem::set_limit_push(): its weight w and margin, the joint rows'
+/// noise margin (VpcProblem::joint_margin()), the horizon and the period.
+struct LimitPush {
+  double weight = 0.0, margin = 0.0, joint_margin = 0.0;
+  Index horizon = 1;
+  double dt = 0.0;
+};
 
 /// One arm of VpcProblem: its task, predictor and work space. The predictor integrates the Np
 /// applied inputs (`applied`); `jacobian()` is its sensitivity in the arm's Nc free inputs.
@@ -29,6 +39,72 @@ struct ProblemArm {
         drift(VecX::Zero(task.s_star.size())),
         blocked(nc < np) {}
   const MatX& jacobian() const { return blocked ? J_free : predictor.jacobian(); }
+
+  /// The input-rate term rho sum_{b>=1} |u_b - u_{b-1}|^2 over the arm's Nc free inputs xa,
+  /// added into `share`, its gradient into g (contiguous) if not null.
+  void add_rate_term(
+      const Eigen::Ref<const VecX>& xa, double rho, Index nc, double& share, double* g) const {
+    const Index n = task.model.dof();
+    for (Index j = 1; rho > 0.0 && j < nc; ++j) {
+      const auto d = xa.segment(j * n, n) - xa.segment((j - 1) * n, n);
+      share += rho * d.squaredNorm();
+      if (g == nullptr) continue;
+      Eigen::Map<VecX>(g + j * n, n) += 2.0 * rho * d;
+      Eigen::Map<VecX>(g + (j - 1) * n, n) -= 2.0 * rho * d;
+    }
+  }
+  /// The exact Hessian of rate_term(), 2 rho D^T D, added into H at x_offset.
+  void add_rate_hessian(double rho, Index nc, MatX& H) const {
+    const Index n = task.model.dof();
+    for (Index j = 1; rho > 0.0 && j < nc; ++j) {
+      const Index b = x_offset + j * n, c = b - n;
+      for (Index i = 0; i < n; ++i) {
+        H(b + i, b + i) += 2.0 * rho;
+        H(c + i, c + i) += 2.0 * rho;
+        H(b + i, c + i) -= 2.0 * rho;
+        H(c + i, b + i) -= 2.0 * rho;
+      }
+    }
+  }
+
+  /// @brief The limit-push term at the last prediction: w (margin - d)^2 for every predicted
+  /// joint of a limited joint whose distance d to a bound of its row (its limits, joint_margin
+  /// inside) is below the margin; its gradient in the arm's free inputs added into g (contiguous)
+  /// if not null, with dQ(k+j+1)/du_b = T_s uses(b, j).
+  double limit_push(const LimitPush& p, const MoveBlocking& blocking, double* g) const {
+    const Index n = task.model.dof(), nc = blocking.control_horizon();
+    double term = 0.0;
+    for (Index j = 0; j < p.horizon; ++j) {
+      for (Index i = 0; i < n; ++i) {
+        double sign = 0.0;
+        const double depth = push_depth(p, i, predictor.joints()(j * n + i), &sign);
+        term += p.weight * depth * depth;
+        for (Index b = 0; g != nullptr && depth > 0.0 && b < nc; ++b) {
+          g[b * n + i] +=
+              2.0 * p.weight * depth * sign * p.dt * static_cast<double>(blocking.uses(b, j));
+        }
+      }
+    }
+    return term;
+  }
+  /// The exact Hessian of limit_push() in the free inputs, added into H at x_offset.
+  void limit_push_hessian(const LimitPush& p, const MoveBlocking& blocking, MatX& H) const {
+    const Index n = task.model.dof(), nc = blocking.control_horizon();
+    for (Index j = 0; j < p.horizon; ++j) {
+      for (Index i = 0; i < n; ++i) {
+        double sign = 0.0;
+        if (push_depth(p, i, predictor.joints()(j * n + i), &sign) <= 0.0) continue;
+        for (Index b = 0; b < nc; ++b) {
+          for (Index c = 0; c < nc; ++c) {
+            H(x_offset + b * n + i, x_offset + c * n + i) +=
+                2.0 * p.weight * p.dt * p.dt *
+                static_cast<double>(blocking.uses(b, j) * blocking.uses(c, j));
+          }
+        }
+      }
+    }
+  }
+
   ArmTask task;
   FeaturePredictor<double> predictor;
   ArmData<double> step_data;
@@ -44,6 +120,17 @@ struct ProblemArm {
   bool blocked, moving = false;
   bool predicted = false, predicted_gradients = false;
   PredictionStatus status = PredictionStatus::Ok;
+
+ private:
+  // How far joint i at q is inside the push margin of its rows (0 outside it, and for a
+  // continuous joint), and on which side (+1 the upper bound, -1 the lower one).
+  double push_depth(const LimitPush& p, Index i, double q, double* sign) const {
+    if (task.model.is_continuous(i)) return 0.0;
+    const double up = p.margin - (task.model.upper_limits()(i) - p.joint_margin - q);
+    const double lo = p.margin - (q - task.model.lower_limits()(i) - p.joint_margin);
+    *sign = up >= lo ? 1.0 : -1.0;
+    return std::max({up, lo, 0.0});
+  }
 };
 
 }  // namespace vpc::detail

@@ -1,17 +1,18 @@
 /// @file
-/// @brief One solve of a step's problem from a start point, under a deadline, with the
-/// controller's strategy (internal): preconditioning, row screening with its re-solve rounds,
-/// and the arms solved one by one while apart.
+/// @brief One solve of a step's problem from a start point, within the step's budget (a count of
+/// evaluations and a deadline), with the controller's strategy (internal): preconditioning, row
+/// screening with its re-solve rounds, and the arms solved one by one while apart.
 #pragma once
 
 #include <algorithm>
-#include <chrono>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <vector>
 
 #include <vpc/control/controller_options.hpp>
 #include <vpc/control/nlopt_solver.hpp>
+#include <vpc/control/step_clock.hpp>
 #include <vpc/control/vpc_problem.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/detail/admissible.hpp>
@@ -34,16 +35,20 @@ struct StrategyCounters {
                                   ///< solution near an arm-arm row at the step before, or, with
                                   ///< ArmSplit::InTurn, a stalled plan near one).
   long resolved_rate_starts = 0;  ///< arms started cold from the resolved-rate command.
+  long stalls = 0;                ///< stalls detected (StepResult::stuck set after a step that
+                                  ///< had not it).
+  long escape_steps = 0;          ///< steps solved with the stall escape on.
 };
 
 namespace detail {
 
-using Clock = std::chrono::steady_clock;
-
-/// Seconds from now to t (negative once past).
-inline double seconds_until(Clock::time_point t) {
-  return std::chrono::duration<double>(t - Clock::now()).count();
-}
+/// @brief What a step may still spend on its solves: its deadline, on the controller's clock,
+/// and the objective evaluations left of its budget (ControllerOptions::max_step_evaluations).
+/// Each NLopt run takes its share of both and gives back what it did not use.
+struct StepBudget {
+  Deadline deadline;
+  long evaluations = std::numeric_limits<long>::max();
+};
 
 /// Whether an NLopt outcome means the solver could not run at all (its point is meaningless).
 inline bool is_broken(SolverStatus s) {
@@ -86,16 +91,20 @@ struct RouteHint {
 };
 
 /// @brief Runs the strategy's solves. State: the solvers (one for the whole problem, one per arm
-/// when the arms may be split), the working set, preconditioner and view, work space, counters.
-/// With two arms or more the route is: Apart while no arm-arm row is near active; else, or where
-/// the joined point breaks one, InTurn (ArmSplit::InTurn) unless the last plan stalled and one
-/// iteration of the whole problem fits in the time left; else Whole.
+/// when the arms may be split), the working set, preconditioner and view, work space, the
+/// options it was built with and the counters. With two arms or more the route is: Apart while
+/// no arm-arm row is near active; else, or where the joined point breaks one, InTurn
+/// (ArmSplit::InTurn) unless the last plan stalled; else Whole. The route never depends on the
+/// time: a step cut by its deadline leaves the next step's route as it would have been.
+///
+/// Invariant: `p` outlives the solver and stays at its address (VpcController holds it on the
+/// heap). The view keeps a reference to the working set beside it, so a StepSolver is neither
+/// copied nor moved.
 class StepSolver {
  public:
-  StepSolver(VpcProblem& p, const ControllerOptions& o, StrategyCounters& counters)
+  StepSolver(VpcProblem& p, const ControllerOptions& o)
       : p_(p),
         o_(o),
-        counters_(counters),
         ws_(p),
         pre_(p.variables()),
         view_(p, ws_),
@@ -114,6 +123,14 @@ class StepSolver {
       arm_upper_.emplace_back(nb, HUGE_VAL);
     }
   }
+  StepSolver(const StepSolver&) = delete;
+  StepSolver& operator=(const StepSolver&) = delete;
+  StepSolver(StepSolver&&) = delete;
+  StepSolver& operator=(StepSolver&&) = delete;
+
+  /// How often each lever acted.
+  StrategyCounters& counters() { return counters_; }
+  const StrategyCounters& counters() const { return counters_; }
 
   /// Whether solves may split the arms (ArmSplit other than Never, and two arms or more).
   bool splittable() const { return o_.strategy.arms != ArmSplit::Never && p_.arms() > 1; }
@@ -121,10 +138,11 @@ class StepSolver {
   bool in_turn() const { return o_.strategy.arms == ArmSplit::InTurn && p_.arms() > 1; }
 
   /// @brief Solves from x, which becomes the solver's point (made admissible, detail/
-  /// admissible.hpp), or stays the start if no run produced a finite point. `warm`: x is a
-  /// previous plan (box rows may be left out), and then `hint` says what its step found: a plan
-  /// near an arm-arm row makes no Apart attempt, a stalled one no InTurn solve. Never throws.
-  SolveAttempt solve(VecX& x, bool warm, RouteHint hint, Clock::time_point deadline) {
+  /// admissible.hpp), or stays the start if no run produced a finite point, within `budget`
+  /// (its evaluations are spent). `warm`: x is a previous plan (box rows may be left out), and
+  /// then `hint` says what its step found: a plan near an arm-arm row makes no Apart attempt, a
+  /// stalled one no InTurn solve. Never throws.
+  SolveAttempt solve(VecX& x, bool warm, RouteHint hint, StepBudget& budget) {
     SolveAttempt att;
     const bool box = o_.strategy.screening && o_.strategy.screening->box && warm;
     const MatX* P = nullptr;
@@ -144,7 +162,7 @@ class StepSolver {
     if (splittable()) {
       const bool near = ws_.coupling_selected() || (warm && hint.coupled);
       if (!near) {
-        const SolveAttempt split = solve_split(x, P, deadline);
+        const SolveAttempt split = solve_split(x, P, budget);
         if (split.route == SolveRoute::Apart) return split;
         evaluations = split.outcome.evaluations;
         try {  // the in-turn or whole solve, from the same start and its own selection
@@ -156,15 +174,14 @@ class StepSolver {
         }
       }
       // Before its first run, the whole problem's solver keeps back the arms' iteration scaled
-      // to its size (whole_guess_s()), the first run included.
+      // to its size (whole_guess_s()), the first run included; a guess too long for the time
+      // left delays that run by a few steps (NloptSolver::skip()), it never decides the route.
       if (!(whole_.iteration_s() > 0)) {
         whole_.assume_iteration(whole_guess_s(), static_cast<unsigned>(view_.rows()));
       }
-      const bool stalled = in_turn() && warm && hint.stalled;
-      const bool whole = stalled && whole_fits(deadline);
-      if (stalled && !whole) whole_.skip();  // its estimate decays as if the run had not started
+      const bool whole = in_turn() && warm && hint.stalled;
       if (in_turn() && !whole) {
-        att = solve_in_turn(x, P, deadline);
+        att = solve_in_turn(x, P, budget);
         att.outcome.evaluations += evaluations;
         return att;
       }
@@ -176,8 +193,9 @@ class StepSolver {
       std::copy(x.data(), x.data() + x.size(), u_.begin());
     }
     const bool rows = P != nullptr;  // preconditioned: the box is rows, the bounds are free
-    att.outcome = solve_rounds(whole_, u_, x, rows ? free_lower_ : p_.lower_bounds(),
-                               rows ? free_upper_ : p_.upper_bounds(), deadline);
+    att.outcome =
+        solve_rounds(whole_, u_, x, rows ? free_lower_ : p_.lower_bounds(),
+                     rows ? free_upper_ : p_.upper_bounds(), budget.deadline, budget.evaluations);
     att.outcome.evaluations += evaluations;
     return att;
   }
@@ -186,14 +204,6 @@ class StepSolver {
   static constexpr int kScreeningRounds = 3;
   static constexpr double kGuardSlack = 0.1;  // guard within 10 % of the margin (or 1e-6): binds
   static constexpr double kMinRunS = 1e-4;    // no screening round with less time left
-
-  // Whether one iteration of the whole problem, with the view's rows, fits before the deadline
-  // (NloptSolver::fits). Under a deadline too short for it, a stalled plan near the other arm
-  // takes turns again, and the estimate decays (NloptSolver::skip) down to the median of the
-  // recent measurements, until a run measures it again.
-  bool whole_fits(Clock::time_point deadline) const {
-    return whole_.fits(seconds_until(deadline), static_cast<unsigned>(view_.rows()));
-  }
 
   // One iteration of the whole problem estimated from the arms' solvers: the longest of their
   // measured iterations scaled by the cube of the variables (SLSQP's dense algebra); 0 before
@@ -229,13 +239,13 @@ class StepSolver {
   // solves converged with no arm-arm row active it solves the whole problem (the multipliers of
   // the arm-arm rows are zero): x becomes it. Otherwise x is untouched. Each arm's SLSQP runs in
   // dof * Nc variables instead of the whole problem's, and its dense algebra costs about the cube.
-  SolveAttempt solve_split(VecX& x, const MatX* P, Clock::time_point deadline) {
+  SolveAttempt solve_split(VecX& x, const MatX* P, StepBudget& budget) {
     SolveAttempt att;
     att.outcome.status = SolverStatus::Converged;
     joined_ = x;
     bool broken = false;
     for (Index a = 0; a < p_.arms() && !broken; ++a) {
-      const SolverOutcome o = solve_arm(x, P, a, false, deadline);
+      const SolverOutcome o = solve_arm(x, P, a, false, budget);
       const Index off = p_.x_offset(a), nb = p_.arm_variables(a);
       joined_.segment(off, nb) = arm_x_.segment(off, nb);
       merge(o, att.outcome);
@@ -269,12 +279,12 @@ class StepSolver {
   // the others' latest inputs, so the joined point meets every row (to the solver's tolerance;
   // the step re-checks it). Where the arms press against each other each may be unable to
   // progress alone; the controller then solves the whole problem (RouteHint::stalled).
-  SolveAttempt solve_in_turn(VecX& x, const MatX* P, Clock::time_point deadline) {
+  SolveAttempt solve_in_turn(VecX& x, const MatX* P, StepBudget& budget) {
     SolveAttempt att;
     att.route = SolveRoute::InTurn;
     att.outcome.status = SolverStatus::Converged;
     for (Index a = 0; a < p_.arms(); ++a) {
-      const SolverOutcome o = solve_arm(x, P, a, true, deadline);
+      const SolverOutcome o = solve_arm(x, P, a, true, budget);
       const Index off = p_.x_offset(a), nb = p_.arm_variables(a);
       x.segment(off, nb) = arm_x_.segment(off, nb);
       merge(o, att.outcome);
@@ -287,23 +297,22 @@ class StepSolver {
 
   // Arm a alone from x, as arm a of the arms solved one after the other: its block of P, its own
   // rows (the selection kept, restricted to arm a) and, with `coupling`, the arm-arm rows against
-  // the other arms' inputs in x; an equal share of the time left among it and the arms after it.
-  // Its point goes to arm_x_ (x outside arm a's inputs).
-  SolverOutcome solve_arm(
-      const VecX& x, const MatX* P, Index a, bool coupling, Clock::time_point deadline) {
+  // the other arms' inputs in x; an equal share of the time and of the evaluations left among it
+  // and the arms after it (what it leaves goes to them). Its point goes to arm_x_ (x outside arm
+  // a's inputs).
+  SolverOutcome solve_arm(const VecX& x, const MatX* P, Index a, bool coupling, StepBudget& b) {
     const std::size_t k = static_cast<std::size_t>(a);
     view_.reset(x, P, a, coupling);
     std::fill(arm_u_[k].begin(), arm_u_[k].end(), 0.0);
     arm_x_ = x;
-    return solve_rounds(*arms_[k], arm_u_[k], arm_x_, arm_lower_[k], arm_upper_[k],
-                        share_of(deadline, p_.arms() - a));
-  }
-
-  // The deadline of the next of `left` solves that share the time to `deadline` equally.
-  static Clock::time_point share_of(Clock::time_point deadline, Index left) {
-    const double share = seconds_until(deadline) / static_cast<double>(left);
-    return Clock::now() +
-           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(share));
+    const long left = static_cast<long>(p_.arms() - a);
+    long share = b.evaluations / left + (b.evaluations % left != 0 ? 1 : 0);
+    const long before = share;
+    const SolverOutcome o =
+        solve_rounds(*arms_[k], arm_u_[k], arm_x_, arm_lower_[k], arm_upper_[k],
+                     b.deadline.in(b.deadline.left() / static_cast<double>(left)), share);
+    b.evaluations -= before - share;
+    return o;
   }
 
   // Adds one arm's run to the outcome of a split solve, which reports the worst status.
@@ -336,24 +345,28 @@ class StepSolver {
 
   // NLopt from u with the view's selection, then the rounds of screening: the point, admissible,
   // is written to x after each run; a row left out and found violated, or the guard found
-  // binding, brings the rows near active into the selection and NLopt runs again from u.
+  // binding, brings the rows near active into the selection and NLopt runs again from u. Every
+  // run spends from `evaluations`, and none starts without one left.
   SolverOutcome solve_rounds(NloptSolver& solver,
                              std::vector<double>& u,
                              VecX& x,
                              const std::vector<double>& lower,
                              const std::vector<double>& upper,
-                             Clock::time_point deadline) {
+                             const Deadline& deadline,
+                             long& evaluations_left) {
     SolverOutcome out;
     int evaluations = 0;
     for (int round = 0;; ++round) {
-      out = solver.solve(view_, u, lower, upper, seconds_until(deadline));
+      const long cap = std::min<long>(evaluations_left, std::numeric_limits<int>::max());
+      out = solver.solve(view_, u, lower, upper, deadline, static_cast<int>(cap));
       evaluations += out.evaluations;
+      evaluations_left -= out.evaluations;
       view_.to_x(u.data(), xv_);
       if (!xv_.allFinite()) break;
       x = xv_;
       make_admissible(p_, x);
       if (!o_.strategy.screening || is_broken(out.status) || round + 1 >= kScreeningRounds ||
-          seconds_until(deadline) <= kMinRunS) {
+          evaluations_left < 1 || deadline.left() <= kMinRunS) {
         break;
       }
       const double margin = o_.strategy.screening->margin;
@@ -376,8 +389,8 @@ class StepSolver {
   }
 
   VpcProblem& p_;
-  const ControllerOptions& o_;
-  StrategyCounters& counters_;
+  ControllerOptions o_;
+  StrategyCounters counters_;
   WorkingSet ws_;
   Preconditioner pre_;
   SolverView view_;

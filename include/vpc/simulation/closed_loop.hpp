@@ -188,6 +188,7 @@ ClosedLoopResult run_closed_loop(Controller& controller,
     rec.evaluations = step.evaluations;
     rec.coupled = step.coupled;
     rec.stalled = step.stalled;
+    rec.stuck = step.stuck;
     result.records.push_back(rec);
     if (on_step) on_step(result.records.back());
     sim.step(step.command, dt);

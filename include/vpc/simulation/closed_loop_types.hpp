@@ -53,6 +53,7 @@ struct LoopRecord {
   int evaluations = 0;                             ///< objective evaluations of the step.
   bool coupled = false;     ///< StepResult::coupled (replay with VpcController::set_warm_start).
   bool stalled = false;     ///< StepResult::stalled (the same).
+  bool stuck = false;       ///< StepResult::stuck (the same).
   std::vector<int> target;  ///< the index of every arm's current target in its sequence (0: the
                             ///< target it started with).
 };
