@@ -5,7 +5,7 @@
 //
 // Usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] [--duration T]
 //                     [--deadline S] [--faults] [--set faults.KEY=VALUE ...] [--only I]
-//                     [--model URDF] [--target-motion] [--arms MODE] [--quiet]
+//                     [--model URDF] [--static-model] [--arms MODE] [--quiet]
 //        vpc_campaign --merge DIR1 DIR2 ... [--out DIR] [--quiet]
 // Writes DIR/campaign.json, DIR/runs.csv and DIR/targets.csv for scenarios 0 .. N-1 (or A .. B-1).
 // --faults injects vision faults and joint noise at the preset rates (apps/campaign_faults.cpp),
@@ -54,7 +54,7 @@ struct CliOptions {
   std::uint64_t seed = 1;
   int jobs = 1;
   std::string out = "results/campaign";
-  vc::RunOptions run;  ///< --duration, --deadline, --target-motion, --faults, --set.
+  vc::RunOptions run;  ///< --duration, --deadline, --static-model, --faults, --set.
   int only = -1;       ///< >= 0: replay this run alone.
   bool quiet = false;
   bool help = false;
@@ -65,7 +65,7 @@ struct CliOptions {
 constexpr const char* kUsage =
     "usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] "
     "[--duration T] [--deadline S] [--faults] [--set faults.KEY=VALUE] [--only I] "
-    "[--model URDF] [--target-motion] [--arms MODE] [--quiet]; or: vpc_campaign --merge DIR... "
+    "[--model URDF] [--static-model] [--arms MODE] [--quiet]; or: vpc_campaign --merge DIR... "
     "[--out DIR] "
     "[--quiet]";
 
@@ -83,7 +83,8 @@ constexpr const char* kHelp =
     "  --set faults.KEY=VALUE  one fault key, after the preset (the keys are below)\n"
     "  --only I           replay run I alone and write its step log\n"
     "  --model URDF       the robot description (models/pr2_arms.urdf)\n"
-    "  --target-motion    the controller estimates each target's own motion\n"
+    "  --static-model     the controller takes every target as static (no target-motion\n"
+    "                     estimate, which is on by default; --target-motion: the default)\n"
     "  --arms MODE        how the arms are split: in_turn (the default), while_apart or never\n"
     "  --quiet            no line per run\n"
     "  --merge DIR...     merge the outputs of shards (run with --seed-range) into --out\n"
@@ -143,6 +144,10 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
     }
     if (a == "--target-motion") {  // the controller estimates each target's own motion
       o->run.controller.target_motion = vpc::TargetMotion{};
+      continue;
+    }
+    if (a == "--static-model") {  // the controller takes every target as static
+      o->run.controller.target_motion.reset();
       continue;
     }
     if (a == "--faults") {
@@ -238,6 +243,9 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
       if (v.empty() || v[0] == '-') return fail(a + ": expected a path, got '" + v + "'");
       (a == "--out" ? o->out : o->model) = v;
     }
+  }
+  if (given.count("--target-motion") > 0 && given.count("--static-model") > 0) {
+    return fail("--target-motion and --static-model both given; give one of them");
   }
   if (given.count("--n") > 0 && given.count("--seed-range") > 0) {
     return fail("--n and --seed-range both given; --n N is --seed-range 0:N, give one of them");

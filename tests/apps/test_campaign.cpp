@@ -26,7 +26,7 @@ namespace vc = vpc::campaign;
 namespace app = vpc::app;
 
 // The campaign runs the controller of the paper's files, the library's defaults as section 5.5's
-// file takes them, with a deadline of 1 s so that the evaluation cap ends every solve and the runs
+// file takes them, with a deadline of 1 s so that the step budget ends every step and the runs
 // repeat on any machine.
 TEST(CampaignSettings, AreThoseOfThePaperFiles) {
   const vpc::app::Scenario sc =
@@ -41,6 +41,9 @@ TEST(CampaignSettings, AreThoseOfThePaperFiles) {
   EXPECT_DOUBLE_EQ(sc.solver.max_time_s, vpc::ControllerOptions().max_time_s);
   EXPECT_EQ(c.strategy.screening.has_value(), sc.solver.strategy.screening.has_value());
   EXPECT_EQ(c.strategy.arms, sc.solver.strategy.arms);
+  EXPECT_EQ(c.max_step_evaluations, sc.solver.max_step_evaluations);
+  EXPECT_EQ(c.target_motion.has_value(), sc.solver.target_motion.has_value());
+  EXPECT_EQ(c.stall_escape.has_value(), sc.solver.stall_escape.has_value());
 }
 using vpc::Index;
 using vpc::Vec2;

@@ -22,10 +22,14 @@ using ::testing::HasSubstr;
 
 using vpc::test::TwoPr2Arms;
 
-// A step's evaluation cap, not wall time, so that a run takes the same path on any machine.
+// Each NLopt run's evaluation cap, not wall time, so that a run takes the same path on any
+// machine; the step budget is lifted, so that the runs end by their cap as the fault-free run's,
+// and the targets static, so that a prediction is the model's alone.
 vpc::ControllerOptions vision_fault_options() {
   vpc::ControllerOptions co;
   co.max_time_s = 30.0;
+  co.max_step_evaluations = 1000000;
+  co.target_motion.reset();
   co.solver.max_evaluations = 60;
   return co;
 }

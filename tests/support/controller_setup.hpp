@@ -10,11 +10,17 @@
 
 namespace vpc::test {
 
-/// The default strategy with an evaluation cap and a deadline no step comes near, so that a step
-/// takes the same path on any machine.
+/// The default strategy with an evaluation cap on each NLopt run and a deadline no step comes
+/// near, so that a step takes the same path on any machine; the step budget is lifted, so that
+/// the tests of a lever see its runs end by their own cap (tests/control/test_step_budget.cpp
+/// and the loops of test_stall_escape.cpp and tests/apps/test_cut_steps.cpp run the default
+/// budget), and the targets are static (no motion estimate), so that a step replayed from its
+/// plan (VpcController::set_warm_start) is the loop's.
 inline ControllerOptions screened_options(int evaluations) {
   ControllerOptions co;
   co.max_time_s = 30.0;
+  co.max_step_evaluations = 1000000;
+  co.target_motion.reset();
   co.solver.max_evaluations = evaluations;
   return co;
 }

@@ -117,7 +117,9 @@ struct ControllerOptions {
                              ///< iteration back from it (NloptSolver::iteration_s()).
   double feasibility_tolerance = 1e-6;  ///< largest violation accepted at the re-check, natural
                                         ///< units, >= 0.
-  std::optional<TargetMotion> target_motion;  ///< nullopt: the targets are taken as static.
+  /// The target-motion estimate, on by default: on static targets it leaves the loops as they
+  /// are (docs/robustness.md, "Swaying targets"); nullopt: the targets are taken as static.
+  std::optional<TargetMotion> target_motion = TargetMotion{};
   /// Consecutive periods a target may have no usable point (all unseen or outliers), its
   /// features then all predicted, >= 0; beyond them its arm holds (StepStatus::TargetLost).
   int max_lost_periods = 10;
@@ -140,8 +142,9 @@ struct VpcConfiguration {
 };
 
 /// @brief The paper's literal problem: its cost alone (no input terms), every row given to the
-/// solver, every input free. Slower and less convergent than the defaults
-/// (docs/benchmarks.md measures it); the strategy's other levers do not change the problem.
+/// solver, every input free, static targets. Slower and less convergent than the defaults
+/// (docs/benchmarks.md measures it); the strategy's other levers do not change the problem, and
+/// the stall escape changes it only while the loop is stalled.
 inline VpcConfiguration paper_exact() {
   VpcConfiguration c;
   c.problem.control_horizon = 0;
@@ -149,6 +152,7 @@ inline VpcConfiguration paper_exact() {
   c.problem.input_rate_weight = 0.0;
   c.controller.strategy.screening.reset();
   c.controller.strategy.arms = ArmSplit::Never;
+  c.controller.target_motion.reset();
   return c;
 }
 
