@@ -5,14 +5,23 @@
 // Notation: q joints (URDF convention), S features (normalised), Np horizon, T_s period.
 // The controller predicts with the local RK4 model and the desired depth z* (paper section 5),
 // and only the first input of each optimal sequence is applied (receding horizon).
-// Usage: 03_single_arm_vpc [models_dir]
+// Usage: 03_single_arm_vpc [models_dir] [--reproducible]
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include <vpc/vpc.hpp>
 
 int main(int argc, char** argv) {
-  const std::string models = argc > 1 ? argv[1] : VPC_MODELS_DIR;
+  bool reproducible = false;
+  std::string models = VPC_MODELS_DIR;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--reproducible") == 0) {
+      reproducible = true;
+    } else {
+      models = argv[i];
+    }
+  }
   auto arm = vpc::ArmModel<double>::from_urdf_file(models + "/pr2_arms.urdf", "torso_lift_link",
                                                    "r_camera_optical_frame");
   // Goal: the right arm of the paper's section 5.2 q*, read in the URDF convention.
@@ -22,8 +31,12 @@ int main(int argc, char** argv) {
   const vpc::SquareTarget target = vpc::square_target(goal.base_T_tip, 1.0, 0.1);
 
   // The defaults: the paper's Np = 5, T_s = 50 ms, 0.2 then 5 rad/s, image +-4, and the
-  // library's fast, convergent strategy; each step ends within 20 ms.
-  vpc::VpcController controller({{arm, target.s_star, target.z_star}}, {});
+  // library's fast, convergent strategy; each step ends at its budget of 40 evaluations or its
+  // 20 ms deadline. With --reproducible (as ctest runs it) the deadline is out of reach: the
+  // budget alone ends every step, and the run is the same on any machine, under any load.
+  vpc::ControllerOptions options;
+  if (reproducible) options.max_time_s = 1.0;
+  vpc::VpcController controller({{arm, target.s_star, target.z_star}}, {}, {}, options);
   vpc::Simulator sim({arm}, {{target.base_points, {}}});
   sim.reset({vpc::VecX::Zero(7)});
 

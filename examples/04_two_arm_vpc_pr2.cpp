@@ -5,16 +5,25 @@
 // Every link of one arm is kept away from every link of the other, and from the obstacle, at
 // every predicted configuration of the horizon (eq. 16); joints stay inside their limits
 // (eq. 14) and features inside the image (eq. 15).
-// Usage: 04_two_arm_vpc_pr2 [models_dir]
+// Usage: 04_two_arm_vpc_pr2 [models_dir] [--reproducible]
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
 #include <vpc/vpc.hpp>
 
 int main(int argc, char** argv) {
-  const std::string models = argc > 1 ? argv[1] : VPC_MODELS_DIR;
+  bool reproducible = false;
+  std::string models = VPC_MODELS_DIR;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--reproducible") == 0) {
+      reproducible = true;
+    } else {
+      models = argv[i];
+    }
+  }
   const vpc::VecX q_star = vpc::paper_to_urdf(vpc::pr2_paper_q_star_5_2());
   std::vector<vpc::ArmTask> tasks;
   std::vector<vpc::SimulatedTarget> targets;
@@ -34,7 +43,12 @@ int main(int argc, char** argv) {
   const std::vector<vpc::Obstacle> obstacles = {
       vpc::Obstacle::sphere(vpc::Vec3(0.55, -0.3, 0.2), 0.0, "branch")};
 
-  vpc::VpcController controller(tasks, obstacles);  // the defaults: the paper's figures
+  // The defaults (the paper's figures, a budget of 40 evaluations and a 20 ms deadline per step);
+  // with --reproducible (as ctest runs it) the deadline is out of reach and the budget alone ends
+  // every step: the same run on any machine, under any load.
+  vpc::ControllerOptions options;
+  if (reproducible) options.max_time_s = 1.0;
+  vpc::VpcController controller(tasks, obstacles, {}, options);
   vpc::Simulator sim(arms, targets);
   sim.reset({vpc::VecX::Zero(7), vpc::VecX::Zero(7)});
   vpc::ClosedLoopOptions loop;

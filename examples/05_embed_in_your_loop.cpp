@@ -8,10 +8,13 @@
 // joint velocities, and every status is handled. No vpc simulator is used: "your robot" and "your
 // camera" are the two small structs below (joints integrated from the commands, the corners
 // projected through pinhole intrinsics); replace them by your drivers.
-// Usage: 05_embed_in_your_loop [5.2|5.3|5.4|5.5] [models_dir]
+// Usage: 05_embed_in_your_loop [5.2|5.3|5.4|5.5] [models_dir] [--reproducible]
 // Prints the convergence time, the step times (median, slowest) and the constraint checks.
+// With --reproducible (as ctest runs it) the deadline is out of reach, so that the step budget
+// alone ends every step: the same run on any machine, under any load.
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -59,8 +62,17 @@ vpc::VecX normalised(const std::vector<vpc::Vec2>& px) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string section = argc > 1 ? argv[1] : "5.2";
-  const std::string models = argc > 2 ? argv[2] : VPC_MODELS_DIR;
+  bool reproducible = false;
+  std::vector<std::string> args;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--reproducible") == 0) {
+      reproducible = true;
+    } else {
+      args.emplace_back(argv[i]);
+    }
+  }
+  const std::string section = args.size() > 0 ? args[0] : "5.2";
+  const std::string models = args.size() > 1 ? args[1] : VPC_MODELS_DIR;
   vpc::VecX q_init = vpc::pr2_paper_q_init(), q_star = vpc::pr2_paper_q_star_5_2();
   if (section == "5.3") q_star = vpc::pr2_paper_q_star_5_3();
   if (section == "5.5") q_init = vpc::pr2_paper_q_init_5_5(), q_star = vpc::pr2_paper_q_star_5_5();
@@ -85,7 +97,12 @@ int main(int argc, char** argv) {
                      vpc::VecX::Constant(4, 1.0)});
   }
 
-  vpc::VpcController controller(tasks, branch);  // the default options
+  // The default options, as on a robot: each step ends at its budget of 40 evaluations, or at its
+  // 20 ms deadline on a core delayed by other work. A reproducible run puts the deadline out of
+  // reach, so that only the budget ends a step.
+  vpc::ControllerOptions options;
+  if (reproducible) options.max_time_s = 1.0;
+  vpc::VpcController controller(tasks, branch, {}, options);
   const double dt = controller.problem().options().dt;
   const vpc::DistanceSet check({&tasks[0].model, &tasks[1].model}, branch);
   std::vector<vpc::ArmMeasurement> m(2);
