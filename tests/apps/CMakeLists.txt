@@ -124,17 +124,18 @@ if(TARGET vpc_run)
                ${_out}/model_errors.csv ${_out}/features_arm0.png ${_out}/joints.png
                ${_out}/distances.png ${_out}/arms_3d.png ${_out}/model_errors.png)
   # summary.json counts what the solver did: in the first 0.5 s of section 5.2 the arms are
-  # apart, and every solve is done arm by arm (SolverStrategy::arms = ArmSplit::WhileApart).
+  # apart, and every solve is done arm by arm (SolverStrategy::arms = ArmSplit::WhileApart). The
+  # deadline out of reach: the step budget ends every step, whatever the machine's load.
   set(_out52 ${CMAKE_CURRENT_BINARY_DIR}/run-5.2)
   vpc_run_test(counts_separated_solves 1
-               "${PROJECT_SOURCE_DIR}/examples/scenarios/5.2-collision-free.yaml;--out;${_out52};--set;simulation.duration=0.5;--quiet"
+               "${PROJECT_SOURCE_DIR}/examples/scenarios/5.2-collision-free.yaml;--out;${_out52};--set;simulation.duration=0.5;--set;solver.max_time_s=1;--quiet"
                "did not converge" ${_out52}/summary.json)
   set_tests_properties(vpc_run_counts_separated_solves PROPERTIES FIXTURES_SETUP run_5_2)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
     add_test(NAME vpc_run_summary_counters
              COMMAND ${Python3_EXECUTABLE} -c
-                     "import json,sys; s=json.load(open(sys.argv[1])); c=s['solver_counters']; assert c['separated_solves'] >= s['steps'] > 0 and c['separated_fallbacks'] == 0 and c['coupled_holds'] == 0 and c['evaluations'] > 0, c"
+                     "import json,sys; s=json.load(open(sys.argv[1])); c=s['solver_counters']; assert c['separated_solves'] >= s['steps'] > 0 and c['separated_fallbacks'] == 0 and c['coupled_holds'] == 0 and c['evaluations'] > 0 and c['stalls'] == 0 and s['stuck_steps'] == 0, c"
                      ${_out52}/summary.json)
     set_tests_properties(vpc_run_summary_counters PROPERTIES FIXTURES_REQUIRED run_5_2)
   endif()
@@ -146,6 +147,13 @@ if(TARGET vpc_app)
   vpc_add_test(test_campaign test_campaign.cpp test_campaign_merge.cpp)
   target_link_libraries(test_campaign PRIVATE vpc_app)
   target_compile_definitions(test_campaign
+                             PRIVATE VPC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
+endif()
+# Loops of the scenario files whose controller's clock cuts chosen steps (test_cut_steps.cpp).
+if(TARGET vpc_app)
+  vpc_add_test(test_cut_steps test_cut_steps.cpp)
+  target_link_libraries(test_cut_steps PRIVATE vpc_app)
+  target_compile_definitions(test_cut_steps
                              PRIVATE VPC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 endif()
 # vpc_campaign: a short campaign that must finish with no ground-truth violation and write

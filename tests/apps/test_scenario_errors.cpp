@@ -25,6 +25,8 @@ TEST_F(ScenarioFiles, BaseFileLoads) {
   EXPECT_EQ(sc.solver.solver.algorithm, lib_solver.solver.algorithm);
   EXPECT_DOUBLE_EQ(sc.solver.max_time_s, lib_solver.max_time_s);
   EXPECT_EQ(sc.solver.solver.max_evaluations, lib_solver.solver.max_evaluations);
+  EXPECT_EQ(sc.solver.max_step_evaluations, lib_solver.max_step_evaluations);
+  EXPECT_EQ(sc.solver.stall_escape.has_value(), lib_solver.stall_escape.has_value());
   EXPECT_EQ(st.cold_start, lib_solver.strategy.cold_start);
   EXPECT_EQ(st.warm_start, lib_solver.strategy.warm_start);
   ASSERT_TRUE(st.precondition && st.screening);
@@ -33,7 +35,7 @@ TEST_F(ScenarioFiles, BaseFileLoads) {
   EXPECT_DOUBLE_EQ(st.precondition->regularization,
                    lib_solver.strategy.precondition->regularization);
   EXPECT_DOUBLE_EQ(st.precondition->damping, lib_solver.strategy.precondition->damping);
-  EXPECT_FALSE(sc.solver.target_motion.has_value());
+  EXPECT_EQ(sc.solver.target_motion.has_value(), lib_solver.target_motion.has_value());
   EXPECT_DOUBLE_EQ(sc.controller.input_weight, vpc::VpcOptions().input_weight);
   EXPECT_DOUBLE_EQ(sc.controller.input_rate_weight, vpc::VpcOptions().input_rate_weight);
   const vpc::ClosedLoopOptions lib_loop;
@@ -55,6 +57,8 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
                                  "solver:\n"
                                  "  algorithm: mma\n"
                                  "  max_time_s: 2\n"
+                                 "  max_step_evaluations: 77\n"
+                                 "  stall_escape: false\n"
                                  "  max_evaluations: 30\n"
                                  "  ftol_rel: 1e-5\n"
                                  "  ftol_abs: 1e-12\n"
@@ -84,6 +88,8 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
   const vpc::ControllerOptions& s = sc.solver;
   EXPECT_EQ(s.solver.algorithm, NLOPT_LD_MMA);
   EXPECT_DOUBLE_EQ(s.max_time_s, 2.0);
+  EXPECT_EQ(s.max_step_evaluations, 77);
+  EXPECT_FALSE(s.stall_escape.has_value());
   EXPECT_EQ(s.solver.max_evaluations, 30);
   EXPECT_DOUBLE_EQ(s.solver.ftol_rel, 1e-5);
   EXPECT_DOUBLE_EQ(s.solver.ftol_abs, 1e-12);
@@ -247,6 +253,10 @@ TEST_F(ScenarioFiles, OutOfRangeValuesAreNamed) {
                "solver.precondition_damping", "expected >= 0");
   expect_error(base_yaml() + "solver: {xtol_abs: -1}\n", "solver.xtol_abs", "expected >= 0");
   expect_error(base_yaml() + "solver: {max_time_s: 0}\n", "solver.max_time_s", "expected > 0");
+  expect_error(base_yaml() + "solver: {max_step_evaluations: 0}\n", "solver.max_step_evaluations",
+               "out of range; expected 1 .. 100000000");
+  expect_error(base_yaml() + "solver: {stall_escape: maybe}\n", "solver.stall_escape",
+               "expected true or false");
   // A lever switched off takes its options with it; a lever that needs another is refused
   // without it; controller.kind and preset take one of their names.
   expect_error(base_yaml() + "solver: {screening: false, screening_margin: 0.3}\n",
@@ -260,7 +270,8 @@ TEST_F(ScenarioFiles, OutOfRangeValuesAreNamed) {
                "arms = in_turn needs solver.precondition and solver.screening");
   expect_error(base_yaml() + "solver: {warm_start: none, screening_box: true}\n",
                "solver.screening_box", "has no effect without solver.precondition and a warm");
-  expect_error(base_yaml() + "solver: {target_motion_gain: 0.3}\n", "solver.target_motion_gain",
+  expect_error(base_yaml() + "solver: {target_motion: false, target_motion_gain: 0.3}\n",
+               "solver.target_motion_gain",
                "has no effect with solver.target_motion = false");
   expect_error(base_yaml() + "solver: {target_motion: true, target_motion_gain: 1.5}\n",
                "solver.target_motion_gain", "in (0, 1]");

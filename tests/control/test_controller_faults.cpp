@@ -14,6 +14,7 @@
 #include <vpc/vpc.hpp>
 
 #include "support/controller_setup.hpp"
+#include "support/cut_clock.hpp"
 #include "support/pr2_setup.hpp"
 
 namespace {
@@ -36,19 +37,22 @@ TEST(ControllerFaults, TinyEvaluationBudgetGivesTimeBudgetHitAndASafeCommand) {
   expect_safe_command(r, o);
 }
 
-TEST(ControllerFaults, TinyTimeBudgetGivesTimeBudgetHitAndASafeCommand) {
+// The deadline passed as the step starts (a clock that jumps at the step's second read, before
+// any NLopt run): TimeBudgetHit, the start applied, a safe command; the same on any machine.
+TEST(ControllerFaults, ADeadlinePassedGivesTimeBudgetHitAndASafeCommand) {
   TwoPr2Arms s;
   vpc::VpcOptions o;
-  vpc::ControllerOptions co = capped(100000);
-  co.max_time_s = 1e-6;
-  vpc::VpcController controller(s.tasks, {}, o, co);
+  vpc::VpcController controller(s.tasks, {}, o, capped(100000));
+  vpc::test::CutClock cut(1, 2);
+  controller.set_clock(cut.clock());
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   const vpc::StepResult r = controller.step(s.measure(sim), 0.0);
-  EXPECT_TRUE(r.status == vpc::StepStatus::TimeBudgetHit ||
-              r.status == vpc::StepStatus::SolverFailure)
-      << vpc::to_string(r.status) << ": " << r.message;
-  EXPECT_NE(r.status, vpc::StepStatus::Solved);
+  EXPECT_EQ(cut.cuts(), 1);
+  EXPECT_EQ(r.status, vpc::StepStatus::TimeBudgetHit) << r.message;
+  EXPECT_EQ(r.solver_status, vpc::SolverStatus::MaxTime);
+  EXPECT_EQ(r.evaluations, 0);
+  EXPECT_EQ(r.source, vpc::CommandSource::Solution);  // the cold start, re-checked feasible
   expect_safe_command(r, o);
 }
 
@@ -226,6 +230,27 @@ TEST(ControllerFaults, BadOptionsThrowNamingTheField) {
   bad_co = co;
   bad_co.max_time_s = 0.0;
   expect_throw(o, bad_co, "max_time_s = 0; expected a finite deadline > 0 s");
+  bad_co = co;
+  bad_co.max_step_evaluations = 0;
+  expect_throw(o, bad_co, "max_step_evaluations = 0; expected >= 1 evaluations per step");
+  bad_co = co;
+  bad_co.stall_escape->window = 0;
+  expect_throw(o, bad_co, "stall_escape.window = 0; expected >= 1 periods");
+  bad_co = co;
+  bad_co.stall_escape->min_decrease = 1.0;
+  expect_throw(o, bad_co, "stall_escape.min_decrease = 1; expected a fraction in (0, 1)");
+  bad_co = co;
+  bad_co.stall_escape->release = 0.0;
+  expect_throw(o, bad_co, "stall_escape.release = 0; expected a fraction in (0, 1)");
+  bad_co = co;
+  bad_co.stall_escape->max_periods = 0;
+  expect_throw(o, bad_co, "stall_escape.max_periods = 0; expected >= 1 periods");
+  bad_co = co;
+  bad_co.stall_escape->push_weight = -1e-5;
+  expect_throw(o, bad_co, "stall_escape.push_weight = -1e-05; expected a finite weight > 0");
+  bad_co = co;
+  bad_co.stall_escape->push_margin = std::numeric_limits<double>::infinity();
+  expect_throw(o, bad_co, "stall_escape.push_margin = inf; expected a finite margin > 0");
   bad_co = co;
   bad_co.feasibility_tolerance = -1e-6;
   expect_throw(o, bad_co, "feasibility_tolerance = -1e-06");

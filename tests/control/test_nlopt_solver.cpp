@@ -197,7 +197,7 @@ TEST(NloptSolver, ARunStopsAtItsClocksDeadlineAndKeepsTheLastRunsLongestIteratio
   EXPECT_EQ(first.status, vpc::SolverStatus::MaxTime);
   EXPECT_EQ(first.evaluations, 3);
   EXPECT_NEAR(first.time_s, 6e-3, 1e-12);  // the clock's time when the run stopped
-  EXPECT_LE(x[0] + x[1], 2.0 + 1e-9);    // a point it evaluated, feasible
+  EXPECT_LE(x[0] + x[1], 2.0 + 1e-9);      // a point it evaluated, feasible
   const double iteration = solver.iteration_s();
   EXPECT_NEAR(iteration, 2e-3, 1e-12);
   x = {0, 0};

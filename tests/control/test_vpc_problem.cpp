@@ -444,3 +444,60 @@ TEST(VpcProblem, SetObstaclesRebuildsTheDistanceRows) {
 }
 
 }  // namespace
+
+// The limit-push term of the stall escape (set_limit_push): zero with w = 0 and for joints
+// farther than the margin from their rows' bounds, w (margin - d)^2 summed over the horizon in
+// its arm's share otherwise; its gradient against finite differences, and its share of the
+// Gauss-Newton Hessian exact (it is quadratic in the predicted joints inside the margin).
+TEST(VpcProblem, TheLimitPushTermHasExactDerivativesAndVanishesOutsideItsMargin) {
+  for (const int nc : {0, 2}) {
+    vpc::test::Random rng, same;  // one seed: p and q get the same state
+    vpc::VpcOptions o;
+    o.control_horizon = nc;
+    o.joint_noise_std = 1e-3;  // the rows' bounds, 5 sigma inside the limits
+    vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
+    vpc::VpcProblem q(two_arm_tasks(), paper_obstacle(), o);
+    set_state(p, rng);  // elbow and wrist flex 0.1 .. 0.4 rad from their upper limits
+    set_state(q, same);
+    const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
+    const double base = q.evaluate(x, false).cost;
+    p.set_limit_push(0.0, 0.5);
+    EXPECT_EQ(p.evaluate(x, false).cost, base);
+    p.set_limit_push(0.3, 1e-3);  // no predicted joint this close: no term
+    EXPECT_EQ(p.evaluate(x, false).cost, base);
+    p.set_limit_push(0.3, 0.5);
+    EXPECT_DOUBLE_EQ(p.limit_push(), 0.3);
+    const vpc::Evaluation& e = p.evaluate(x, true);
+    EXPECT_GT(e.cost, base + 1e-3);
+    EXPECT_NEAR(e.arm_cost.sum(), e.cost, 1e-12 * e.cost);
+    const vpc::VecX g = e.cost_gradient;
+    const Eigen::MatrixXd g_num = vpc::test::numerical_jacobian(
+        [&p](const Eigen::VectorXd& v) {
+          return Eigen::VectorXd::Constant(1, p.evaluate(v, false).cost);
+        },
+        x, 1e-7);
+    EXPECT_MATRIX_NEAR_REL(g.transpose(), g_num, 1e-6) << "Nc " << nc;
+    Eigen::MatrixXd Hp, Hq;
+    p.gauss_newton_hessian(x, Hp);
+    q.gauss_newton_hessian(x, Hq);
+    const vpc::Index n = p.variables();
+    auto push_gradient = [&](const vpc::VecX& v) {
+      std::vector<double> gp(static_cast<std::size_t>(n)), gq(static_cast<std::size_t>(n));
+      p.objective(v.data(), gp.data());
+      q.objective(v.data(), gq.data());
+      return vpc::VecX(Eigen::Map<vpc::VecX>(gp.data(), n) - Eigen::Map<vpc::VecX>(gq.data(), n));
+    };
+    double worst = 0.0;
+    for (vpc::Index i = 0; i < n; ++i) {
+      vpc::VecX up = x, down = x;
+      up(i) += 1e-6;
+      down(i) -= 1e-6;
+      const vpc::VecX column = (push_gradient(up) - push_gradient(down)) / 2e-6;
+      worst = std::max(worst, (column - (Hp - Hq).col(i)).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LE(worst, 1e-5) << "Nc " << nc;
+    EXPECT_GT((Hp - Hq).cwiseAbs().maxCoeff(), 1e-4);  // the term is there
+    EXPECT_THROW(p.set_limit_push(-1.0, 0.5), vpc::InvalidArgument);
+    EXPECT_THROW(p.set_limit_push(1.0, std::nan("")), vpc::InvalidArgument);
+  }
+}
