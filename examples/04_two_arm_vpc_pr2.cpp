@@ -43,12 +43,15 @@ int main(int argc, char** argv) {
   const std::vector<vpc::Obstacle> obstacles = {
       vpc::Obstacle::sphere(vpc::Vec3(0.55, -0.3, 0.2), 0.0, "branch")};
 
-  // The defaults (the paper's figures, a budget of 40 evaluations and a 20 ms deadline per step);
-  // with --reproducible (as ctest runs it) the deadline is out of reach and the budget alone ends
-  // every step: the same run on any machine, under any load.
-  vpc::ControllerOptions options;
-  if (reproducible) options.max_time_s = 1.0;
-  vpc::VpcController controller(tasks, obstacles, {}, options);
+  // The defaults (the paper's figures, a budget of 40 evaluations and a 20 ms deadline per step),
+  // with the paper's link segments (Fig. 1); with --reproducible (as ctest runs it) the deadline
+  // is out of reach and the budget alone ends every step: the same run on any machine, under any
+  // load.
+  vpc::VpcOptions options;
+  options.collision_model = vpc::CollisionModel::PaperSegments;
+  vpc::ControllerOptions controller_options;
+  if (reproducible) controller_options.max_time_s = 1.0;
+  vpc::VpcController controller(tasks, obstacles, options, controller_options);
   vpc::Simulator sim(arms, targets);
   sim.reset({vpc::VecX::Zero(7), vpc::VecX::Zero(7)});
   vpc::ClosedLoopOptions loop;

@@ -97,12 +97,15 @@ int main(int argc, char** argv) {
                      vpc::VecX::Constant(4, 1.0)});
   }
 
-  // The default options, as on a robot: each step ends at its budget of 40 evaluations, or at its
-  // 20 ms deadline on a core delayed by other work. A reproducible run puts the deadline out of
-  // reach, so that only the budget ends a step.
-  vpc::ControllerOptions options;
-  if (reproducible) options.max_time_s = 1.0;
-  vpc::VpcController controller(tasks, branch, {}, options);
+  // The default options, with the paper's link segments (Fig. 1: section 5's figures), as on a
+  // robot: each step ends at its budget of 40 evaluations, or at its 20 ms deadline on a core
+  // delayed by other work. A reproducible run puts the deadline out of reach, so that only the
+  // budget ends a step.
+  vpc::VpcOptions options;
+  options.collision_model = vpc::CollisionModel::PaperSegments;
+  vpc::ControllerOptions controller_options;
+  if (reproducible) controller_options.max_time_s = 1.0;
+  vpc::VpcController controller(tasks, branch, options, controller_options);
   const double dt = controller.problem().options().dt;
   const vpc::DistanceSet check({&tasks[0].model, &tasks[1].model}, branch);
   std::vector<vpc::ArmMeasurement> m(2);

@@ -26,10 +26,12 @@ template <typename Scalar = double>
 class ArmModel {
  public:
   /// Builds the model from a chain read by parse_urdf_chain_file() or parse_urdf_chain_string(),
-  /// or assembled by hand.
+  /// or assembled by hand; its tip is taken as the camera's optical frame as it is (see
+  /// apply_camera_axes()).
   /// @throws vpc::ModelError if the chain breaks the invariants of ChainDescription (a non-finite
   ///         transform, an axis that is not a unit vector, lower > upper or a NaN limit, a
-  ///         velocity limit that is not > 0), naming the joint.
+  ///         velocity limit that is not > 0, a link whose body is not in [-1, dof) or whose
+  ///         body_T_link is not finite), naming the joint or link.
   explicit ArmModel(ChainDescription chain) : chain_(std::move(chain)) {
     validate(chain_);
     const Index n = static_cast<Index>(chain_.joints.size());
@@ -49,17 +51,29 @@ class ArmModel {
     last_T_tip_ = chain_.last_T_tip.template cast<Scalar>();
   }
 
-  /// Reads the chain base_link -> tip_link from a URDF file. @throws vpc::ModelError.
+  /// @brief Reads the arm base_link -> tip_link from a URDF file: its chain and the collision
+  /// shapes of its links (parse_urdf_chain_file()), its tip made the camera's optical frame as
+  /// options.camera_axes states (apply_camera_axes(); the default, CameraAxes::Auto, accepts a tip
+  /// named `*optical_frame` or `*_optical` only).
+  /// @throws vpc::ModelError as parse_urdf_chain_file() and apply_camera_axes().
   static ArmModel from_urdf_file(const std::string& path,
                                  const std::string& base_link,
-                                 const std::string& tip_link) {
-    return ArmModel(parse_urdf_chain_file(path, base_link, tip_link));
+                                 const std::string& tip_link,
+                                 const UrdfOptions& options = {}) {
+    return ArmModel(apply_camera_axes(parse_urdf_chain_file(path, base_link, tip_link, options),
+                                      options.camera_axes));
   }
-  /// Reads the chain base_link -> tip_link from a URDF in memory. @throws vpc::ModelError.
+  /// @brief As from_urdf_file(), from a URDF in memory (relative mesh names need
+  /// options.base_dir); `source_name` names it in messages.
+  /// @throws vpc::ModelError as parse_urdf_chain_string() and apply_camera_axes().
   static ArmModel from_urdf_string(const std::string& xml,
                                    const std::string& base_link,
-                                   const std::string& tip_link) {
-    return ArmModel(parse_urdf_chain_string(xml, base_link, tip_link));
+                                   const std::string& tip_link,
+                                   const UrdfOptions& options = {},
+                                   const std::string& source_name = "<string>") {
+    return ArmModel(
+        apply_camera_axes(parse_urdf_chain_string(xml, base_link, tip_link, options, source_name),
+                          options.camera_axes));
   }
 
   /// Number of variable joints.
@@ -96,6 +110,41 @@ class ArmModel {
   Vector3<Scalar> axis(Index i) const { return axis_.col(i); }
   /// Last joint frame to the tip (camera) frame.
   const Isometry3<Scalar>& last_T_tip() const { return last_T_tip_; }
+
+  /// Where the arm's base link stands in the world frame F_b that every arm, obstacle and target
+  /// shares: forward_kinematics() starts from it. Identity unless set by placed().
+  const Isometry3<Scalar>& world_T_base() const { return world_T_base_; }
+  /// Whether world_T_base() is the identity (the base link is the world frame).
+  bool at_origin() const { return at_origin_; }
+
+  /// @brief The same arm with its base link placed at `world_T_base` in the world frame, for arms
+  /// described in separate files or several copies of one file (two UR5 arms on one cell).
+  /// @throws vpc::ModelError if world_T_base is not a rigid transform: a finite translation and a
+  ///         rotation whose columns are orthonormal to 1e-9 with determinant +1 (a scaled, sheared
+  ///         or mirrored frame), naming the base link.
+  ArmModel placed(const Pose& world_T_base) const {
+    check_rigid(world_T_base, "ArmModel::placed",
+                "world_T_base of the arm based at '" + chain_.base_link + "'");
+    ArmModel out = *this;
+    out.world_T_base_ = world_T_base.template cast<Scalar>();
+    out.at_origin_ = world_T_base.matrix() == Eigen::Matrix4d::Identity();
+    return out;
+  }
+
+  /// @brief Throws vpc::ModelError unless T is a rigid transform (see placed()); `what` names it.
+  static void check_rigid(const Pose& T, const char* where, const std::string& what) {
+    const Mat3 R = T.linear();
+    const double orthonormality = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
+    if (!T.matrix().allFinite() || !(orthonormality <= 1e-9) ||
+        !(std::abs(R.determinant() - 1.0) <= 1e-9) ||
+        !(T.matrix().row(3) - Eigen::RowVector4d(0, 0, 0, 1)).isZero(0.0)) {
+      detail::raise<ModelError>(where, what + " is not a rigid transform (|R^T R - I| = " +
+                                           detail::to_text(orthonormality) +
+                                           ", det R = " + detail::to_text(R.determinant()) +
+                                           "); expected a finite translation and a rotation "
+                                           "(orthonormal, det +1)");
+    }
+  }
 
  private:
   const ChainJoint& joint(Index i) const {
@@ -137,6 +186,17 @@ class ArmModel {
                        "; expected a value > 0 (inf for none)");
       }
     }
+    for (const LinkCollision& l : chain.links) {
+      if (l.body < -1 || l.body >= static_cast<Index>(chain.joints.size()) ||
+          !l.body_T_link.matrix().allFinite()) {
+        detail::raise<ModelError>(
+            where, in + ": link '" + l.link + "' has body " + std::to_string(l.body) +
+                       (l.body_T_link.matrix().allFinite() ? "" : " and a non-finite body_T_link") +
+                       "; expected a body in -1 .. " +
+                       std::to_string(static_cast<long>(chain.joints.size()) - 1) +
+                       " (-1: the base) and a finite body_T_link");
+      }
+    }
     if (!chain.last_T_tip.matrix().allFinite()) {
       detail::raise<ModelError>(
           where, in + ": last_T_tip is not finite; expected a finite rigid transform");
@@ -148,11 +208,15 @@ class ArmModel {
   std::vector<Isometry3<Scalar>> parent_T_joint_;
   Matrix3X<Scalar> axis_;
   Isometry3<Scalar> last_T_tip_;
+  Isometry3<Scalar> world_T_base_ = Isometry3<Scalar>::Identity();
+  bool at_origin_ = true;
 };
 
 /// @brief Results of forward_kinematics() for one ArmModel, sized once at construction.
 ///
-/// base_T_joint[i] is joint i's frame in the base frame *after* its own motion q_i; its origin is
+/// F_b is the world frame: the base link's frame placed by ArmModel::world_T_base() (the base link
+/// itself when the arm is not placed). base_T_joint[i] is joint i's frame in F_b *after* its own
+/// motion q_i; its origin is
 /// the joint's origin and its rotation maps the joint axis to axes.col(i).
 template <typename Scalar = double>
 struct ArmData {
@@ -160,17 +224,20 @@ struct ArmData {
       : q(VectorX<Scalar>::Zero(model.dof())),
         base_T_joint(static_cast<std::size_t>(model.dof()), Isometry3<Scalar>::Identity()),
         base_T_tip(Isometry3<Scalar>::Identity()),
+        world_T_base(model.world_T_base()),
         axes(Matrix3X<Scalar>::Zero(3, model.dof())),
         origins(Matrix3X<Scalar>::Zero(3, model.dof())) {}
 
   VectorX<Scalar> q;                            ///< configuration of the last FK call.
   std::vector<Isometry3<Scalar>> base_T_joint;  ///< every joint frame in F_b (eq. 3).
   Isometry3<Scalar> base_T_tip;                 ///< tip (camera) frame in F_b.
+  Isometry3<Scalar> world_T_base;               ///< the base link's frame in F_b (the model's).
   Matrix3X<Scalar> axes;                        ///< joint axes in F_b, one column per joint.
   Matrix3X<Scalar> origins;                     ///< joint origins in F_b, one column per joint.
 };
 
-/// @brief Forward kinematics: every joint frame and the tip frame in the base frame.
+/// @brief Forward kinematics: every joint frame and the tip frame in the world frame F_b, from
+/// the arm's placement ArmModel::world_T_base().
 /// @param[in]  model  the arm.
 /// @param[in]  q      joint vector (URDF convention), size dof().
 /// @param[out] data   results; must have been built for `model`.
@@ -187,7 +254,8 @@ void forward_kinematics(const ArmModel<Scalar>& model,
   VPC_CHECK_SIZE("forward_kinematics", "ArmData (built for another model?)", model.dof(),
                  data.q.size());
   data.q = q;
-  Isometry3<Scalar> T = Isometry3<Scalar>::Identity();
+  data.world_T_base = model.world_T_base();
+  Isometry3<Scalar> T = data.world_T_base;
   for (Index i = 0; i < model.dof(); ++i) {
     T = T * model.parent_T_joint(i);
     const Vector3<Scalar> axis = model.axis(i);
