@@ -45,7 +45,7 @@ CutRun run_cut(const std::string& file, int every, int reads) {
   }
   vpc::VpcController controller(tasks, sc.obstacles, sc.controller, sc.solver);
   vpc::test::CutClock clock(every, reads);
-  controller.set_clock(clock.clock());
+  controller.set_clock(clock.clock(), vpc::test::still_clock());
   vpc::Simulator sim(models, targets);
   sim.reset(q0);
   const vpc::app::GroundTruth truth(models, sc.obstacles, sc.controller);

@@ -44,7 +44,7 @@ TEST(ControllerFaults, ADeadlinePassedGivesTimeBudgetHitAndASafeCommand) {
   vpc::VpcOptions o;
   vpc::VpcController controller(s.tasks, {}, o, capped(100000));
   vpc::test::CutClock cut(1, 2);
-  controller.set_clock(cut.clock());
+  controller.set_clock(cut.clock(), vpc::test::still_clock());
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   const vpc::StepResult r = controller.step(s.measure(sim), 0.0);

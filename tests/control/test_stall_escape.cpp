@@ -12,6 +12,7 @@
 #include <vpc/vpc.hpp>
 
 #include "support/controller_setup.hpp"
+#include "support/cut_clock.hpp"
 #include "support/pr2_setup.hpp"
 
 namespace {
@@ -64,7 +65,7 @@ struct StallRun {
 StallRun run_5_3(const vpc::VpcConfiguration& c, double duration) {
   TwoPr2Arms s(vpc::pr2_paper_q_star_5_3(), vpc::pr2_paper_q_init());
   vpc::VpcController controller(s.tasks, {}, c);
-  controller.set_clock([] { return 0.0; });
+  controller.set_clock(vpc::test::still_clock(), vpc::test::still_clock());
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   vpc::ClosedLoopOptions lo;

@@ -30,7 +30,7 @@ TEST(StepBudget, NoStepSpendsMoreThanItsBudget) {
   vpc::ControllerOptions co;
   co.max_step_evaluations = 12;
   vpc::VpcController c(s.tasks, {}, vpc::VpcOptions{}, co);
-  c.set_clock([] { return 0.0; });
+  c.set_clock(vpc::test::still_clock(), vpc::test::still_clock());
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   int capped = 0;
@@ -81,8 +81,8 @@ TEST(StepBudget, AnInjectedClockCutsExactlyTheStepsItChooses) {
     SCOPED_TRACE("cut at read " + std::to_string(reads));
     vpc::test::CutClock cut(10, reads);
     vpc::VpcController c(s.tasks, {}, vpc::VpcOptions{}), twin(s.tasks, {}, vpc::VpcOptions{});
-    c.set_clock(cut.clock());
-    twin.set_clock([] { return 0.0; });
+    c.set_clock(cut.clock(), vpc::test::still_clock());
+    twin.set_clock(vpc::test::still_clock(), vpc::test::still_clock());
     vpc::Simulator sim(s.models, s.targets);
     sim.reset(s.q0);
     for (int k = 0; k < 30; ++k) {

@@ -9,6 +9,13 @@
 
 namespace vpc::test {
 
+/// A clock that stands still. As a controller's `work` clock (VpcController::set_clock()) it
+/// measures every iteration as free, so that no NLopt run is kept from starting by the speed of
+/// the machine: with a deadline clock of its own, the loop is the same on every machine.
+inline StepClock still_clock() {
+  return [] { return 0.0; };
+}
+
 class CutClock {
  public:
   /// Cuts steps every-1, 2 every-1, ... (0-based; every = 0: none) at their read `reads` (>= 2:

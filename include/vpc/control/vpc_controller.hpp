@@ -101,12 +101,14 @@ class VpcController {
   /// How often each lever of the strategy acted.
   const StrategyCounters& counters() const { return solver_->counters(); }
 
-  /// @brief Reads the deadline (ControllerOptions::max_time_s) and StepResult::solve_time_s on
-  /// `clock` from the next step on; an empty one restores std::chrono::steady_clock. A test
-  /// gives a clock that jumps past the deadline to cut the steps it chooses, deterministically;
-  /// the evaluation budget (max_step_evaluations) reads no clock, and the iteration a run keeps
-  /// back is measured on the thread's CPU time.
-  void set_clock(StepClock clock) { clock_ = std::move(clock); }
+  /// @brief The deadline and StepResult::solve_time_s read on `clock` (empty: steady_clock), and
+  /// the iteration a run keeps back (NloptSolver::iteration_s()) on `work` (empty: thread CPU
+  /// time), from the next step on. A test cuts the steps it chooses with a clock that jumps, and
+  /// gives a `work` clock that stands still: the same loop on every machine (docs/design.md).
+  void set_clock(StepClock clock, StepClock work = {}) {
+    clock_ = std::move(clock);
+    work_ = std::move(work);
+  }
   /// Whether a last feasible plan is held (warm start and fallback available).
   bool has_plan() const { return have_plan_; }
 
@@ -185,9 +187,9 @@ class VpcController {
   /// after the first allocates nothing in vpc (NLopt's C core allocates its own work arrays).
   /// The paper's loop: validate, start, solve, re-check, choose the command.
   void step(const std::vector<ArmMeasurement>& measurements, double t, StepResult& res) {
-    const Deadline clock{&clock_};
+    const Deadline clock{&clock_, 0.0, &work_};
     const double start = clock.now();
-    detail::StepBudget budget{{&clock_, start + options_.max_time_s},
+    detail::StepBudget budget{{&clock_, start + options_.max_time_s, &work_},
                               options_.max_step_evaluations};
     clear(res);
     if (accept(measurements, t, res)) {
@@ -586,15 +588,13 @@ class VpcController {
   detail::VisionFaults vision_;  // unseen points, outliers, lost targets
   std::vector<std::unique_ptr<ResolvedRate>> rates_;              // the cold start of each arm
   std::vector<std::unique_ptr<detail::CommandHistory>> history_;  // each arm's last commands
-  std::vector<VecX> late_;       // late measurements brought forward (work space)
-  std::vector<VecX> q_, s_, z_;  // the measured state, as the problem uses it
-  // The features predicted for the next period (at expected_t_ + T_s) under the applied plan, and
-  // each arm's drift estimate (ControllerOptions::target_motion; work space).
-  std::vector<VecX> expected_, drift_;
+  std::vector<VecX> late_;              // late measurements brought forward (work space)
+  std::vector<VecX> q_, s_, z_;         // the measured state, as the problem uses it
+  std::vector<VecX> expected_, drift_;  // the features predicted for expected_t_ + T_s, drifts
   double expected_t_ = 0.0;
   bool expected_valid_ = false;
   detail::StallWatch stall_;  // ControllerOptions::stall_escape
-  StepClock clock_;           // empty: steady_seconds()
+  StepClock clock_, work_;    // empty: steady_seconds(), thread_cpu_seconds()
 };
 
 }  // namespace vpc
