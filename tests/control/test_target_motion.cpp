@@ -40,7 +40,7 @@ TrackingError track_swaying_target(bool estimate_motion) {
   vpc::ControllerOptions co;
   co.max_time_s = 30.0;  // an evaluation cap, not wall time: the same run on any machine
   co.solver.max_evaluations = 60;
-  if (!estimate_motion) co.target_motion.reset();  // the estimate is on by default
+  if (estimate_motion) co.target_motion = vpc::TargetMotion{};
   vpc::VpcController controller({{arm, t.s_star, t.z_star}}, {}, vpc::VpcOptions{}, co);
   vpc::Simulator sim({arm}, {target});
   sim.reset({q_goal});

@@ -117,9 +117,10 @@ struct ControllerOptions {
                              ///< iteration back from it (NloptSolver::iteration_s()).
   double feasibility_tolerance = 1e-6;  ///< largest violation accepted at the re-check, natural
                                         ///< units, >= 0.
-  /// The target-motion estimate, on by default: on static targets it leaves the loops as they
-  /// are (docs/robustness.md, "Swaying targets"); nullopt: the targets are taken as static.
-  std::optional<TargetMotion> target_motion = TargetMotion{};
+  /// The target-motion estimate (swaying targets); nullopt (the default): the targets are taken
+  /// as static. Off by default: on section 5.3's static targets it holds the loop in a stall
+  /// (docs/robustness.md, "Swaying targets").
+  std::optional<TargetMotion> target_motion;
   /// Consecutive periods a target may have no usable point (all unseen or outliers), its
   /// features then all predicted, >= 0; beyond them its arm holds (StepStatus::TargetLost).
   int max_lost_periods = 10;
