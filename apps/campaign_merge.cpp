@@ -131,12 +131,18 @@ void read_config(const JsonDoc& d, CampaignConfig& c) {
   ro.duration = d.real("duration_per_target_s");
   ro.tolerance = d.real("tolerance");
   ro.tracking_tolerance = d.real("tracking_tolerance");
+  ro.controller.target_motion.reset();  // on by default: the document says which
   if (d.as<bool>("target_motion", "true or false")) ro.controller.target_motion = TargetMotion{};
   const std::string arms = d.as<std::string>("arms", "in_turn, while_apart or never");
   const std::optional<ArmSplit> split = app::arms_from_name(arms);
   if (!split) d.fail("arms", "'" + arms + "'; expected in_turn, while_apart or never");
   ro.controller.strategy.arms = *split;
   ro.controller.max_time_s = d.real("deadline_s");
+  const std::string clock = d.as<std::string>("deadline_clock", "thread_cpu or steady");
+  if (clock != "thread_cpu" && clock != "steady") {
+    d.fail("deadline_clock", "'" + clock + "'; expected thread_cpu or steady");
+  }
+  ro.wall_clock = clock == "steady";
   for (const std::string& key : fault_keys()) {
     const std::string path = "faults.options." + key;
     const YAML::Node n = d.at(path);
@@ -298,6 +304,9 @@ std::string config_difference(const CampaignConfig& a, const CampaignConfig& b) 
   if (a.run.controller.strategy.arms != b.run.controller.strategy.arms) {
     return differs("arms", app::arms_name(a.run.controller.strategy.arms),
                    app::arms_name(b.run.controller.strategy.arms));
+  }
+  if (a.run.wall_clock != b.run.wall_clock) {
+    return differs("deadline_clock", deadline_clock_name(a.run), deadline_clock_name(b.run));
   }
   for (const auto& [key, v] : reals) {
     if (v.first != v.second)

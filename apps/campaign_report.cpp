@@ -164,6 +164,7 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
   w.member("target_motion", c.run.controller.target_motion.has_value());
   w.member("arms", app::arms_name(c.run.controller.strategy.arms));
   w.member("deadline_s", c.run.controller.max_time_s);
+  w.member("deadline_clock", deadline_clock_name(c.run));
   w.set_numbers(was);
   w.member("runs", s.runs);
   w.member("runs_completed", s.runs_ok);

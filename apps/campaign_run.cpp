@@ -120,7 +120,10 @@ class Run {
         }
       }
       const double cpu0 = thread_cpu_s();
+      const auto wall_start = std::chrono::steady_clock::now();
       const StepResult step = controller_->step(m, t_);
+      step_wall_s_ =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
       count(step, thread_cpu_s() - cpu0);
       const app::CommandCheck command = gt_.check_command(step.command, t_);
       r_.truth.add(command);
@@ -143,6 +146,10 @@ class Run {
       tasks.push_back({arms_[a], tg.s_star, tg.z_star()});
     }
     controller_ = std::make_unique<VpcController>(tasks, sc_.obstacles, ro_.vpc, ro_.controller);
+    // The deadline on the thread's CPU time: time the machine gives to other work (other
+    // processes, the other --jobs) does not count, so a step is cut only where its own work
+    // passes the deadline, and the step budget ends the others at the same point under any load.
+    if (!ro_.wall_clock) controller_->set_clock(thread_cpu_seconds);
   }
 
   /// A simulator of the current targets from the current joints and time, and a fault injector;
@@ -310,16 +317,16 @@ class Run {
     return err;
   }
 
-  /// Counts a controller step (its thread CPU time cpu_s), in the run and for each arm still
-  /// working.
+  /// Counts a controller step (its wall time step_wall_s_, its thread CPU time cpu_s), in the
+  /// run and for each arm still working.
   void count(const StepResult& step, double cpu_s) {
     ++r_.steps;
     ++r_.status_counts[step.status];
     ++r_.source_counts[step.source];
     if (step.source == CommandSource::Zero) ++r_.zero_reasons[message_kind(step.message)];
-    r_.step_times.add(step.solve_time_s);
+    r_.step_times.add(step_wall_s_);
     const double late = ro_.controller.max_time_s + ro_.overrun_margin;
-    if (step.solve_time_s > late) {
+    if (step_wall_s_ > late) {
       ++r_.deadline_overruns;
       if (cpu_s > late) ++r_.deadline_overruns_cpu;
     }
@@ -350,7 +357,7 @@ class Run {
     l.joint_margin = truth.min_joint_margin();
     l.status = step.status;
     l.source = step.source;
-    l.step_ms = 1e3 * step.solve_time_s;
+    l.step_ms = 1e3 * step_wall_s_;
     l.max_abs_dq = command.max_abs_dq;
     l.evaluations = step.evaluations;
     l.predicted_points = step.predicted_points;
@@ -362,6 +369,7 @@ class Run {
   }
 
   const std::chrono::steady_clock::time_point wall0_;
+  double step_wall_s_ = 0.0;  // the last controller step's wall time, s
   const Scenario& sc_;
   const RunOptions& ro_;
   const std::vector<ArmModel<double>> arms_;  // this run's own copies

@@ -40,12 +40,22 @@ struct RunOptions {
   double active_margin = 0.01;       ///< a constraint within this (m, rad) of its bound is active.
   VpcOptions vpc;                    ///< the library's defaults
   ControllerOptions controller = app::campaign_controller_options();  ///< 1 s deadline
+  /// The clock the controller reads its deadline on. false (the default): the thread's CPU time,
+  /// so that no load of the machine cuts a step and the step budget ends every step at the same
+  /// point (a run repeats exactly, under any load, with any --jobs). true (--wall-clock): the
+  /// steady clock, as on a robot, where a loaded machine cuts the steps it delays.
+  bool wall_clock = false;
   /// The faults injected between the simulator and the controller (none by default); the
   /// injector of each segment is seeded from (seed, scenario index, segment).
   FaultOptions faults;
   double overrun_margin = 1e-3;  ///< a step longer than controller.max_time_s + this (s) is a
                                  ///< deadline overrun.
 };
+
+/// How campaign.json names RunOptions::wall_clock: "steady" or "thread_cpu".
+inline const char* deadline_clock_name(const RunOptions& ro) {
+  return ro.wall_clock ? "steady" : "thread_cpu";
+}
 
 /// Every StepStatus (or CommandSource) the library names: the values 0, 1, ... up to the first
 /// one whose to_string() is "unknown", so that a status added to the library is counted too.

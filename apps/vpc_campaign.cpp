@@ -5,13 +5,14 @@
 //
 // Usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] [--duration T]
 //                     [--deadline S] [--faults] [--set faults.KEY=VALUE ...] [--only I]
-//                     [--model URDF] [--static-model] [--arms MODE] [--quiet]
+//                     [--model URDF] [--target-motion | --static-model] [--arms MODE]
+//                     [--wall-clock] [--quiet]
 //        vpc_campaign --merge DIR1 DIR2 ... [--out DIR] [--quiet]
 // Writes DIR/campaign.json, DIR/runs.csv and DIR/targets.csv for scenarios 0 .. N-1 (or A .. B-1).
 // --faults injects vision faults and joint noise at the preset rates (apps/campaign_faults.cpp),
 // which --set faults.KEY=VALUE overrides; the controller plans for the injected joint noise
 // unless faults.planned_joint_noise_std says otherwise. --deadline S is the controller's deadline
-// per step (1 s).
+// per step (1 s), on the thread's CPU time (--wall-clock: on the steady clock).
 // --only I replays run I alone, prints its scenario and outcome, and writes DIR/run-I.json and
 // DIR/run-I.csv (its step log). --merge joins the outputs of shards of one campaign (run with
 // --seed-range) into the outputs one process would have written.
@@ -54,7 +55,7 @@ struct CliOptions {
   std::uint64_t seed = 1;
   int jobs = 1;
   std::string out = "results/campaign";
-  vc::RunOptions run;  ///< --duration, --deadline, --static-model, --faults, --set.
+  vc::RunOptions run;  ///< --duration, --deadline, --target-motion, --faults, --set.
   int only = -1;       ///< >= 0: replay this run alone.
   bool quiet = false;
   bool help = false;
@@ -65,9 +66,9 @@ struct CliOptions {
 constexpr const char* kUsage =
     "usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] "
     "[--duration T] [--deadline S] [--faults] [--set faults.KEY=VALUE] [--only I] "
-    "[--model URDF] [--static-model] [--arms MODE] [--quiet]; or: vpc_campaign --merge DIR... "
-    "[--out DIR] "
-    "[--quiet]";
+    "[--model URDF] [--target-motion | --static-model] [--arms MODE] [--wall-clock] [--quiet]; or: "
+    "vpc_campaign "
+    "--merge DIR... [--out DIR] [--quiet]";
 
 /// What --help prints after the usage line.
 constexpr const char* kHelp =
@@ -83,9 +84,11 @@ constexpr const char* kHelp =
     "  --set faults.KEY=VALUE  one fault key, after the preset (the keys are below)\n"
     "  --only I           replay run I alone and write its step log\n"
     "  --model URDF       the robot description (models/pr2_arms.urdf)\n"
-    "  --static-model     the controller takes every target as static (no target-motion\n"
-    "                     estimate, which is on by default; --target-motion: the default)\n"
+    "  --target-motion    the controller estimates each target's own motion\n"
+    "  --static-model     the controller takes every target as static (the default)\n"
     "  --arms MODE        how the arms are split: in_turn (the default), while_apart or never\n"
+    "  --wall-clock       the deadline on the steady clock, as on a robot (default: the thread's\n"
+    "                     CPU time, so that the machine's load cuts no step)\n"
     "  --quiet            no line per run\n"
     "  --merge DIR...     merge the outputs of shards (run with --seed-range) into --out\n"
     "Writes DIR/campaign.json, runs.csv and targets.csv (docs/robustness.md). Exit codes: 0 no\n"
@@ -148,6 +151,10 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
     }
     if (a == "--static-model") {  // the controller takes every target as static
       o->run.controller.target_motion.reset();
+      continue;
+    }
+    if (a == "--wall-clock") {  // the deadline on the steady clock, as on a robot
+      o->run.wall_clock = true;
       continue;
     }
     if (a == "--faults") {

@@ -264,7 +264,12 @@ TEST(CampaignMerge, RefusesShardsOfAnotherCampaignOrOverlapping) {
                      {"arms = while_apart differs from in_turn"});
   other = c;
   other.run.controller.target_motion = vpc::TargetMotion{};
-  expect_merge_error({a, fake_shard("motion", other, {{2, 4}})}, {"target_motion = 1"});
+  expect_merge_error({a, fake_shard("motion", other, {{2, 4}})},
+                     {"target_motion = 1 differs from 0"});
+  other = c;
+  other.run.wall_clock = true;
+  expect_merge_error({a, fake_shard("clock", other, {{2, 4}})},
+                     {"deadline_clock = steady differs from thread_cpu"});
   expect_merge_error({a, fake_shard("overlap", c, {{1, 3}})},
                      {"its scenarios [1, 3) overlap the scenarios [0, 2) of shard " + a.string()});
   expect_merge_error({a, a}, {"overlap"});
