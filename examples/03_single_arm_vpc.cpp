@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   vpc::ControllerOptions options;
   if (reproducible) options.max_time_s = 1.0;
   vpc::VpcController controller({{arm, target.s_star, target.z_star}}, {}, {}, options);
+  // Reproducible: the deadline read on the thread's CPU time, which other work on the machine
+  // does not advance.
+  if (reproducible) controller.set_clock(vpc::thread_cpu_seconds);
   vpc::Simulator sim({arm}, {{target.base_points, {}}});
   sim.reset({vpc::VecX::Zero(7)});
 

@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
   vpc::ControllerOptions controller_options;
   if (reproducible) controller_options.max_time_s = 1.0;
   vpc::VpcController controller(tasks, obstacles, options, controller_options);
+  // Reproducible: the deadline read on the thread's CPU time, which other work on the machine
+  // does not advance.
+  if (reproducible) controller.set_clock(vpc::thread_cpu_seconds);
   vpc::Simulator sim(arms, targets);
   sim.reset({vpc::VecX::Zero(7), vpc::VecX::Zero(7)});
   vpc::ClosedLoopOptions loop;

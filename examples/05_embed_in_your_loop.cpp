@@ -106,6 +106,9 @@ int main(int argc, char** argv) {
   vpc::ControllerOptions controller_options;
   if (reproducible) controller_options.max_time_s = 1.0;
   vpc::VpcController controller(tasks, branch, options, controller_options);
+  // Reproducible: the deadline read on the thread's CPU time, which other work on the machine
+  // does not advance.
+  if (reproducible) controller.set_clock(vpc::thread_cpu_seconds);
   const double dt = controller.problem().options().dt;
   const vpc::DistanceSet check({&tasks[0].model, &tasks[1].model}, branch);
   std::vector<vpc::ArmMeasurement> m(2);
