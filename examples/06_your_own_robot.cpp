@@ -19,8 +19,9 @@
 // Example, the public ROS description (its meshes named package://ur_description/...):
 //   06_your_own_robot ur5_robot.urdf base_link ee_link --package ur_description=/opt/ur_description
 //     --camera-axes x-forward
-// --deadline replaces the step's 20 ms deadline (ControllerOptions::max_time_s): a long one (1 s)
-// makes every solve end on its evaluation cap, so that the results do not depend on the machine.
+// --deadline replaces the step's 20 ms deadline (ControllerOptions::max_time_s) and reads it on the
+// thread's CPU time (vpc::thread_cpu_seconds): a long one (1 s) makes every solve end on its
+// evaluation cap, so that the results do not depend on the machine or its load.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -405,6 +406,7 @@ int main(int argc, char** argv) {
       simulated.push_back({targets[a].base_points, {}});
     }
     vpc::VpcController controller(tasks, {}, options, controller_options);
+    if (args.deadline > 0) controller.set_clock(vpc::thread_cpu_seconds);
     vpc::Simulator robot(cell.arms(), simulated);  // your robot and your cameras
     robot.reset({home, home});
     std::vector<vpc::ArmMeasurement> m(2);
