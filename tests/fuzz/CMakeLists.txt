@@ -20,6 +20,8 @@ add_library(vpc_app_fuzz STATIC ${VPC_APP_SCENARIO_SOURCES})
 target_include_directories(vpc_app_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(vpc_app_fuzz PUBLIC vpc::vpc yaml-cpp)
 target_compile_options(vpc_app_fuzz PRIVATE ${_fuzz_compile_options})
+# The batches of vpc_app (apps/CMakeLists.txt): the same files share a translation unit.
+set_target_properties(vpc_app_fuzz PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 
 add_executable(fuzz_scenario fuzz_scenario.cpp)
 target_link_libraries(fuzz_scenario PRIVATE vpc_app_fuzz)
