@@ -50,9 +50,13 @@ CutRun run_cut(const std::string& file, int every, int reads) {
   sim.reset(q0);
   const vpc::app::GroundTruth truth(models, sc.obstacles, sc.controller);
   vpc::app::GroundTruthRecord record;
+  // A cut step solves less or nothing: a loop whose every k-th step is cut gets the steps of an
+  // uncut loop k/(k-1) times as long, and is given that time.
+  vpc::ClosedLoopOptions loop = sc.simulation.loop;
+  if (every >= 2) loop.duration *= static_cast<double>(every) / (every - 1);
   CutRun run;
   run.loop = vpc::run_closed_loop(
-      controller, sim, sc.simulation.loop,
+      controller, sim, loop,
       [&](const vpc::LoopRecord& r) {
         const vpc::app::TrueState state = truth.measure(sim);
         record.add(state, truth.check_state(state));
@@ -76,7 +80,8 @@ struct CutCase {
 class CutSteps : public ::testing::TestWithParam<CutCase> {};
 
 // Every k-th step cut, at its start (read 2: no NLopt run starts) or in its solve: the loop
-// converges within the file's duration, safely, each cut step reported as a budget hit.
+// converges within the file's duration stretched by k/(k-1) (the uncut steps of the file's
+// duration), safely, each cut step reported as a budget hit.
 TEST_P(CutSteps, TheLoopStillConvergesSafely) {
   const CutCase c = GetParam();
   const CutRun cut = run_cut(c.file, c.every, c.reads);
