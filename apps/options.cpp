@@ -135,10 +135,11 @@ VpcOptions read_controller(const detail::Reader& r, const YAML::Node& n, VpcOpti
       r.number_or(n, p, "terminal_tolerance", c.terminal_tolerance, is_non_negative, ">= 0");
   c.link_radius = r.number_or(n, p, "link_radius", c.link_radius, is_non_negative, ">= 0 m");
   if (n["collision_model"].IsDefined()) {
-    c.collision_model = r.choice(n["collision_model"], child_path(p, "collision_model"),
-                                 {"capsules", "paper_segments"}) == "paper_segments"
-                            ? CollisionModel::PaperSegments
-                            : CollisionModel::Capsules;
+    const std::string model = r.choice(n["collision_model"], child_path(p, "collision_model"),
+                                       {"mixed", "capsules", "paper_segments"});
+    c.collision_model = model == "paper_segments" ? CollisionModel::PaperSegments
+                        : model == "capsules"     ? CollisionModel::Capsules
+                                                  : CollisionModel::Mixed;
   }
   c.self_collision = r.boolean_or(n, p, "self_collision", c.self_collision);
   c.self_d_min = r.number_or(n, p, "self_d_min", c.self_d_min, is_non_negative, ">= 0 m");
@@ -321,8 +322,9 @@ void write_controller(JsonWriter& w, const std::string& key, const Scenario& sc)
   w.member("d_min", c.d_min);
   w.member("terminal_tolerance", c.terminal_tolerance);
   w.member("link_radius", c.link_radius);
-  w.member("collision_model",
-           c.collision_model == CollisionModel::PaperSegments ? "paper_segments" : "capsules");
+  w.member("collision_model", c.collision_model == CollisionModel::PaperSegments ? "paper_segments"
+                              : c.collision_model == CollisionModel::Capsules    ? "capsules"
+                                                                                 : "mixed");
   w.member("self_collision", c.self_collision);
   w.member("self_d_min", c.self_d_min);
   w.member("joint_noise_std", c.joint_noise_std);

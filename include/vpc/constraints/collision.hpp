@@ -34,6 +34,7 @@
 #include <utility>
 #include <vector>
 
+#include <vpc/constraints/exact_rows.hpp>
 #include <vpc/constraints/pair_rules.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/shape.hpp>
@@ -85,6 +86,10 @@ struct DistanceSetOptions {
   /// Per arm (empty, or one list per arm): the URDF link pairs never checked for self-collision.
   std::vector<std::vector<DisabledPair>> self_disabled;
   FclDistanceOptions fcl;  ///< options of the FCL queries (boxes, cylinders, capsules).
+  /// CollisionModel::Mixed: the rows whose capsule slack is below exact_screen take the value of
+  /// the URDF shapes' convex pieces (constraints/exact_rows.hpp) instead of the capsules'.
+  bool exact_shapes = false;
+  double exact_screen = 0.05;  ///< capsule slack (m) below which a row is measured exactly.
 };
 
 /// @brief The distances d (metres, signed: negative = overlap), their clearances d_min and their
@@ -140,6 +145,7 @@ class DistanceSet {
     for (Obstacle& o : obstacles) obstacles_.emplace_back(std::move(o), options_.fcl);
     validate_options();
     build_pairs();
+    if (options_.exact_shapes) build_exact();
   }
 
   /// Number of distances.
@@ -199,6 +205,10 @@ class DistanceSet {
       const Index row = static_cast<Index>(p);
       d(row) = m.distance;
       if (d_min != nullptr) (*d_min)(row) = m.d_min;
+      if (exact_ && m.distance - m.d_min < options_.exact_screen &&
+          exact_row(p, data, t, row, d, d_min, J_d_q)) {
+        continue;
+      }
       if (!m.normal_defined) continue;
       const std::size_t a = static_cast<std::size_t>(m.arm_a);
       add_link_point_gradient(*models_[a], *data[a], capsule(a, m.capsule_a), m.s, m.x_a, m.normal,
@@ -236,6 +246,55 @@ class DistanceSet {
     Vec3 x_a = Vec3::Zero(), x_b = Vec3::Zero(), normal = Vec3::Zero();
     bool normal_defined = false;
   };
+
+  // Row `row` (pair p) from its exact members, if they give it a value with a gradient.
+  bool exact_row(std::size_t p,
+                 const std::vector<const ArmData<double>*>& data,
+                 double t,
+                 Index row,
+                 Eigen::Ref<VecX>& d,
+                 VecX* d_min,
+                 Eigen::Ref<MatX>& J_d_q) const {
+    ExactMember e;
+    if (!exact_->evaluate(p, data, t, &e)) return false;
+    const DistancePair& pr = pairs_[p];
+    d(row) = e.distance;
+    if (d_min != nullptr) (*d_min)(row) = e.d_min;
+    const std::size_t a = static_cast<std::size_t>(pr.arm_a);
+    add_body_point_gradient(*models_[a], *data[a], e.body_a, e.point_a, e.normal, 1.0,
+                            J_d_q.row(row).segment(offsets_[a], models_[a]->dof()));
+    if (pr.obstacle >= 0) return true;
+    const std::size_t b = static_cast<std::size_t>(pr.arm_b);
+    add_body_point_gradient(*models_[b], *data[b], e.body_b, e.point_b, e.normal, -1.0,
+                            J_d_q.row(row).segment(offsets_[b], models_[b]->dof()));
+    return true;
+  }
+
+  // The exact members of every row (CollisionModel::Mixed); a paper segment's group has none.
+  void build_exact() {
+    const auto body = [&](Index arm, Index group) {
+      const LinkGroup& g = groups_[static_cast<std::size_t>(arm)][static_cast<std::size_t>(group)];
+      return capsule(static_cast<std::size_t>(arm), g.members.front()).start_joint < 0 ? g.body
+                                                                                       : Index{-2};
+    };
+    std::vector<ExactRowSpec> specs;
+    for (const DistancePair& p : pairs_) {
+      ExactRowSpec s;
+      s.self = p.kind == DistancePairKind::SelfCollision;
+      s.arm_a = p.arm_a;
+      s.body_a = body(p.arm_a, p.link_a);
+      s.arm_b = p.arm_b;
+      s.body_b = p.arm_b >= 0 ? body(p.arm_b, p.link_b) : -1;
+      s.obstacle = p.obstacle;
+      specs.push_back(s);
+    }
+    std::vector<Obstacle> obstacles;
+    for (const FclObstacle& o : obstacles_) obstacles.push_back(o.obstacle());
+    exact_ = std::make_shared<const ExactRows>(
+        models_, obstacles, specs,
+        ExactRowsOptions{options_.d_min, options_.self_d_min, options_.rules,
+                         options_.self_disabled, FclShapesOptions{}});
+  }
 
   const LinkSegment& capsule(std::size_t arm, Index i) const {
     return links_[arm].links()[static_cast<std::size_t>(i)];
@@ -533,6 +592,7 @@ class DistanceSet {
   Index total_dof_ = 0;
   std::vector<DistancePair> pairs_;
   std::vector<Row> rows_;
+  std::shared_ptr<const ExactRows> exact_;  // CollisionModel::Mixed, else null
 };
 
 }  // namespace vpc

@@ -29,6 +29,7 @@ inline DistanceSetOptions distance_set_options(const VpcOptions& o,
   d.link_radius = o.link_radius;
   d.d_min = o.d_min;
   d.self_d_min = o.self_d_min;
+  d.exact_shapes = o.collision_model == CollisionModel::Mixed;
   d.rules = o.clearances;
   d.self_disabled = self;
   return d;

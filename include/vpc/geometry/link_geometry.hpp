@@ -38,6 +38,10 @@ enum class CollisionModel {
                   ///< between the robot's own shapes is at least the rows' (the default).
   PaperSegments,  ///< the paper's Fig. 1: segments between joint origins, radius link_radius;
                   ///< no base and no self-collision. The clearance is between those segments.
+  Mixed,          ///< the capsules screen; the rows near their clearance are measured on the
+                  ///< convex pieces of the URDF's shapes (boxes, cylinders, spheres, mesh hulls;
+                  ///< constraints/exact_rows.hpp): the same guarantee, without the capsules'
+                  ///< extra volume.
 };
 
 /// @brief One capsule of an arm: the segment from P to Q, with a radius. P is fixed in the frame

@@ -1,0 +1,133 @@
+/// @file
+/// @brief The convex pieces of an arm's URDF collision shapes, in their body frames, for the
+/// exact distance rows of CollisionModel::Mixed (constraints/exact_rows.hpp).
+///
+/// One piece per `<collision>` element:
+/// - a box: the convex hull of its 8 corners (fcl::Convex; the box itself, and a polytope for the
+///   signed distance of an overlap, polytope_penetration.hpp);
+/// - a cylinder: the hull of its circumscribed prism of FclShapesOptions::cylinder_sides sides
+///   (0.48 % of the radius wider at most, for 32: GJK on a polytope converges in a few steps, where
+///   libccd's on a curved shape takes up to 7 us to reach 1e-10 m, and an overlap has a signed
+///   depth);
+/// - a sphere: fcl::Sphere;
+/// - a mesh: the convex hull of its vertices (it contains the mesh, so a distance to it is a lower
+///   bound on the mesh's).
+///
+/// Each piece also carries a capsule that encloses it (fit_capsule() on its shape's point set):
+/// the rows' lower bound per pair of pieces, 50 ns against the 1-4 us of a GJK call.
+///
+/// Each piece contains its shape, so the least distance over the pieces of two links is at most
+/// the true distance between their shapes: the guarantee of the capsules, without their volume.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <vpc/core/error.hpp>
+#include <vpc/core/shape.hpp>
+#include <vpc/core/types.hpp>
+#include <vpc/geometry/capsule_fit.hpp>
+#include <vpc/geometry/convex_hull.hpp>
+#include <vpc/geometry/fcl_shapes.hpp>
+#include <vpc/geometry/obstacle.hpp>
+#include <vpc/kinematics/arm_kinematics.hpp>
+
+namespace vpc {
+
+/// @brief One convex piece of a link: an FclLinkShapes of one convex shape, posed in the body
+/// frame by body_T_piece.
+///
+/// Invariant: `shapes` has one shape (a hull, cylinder or sphere), in the piece frame; its
+/// bounding sphere (body frame: center, radius) and `bound` (body frame) contain it.
+struct ConvexPiece {
+  std::string link;                      ///< the URDF link it belongs to (rules name it).
+  Index body = -1;                       ///< the body frame it moves with (-1: the base).
+  Pose body_T_piece = Pose::Identity();  ///< pose of the piece frame in the body frame.
+  FclLinkShapes shapes;                  ///< the FCL geometry, piece frame.
+  Vec3 center = Vec3::Zero();            ///< bounding sphere centre, body frame.
+  double radius = 0.0;                   ///< bounding sphere radius, metres.
+  Capsule bound;                         ///< an enclosing capsule, body frame.
+};
+
+namespace detail {
+
+/// The piece of one collision shape of `link` (body frame: body_T_link * link_T_shape).
+inline ConvexPiece make_convex_piece(const LinkCollision& link,
+                                     const CollisionShape& s,
+                                     const std::string& name,
+                                     const FclShapesOptions& options) {
+  const Pose body_T_shape = link.body_T_link * s.link_T_shape;
+  // The bounding sphere and the enclosing capsule, body frame.
+  const auto finish = [&](ConvexPiece p) {
+    p.center = p.body_T_piece * p.shapes.bounding_center();
+    p.radius = p.shapes.bounding_radius();
+    PointSet points;
+    append_shape_points(s, body_T_shape, name, points);
+    p.bound = fit_capsule(points);
+    return p;
+  };
+  const auto hull_piece = [&](const std::vector<Vec3>& shape_points) {
+    std::vector<Vec3> body_points;
+    body_points.reserve(shape_points.size());
+    for (const Vec3& p : shape_points) body_points.push_back(body_T_shape * p);
+    return finish(ConvexPiece{link.link, link.body, Pose::Identity(),
+                              FclLinkShapes::from_hull(convex_hull(body_points), link.body, name),
+                              Vec3::Zero(), 0.0, Capsule{}});
+  };
+  const auto primitive_piece = [&](Obstacle o) {
+    o.name = name;
+    return finish(ConvexPiece{link.link, link.body, body_T_shape,
+                              FclLinkShapes::from_obstacle(o, options), Vec3::Zero(), 0.0,
+                              Capsule{}});
+  };
+  switch (s.kind) {
+    case ShapeKind::Box: {
+      std::vector<Vec3> corners;
+      for (int c = 0; c < 8; ++c) {
+        corners.push_back(Vec3((c & 1) ? s.half_extents.x() : -s.half_extents.x(),
+                               (c & 2) ? s.half_extents.y() : -s.half_extents.y(),
+                               (c & 4) ? s.half_extents.z() : -s.half_extents.z()));
+      }
+      return hull_piece(corners);
+    }
+    case ShapeKind::Cylinder: {  // its circumscribed prism (PointSet of shape_points.hpp)
+      PointSet prism;
+      ShapePointOptions o;
+      o.cylinder_sides = options.cylinder_sides;
+      append_shape_points(s, Pose::Identity(), name, prism, o);
+      return hull_piece(prism.points);
+    }
+    case ShapeKind::Sphere: {
+      Obstacle o;
+      o.shape = ObstacleShape::Sphere;
+      o.radius = s.radius;
+      return primitive_piece(o);
+    }
+    case ShapeKind::Mesh:
+      break;
+  }
+  return hull_piece(s.mesh->vertices);
+}
+
+}  // namespace detail
+
+/// @brief The convex pieces of every link of `model` that has collision shapes, in chain order.
+/// @param[in] model    the arm, with its links' collision shapes (ChainDescription::links).
+/// @param[in] options  FCL options (cylinder_sides of the prisms used in overlaps).
+/// @throws vpc::InvalidArgument naming the link and the shape if a shape is out of range (a
+///         dimension, a null or empty mesh, a non-finite vertex).
+inline std::vector<ConvexPiece> convex_pieces(const ArmModel<double>& model,
+                                              const FclShapesOptions& options = {}) {
+  std::vector<ConvexPiece> out;
+  for (const LinkCollision& link : model.chain().links) {
+    for (std::size_t i = 0; i < link.shapes.size(); ++i) {
+      const std::string name = "link '" + link.link + "': shapes[" + std::to_string(i) + "]";
+      detail::check_collision_shape("convex_pieces", name, link.shapes[i]);
+      out.push_back(detail::make_convex_piece(link, link.shapes[i], name, options));
+    }
+  }
+  return out;
+}
+
+}  // namespace vpc
