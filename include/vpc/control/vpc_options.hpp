@@ -73,7 +73,7 @@ struct VpcOptions {
   bool arm_distances = true;       ///< eq. (16) between every link pair of different arms.
   bool obstacle_distances = true;  ///< eq. (16) between every link and every obstacle.
   bool terminal = true;            ///< eq. (17) on the last predicted state.
-  CollisionModel collision_model = CollisionModel::Capsules;  ///< the shapes of eq. (16).
+  CollisionModel collision_model = CollisionModel::Mixed;  ///< the shapes of eq. (16).
   double link_radius = 0.0;  ///< radius of the paper's segments, metres (0: bare segments).
   /// Rows between the links of one arm that can meet (with the robot's own shapes; the pairs
   /// checked are ArmTask::self_disabled's complement, or computed from the model).

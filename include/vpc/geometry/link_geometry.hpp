@@ -35,13 +35,13 @@ namespace vpc {
 enum class CollisionModel {
   Capsules,       ///< capsules fitted to enclose each link's URDF `<collision>` shapes (a link
                   ///< without any keeps its paper segment, radius link_radius): the clearance
-                  ///< between the robot's own shapes is at least the rows' (the default).
+                  ///< between the robot's own shapes is at least the rows'.
   PaperSegments,  ///< the paper's Fig. 1: segments between joint origins, radius link_radius;
                   ///< no base and no self-collision. The clearance is between those segments.
   Mixed,          ///< the capsules screen; the rows near their clearance are measured on the
                   ///< convex pieces of the URDF's shapes (boxes, cylinders, spheres, mesh hulls;
                   ///< constraints/exact_rows.hpp): the same guarantee, without the capsules'
-                  ///< extra volume.
+                  ///< extra volume (the default).
 };
 
 /// @brief One capsule of an arm: the segment from P to Q, with a radius. P is fixed in the frame
