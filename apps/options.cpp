@@ -174,8 +174,8 @@ ControllerOptions read_solver(const detail::Reader& r, const YAML::Node& n, Cont
     o.algorithm = a == "slsqp" ? NLOPT_LD_SLSQP : a == "mma" ? NLOPT_LD_MMA : NLOPT_LD_CCSAQ;
   }
   if (n["max_step_evaluations"].IsDefined()) {
-    s.max_step_evaluations = static_cast<int>(r.integer(
-        n["max_step_evaluations"], child_path(p, "max_step_evaluations"), 1, 100000000));
+    s.max_step_evaluations = static_cast<int>(
+        r.integer(n["max_step_evaluations"], child_path(p, "max_step_evaluations"), 1, 100000000));
   }
   s.max_time_s = r.number_or(n, p, "max_time_s", s.max_time_s, is_positive, "> 0 s");
   if (n["max_evaluations"].IsDefined()) {
