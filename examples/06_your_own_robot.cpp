@@ -157,8 +157,8 @@ class Cell {
     return d.base_T_tip;
   }
 
-  // The least slack d - d_min of the controller's rows at (qa, qb); arms_only: arm-arm rows.
-  double slack(const vpc::VecX& qa, const vpc::VecX& qb, bool arms_only = false) const {
+  // The slack d - d_min of each of the controller's rows at (qa, qb).
+  vpc::VecX slacks(const vpc::VecX& qa, const vpc::VecX& qb) const {
     vpc::ArmData<double> da(arms_[0]), db(arms_[1]);
     vpc::forward_kinematics(arms_[0], qa, da);
     vpc::forward_kinematics(arms_[1], qb, db);
@@ -166,10 +166,16 @@ class Cell {
     vpc::VecX d(set.size()), d_min(set.size());
     vpc::MatX J(set.size(), set.total_dof());
     set.compute({&da, &db}, 0.0, d, &d_min, J);
+    return d - d_min;
+  }
+
+  // The least slack of the controller's rows at (qa, qb); arms_only: arm-arm rows.
+  double slack(const vpc::VecX& qa, const vpc::VecX& qb, bool arms_only = false) const {
+    const vpc::VecX s = slacks(qa, qb);
     double least = 1e9;
-    for (vpc::Index i = 0; i < set.size(); ++i) {
-      if (!arms_only || set.pair(i).kind == vpc::DistancePairKind::ArmArm) {
-        least = std::min(least, d(i) - d_min(i));
+    for (vpc::Index i = 0; i < s.size(); ++i) {
+      if (!arms_only || rows().pair(i).kind == vpc::DistancePairKind::ArmArm) {
+        least = std::min(least, s(i));
       }
     }
     return least;
@@ -177,20 +183,13 @@ class Cell {
 
   // The controller's row with the least slack at (qa, qb), as "label slack".
   std::string tightest(const vpc::VecX& qa, const vpc::VecX& qb) const {
-    vpc::ArmData<double> da(arms_[0]), db(arms_[1]);
-    vpc::forward_kinematics(arms_[0], qa, da);
-    vpc::forward_kinematics(arms_[1], qb, db);
-    const vpc::DistanceSet& set = rows();
-    vpc::VecX d(set.size()), d_min(set.size());
-    vpc::MatX J(set.size(), set.total_dof());
-    set.compute({&da, &db}, 0.0, d, &d_min, J);
+    const vpc::VecX s = slacks(qa, qb);
+    if (s.size() == 0) return "no rows";
     vpc::Index worst = 0;
-    for (vpc::Index i = 1; i < set.size(); ++i) {
-      if (d(i) - d_min(i) < d(worst) - d_min(worst)) worst = i;
-    }
+    s.minCoeff(&worst);
     char text[32];
-    std::snprintf(text, sizeof text, " %+.4f m", d(worst) - d_min(worst));
-    return set.label(worst) + text;
+    std::snprintf(text, sizeof text, " %+.4f m", s(worst));
+    return rows().label(worst) + text;
   }
 
   vpc::VecX random_q(int arm) {

@@ -58,6 +58,36 @@ inline std::string known_links_text(const std::string& name,
 
 }  // namespace detail
 
+namespace detail {
+
+/// Parses `xml` into `doc` and returns its `<robot>` root. `where` and `in` name the caller and
+/// the source in the message, `kind` the format expected ("SRDF", "URDF").
+/// @throws vpc::ModelError if the XML does not parse (with tinyxml2's line and reason) or its
+///         root is not `<robot>`.
+inline const tinyxml2::XMLElement* parse_robot_xml(tinyxml2::XMLDocument& doc,
+                                                   const std::string& xml,
+                                                   const char* where,
+                                                   const std::string& in,
+                                                   const char* kind) {
+  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    const char* why = doc.ErrorStr();
+    raise<ModelError>(where, in + ", line " + std::to_string(doc.ErrorLineNum()) +
+                                 ": the XML does not parse (" +
+                                 (why != nullptr ? why : "unknown reason") +
+                                 "); expected a well-formed <robot> " + kind);
+  }
+  const tinyxml2::XMLElement* robot = doc.RootElement();
+  if (robot == nullptr || std::string(robot->Name()) != "robot") {
+    raise<ModelError>(where, in + ": the root element is " +
+                                 (robot == nullptr ? std::string("missing")
+                                                   : "<" + std::string(robot->Name()) + ">") +
+                                 "; expected <robot>");
+  }
+  return robot;
+}
+
+}  // namespace detail
+
 /// @brief The `<disable_collisions>` pairs of an SRDF held in memory, in file order.
 /// @param[in] xml          SRDF text.
 /// @param[in] known_links  the robot's link names (e.g. every `<link>` of its URDF); each pair's
@@ -74,21 +104,7 @@ inline std::vector<DisabledPair> read_srdf_disabled_pairs_string(
   const char* where = "srdf";
   const std::string in = "SRDF '" + source_name + "'";
   tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    const char* why = doc.ErrorStr();
-    detail::raise<ModelError>(where, in + ", line " + std::to_string(doc.ErrorLineNum()) +
-                                         ": the XML does not parse (" +
-                                         (why != nullptr ? why : "unknown reason") +
-                                         "); expected a well-formed <robot> SRDF");
-  }
-  const tinyxml2::XMLElement* robot = doc.RootElement();
-  if (robot == nullptr || std::string(robot->Name()) != "robot") {
-    detail::raise<ModelError>(
-        where,
-        in + ": the root element is " +
-            (robot == nullptr ? std::string("missing") : "<" + std::string(robot->Name()) + ">") +
-            "; expected <robot>");
-  }
+  const tinyxml2::XMLElement* robot = detail::parse_robot_xml(doc, xml, where, in, "SRDF");
   std::vector<DisabledPair> pairs;
   for (const tinyxml2::XMLElement* e = robot->FirstChildElement("disable_collisions"); e != nullptr;
        e = e->NextSiblingElement("disable_collisions")) {
@@ -138,21 +154,7 @@ inline std::vector<std::string> urdf_link_names_string(
   const char* where = "urdf_link_names";
   const std::string in = "URDF '" + source_name + "'";
   tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    const char* why = doc.ErrorStr();
-    detail::raise<ModelError>(where, in + ", line " + std::to_string(doc.ErrorLineNum()) +
-                                         ": the XML does not parse (" +
-                                         (why != nullptr ? why : "unknown reason") +
-                                         "); expected a well-formed <robot> URDF");
-  }
-  const tinyxml2::XMLElement* robot = doc.RootElement();
-  if (robot == nullptr || std::string(robot->Name()) != "robot") {
-    detail::raise<ModelError>(
-        where,
-        in + ": the root element is " +
-            (robot == nullptr ? std::string("missing") : "<" + std::string(robot->Name()) + ">") +
-            "; expected <robot>");
-  }
+  const tinyxml2::XMLElement* robot = detail::parse_robot_xml(doc, xml, where, in, "URDF");
   std::vector<std::string> names;
   for (const tinyxml2::XMLElement* e = robot->FirstChildElement("link"); e != nullptr;
        e = e->NextSiblingElement("link")) {
