@@ -80,7 +80,8 @@ endif()
 
 set(VPC_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/vpc/cmake)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES models/pr2_arms.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/vpc/models OPTIONAL)
+install(FILES models/pr2_arms.urdf models/third_arm.urdf models/ur5.urdf
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/vpc/models OPTIONAL)
 install(TARGETS vpc EXPORT vpcTargets)
 install(EXPORT vpcTargets NAMESPACE vpc:: DESTINATION ${VPC_CMAKE_DIR})
 configure_package_config_file(cmake/vpcConfig.cmake.in ${PROJECT_BINARY_DIR}/vpcConfig.cmake
