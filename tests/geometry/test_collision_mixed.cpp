@@ -117,7 +117,7 @@ std::vector<ArmModel<double>> pr2_arms() {
 
 VecX pr2_start() { return vpc::paper_to_urdf(vpc::pr2_paper_q_init()); }
 
-Pose random_pose(vpc::test::Random& rng, double spread) {
+Pose random_piece_pose(vpc::test::Random& rng, double spread) {
   Pose p = Pose::Identity();
   p.linear() =
       Eigen::Quaterniond(Eigen::Vector4d(rng.vector(4, -1, 1))).normalized().toRotationMatrix();
@@ -171,7 +171,7 @@ TEST(MixedPieces, DistancesMatchFclAndBruteForce) {
   vpc::test::Random rng(7);
   int measured = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    const Pose wa = random_pose(rng, 0.0), wb = random_pose(rng, 0.3);
+    const Pose wa = random_piece_pose(rng, 0.0), wb = random_piece_pose(rng, 0.3);
     fcl::DistanceRequestd request(true, false);
     request.gjk_solver_type = fcl::GST_LIBCCD;
     request.distance_tolerance = 1e-12;
