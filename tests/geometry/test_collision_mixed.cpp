@@ -67,7 +67,9 @@ struct MixedScene {
     o.self_disabled = disabled;
     o.exact_shapes = model == CollisionModel::Mixed;
     set = std::make_unique<DistanceSet>(ptrs, links, std::vector<vpc::Obstacle>{}, o);
-    vpc::ShapeTruthOptions t;
+    vpc::ShapeTruthOptions t;  // the rows' clearances: the slacks compare
+    t.d_min = o.d_min;
+    t.self_d_min = o.self_d_min;
     t.self_disabled = disabled;
     truth = std::make_unique<vpc::ShapeTruth>(ptrs, std::vector<vpc::Obstacle>{}, t);
   }
