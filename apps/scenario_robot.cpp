@@ -7,7 +7,6 @@
 #include <utility>
 
 #include <vpc/core/error.hpp>
-#include <vpc/geometry/link_capsules.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
 #include <vpc/kinematics/urdf_chain.hpp>
@@ -50,13 +49,12 @@ Pose read_base_pose(const Reader& r, const YAML::Node& a, const std::string& p, 
   return world_T_base;
 }
 
-/// The SRDF of arms[i] (`a`, at path `p`): its disabled pairs between two links of the arm's
-/// capsules (the links its self-collision rows can name), with a warning when it has none.
+/// The SRDF of arms[i] (`a`, at path `p`): its disabled pairs between two links of the arm with
+/// collision shapes (the links its self-collision rows can name), with a warning when it has none.
 std::optional<std::vector<DisabledPair>> read_srdf(const Reader& r,
                                                    const YAML::Node& a,
                                                    const std::string& p,
                                                    const ModelText& model,
-                                                   const Scenario& sc,
                                                    ArmRobot& out) {
   const std::string sp = child_path(p, "srdf");
   const YAML::Node n = a["srdf"];
@@ -72,13 +70,9 @@ std::optional<std::vector<DisabledPair>> read_srdf(const Reader& r,
   out.arm.srdf = absolute_path(joined);
   // An SRDF describes the whole robot: keep the pairs of this arm's links (of another arm's, or
   // of links without a shape, there is no row to leave out).
-  std::set<std::string> links;
-  try {
-    const LinkGeometry<double> capsules =
-        link_capsules(*out.arm.model, CollisionModel::Capsules, sc.controller.link_radius);
-    for (const LinkSegment& l : capsules.links()) links.insert(l.link);
-  } catch (const vpc::Error& e) {
-    r.fail(sp, n, "cannot fit the capsules of the arm's links: " + strip_vpc_prefix(e.what()));
+  std::set<std::string> links;  // the arm's links with collision shapes: those rows can name
+  for (const LinkCollision& l : out.arm.model->chain().links) {
+    if (!l.shapes.empty()) links.insert(l.link);
   }
   std::vector<DisabledPair> kept;
   for (DisabledPair& d : pairs) {
@@ -277,7 +271,7 @@ ArmRobot read_arm_robot(
                  "frame F_b, or base both on one link");
     }
   }
-  if (a["srdf"].IsDefined()) arm.self_disabled = read_srdf(r, a, p, model, sc, out);
+  if (a["srdf"].IsDefined()) arm.self_disabled = read_srdf(r, a, p, model, out);
   return out;
 }
 

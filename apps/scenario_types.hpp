@@ -152,14 +152,17 @@ struct ControllerSize {
   Index rows = 0;       ///< constraint rows, an upper bound of VpcProblem::rows() (continuous
                         ///< joints have no limit rows).
   Index variables = 0;  ///< VpcProblem::variables(): horizon times the total dof.
-  Index distances = 0;  ///< distance pairs per step (vpc::DistanceSet::size()).
+  Index distances = 0;  ///< distance pairs per step (vpc::DistanceSet::size()), an upper bound:
+                        ///< the self-collision pairs the controller leaves out by computing
+                        ///< them from the model are counted.
   double bytes = 0.0;   ///< dense matrices: the constraint Jacobian and the solver's copy
                         ///< (rows x variables each), the Gauss-Newton Hessian and its factor
                         ///< (variables² each) and each arm's prediction Jacobian.
 };
 
 /// @brief Estimates the controller of `sc` (see ControllerSize), with the distance set its
-/// VpcProblem builds (the same capsules, clearances and self-collision pairs).
+/// VpcProblem builds (the same capsules and clearances; the self-collision pairs of the SRDF
+/// left out, those computed from the model kept).
 /// @throws vpc::Error if the distance pairs cannot be built from the arms and obstacles (a
 ///         clearance naming a link or an obstacle that does not exist, names `clearances[i]`).
 ControllerSize controller_size(const Scenario& sc);

@@ -208,7 +208,8 @@ TEST_F(ScenarioFiles, SrdfPairsGoToTheArm) {
   ASSERT_EQ(problem.self_disabled(0).size(), 2u);
   EXPECT_EQ(problem.self_disabled(0)[0].link2, "shoulder_link");
   EXPECT_GT(problem.self_disabled(1).size(), 2u);  // computed from the model
-  EXPECT_EQ(vpc::app::controller_size(sc).distances, problem.distance_set().size());
+  // The estimate counts arm 1's computed self pairs too (it does not sample the model): a bound.
+  EXPECT_GE(vpc::app::controller_size(sc).distances, problem.distance_set().size());
 
   // A whole robot's SRDF with no pair of this arm: a warning.
   write("<robot name=\"ur5\"><disable_collisions link1=\"ee_link\" link2=\"tool0\"/></robot>",
