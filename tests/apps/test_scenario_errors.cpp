@@ -271,8 +271,7 @@ TEST_F(ScenarioFiles, OutOfRangeValuesAreNamed) {
   expect_error(base_yaml() + "solver: {warm_start: none, screening_box: true}\n",
                "solver.screening_box", "has no effect without solver.precondition and a warm");
   expect_error(base_yaml() + "solver: {target_motion: false, target_motion_gain: 0.3}\n",
-               "solver.target_motion_gain",
-               "has no effect with solver.target_motion = false");
+               "solver.target_motion_gain", "has no effect with solver.target_motion = false");
   expect_error(base_yaml() + "solver: {target_motion: true, target_motion_gain: 1.5}\n",
                "solver.target_motion_gain", "in (0, 1]");
   expect_error(base_yaml() + "solver: {warm_start: unshifted}\n", "solver.warm_start",
@@ -597,6 +596,4 @@ TEST_F(ScenarioFiles, SizeLimitsAreNamed) {
   expect_error(text + "controller: {horizon: 100}\n", "controller.horizon",
                "MB: lower the horizon, or use fewer target points, obstacles or arms");
 }
-
-// controller_size() bounds the controller that is built from the scenario.
 }  // namespace

@@ -523,33 +523,10 @@ class VpcProblem {
     Index r = 0;
     for (const auto& sp : slots_) {
       const Slot& s = *sp;
-      const Index n = s.task.model.dof(), m = s.task.s_star.size();
-      const VecX& Q = s.predictor.joints();
-      for (Index j = 0; options_.joint_limits && j < np; ++j) {
-        for (Index i = 0; i < n; ++i) {
-          if (s.task.model.is_continuous(i)) continue;
-          ev.c(r) = Q(j * n + i) - row_upper(s, i);
-          ev.c(r + 1) = row_lower(s, i) - Q(j * n + i);
-          for (Index b = 0; with_gradients && b < nc; ++b) {
-            const double d = dt * static_cast<double>(blocking_.uses(b, j));
-            ev.J(r, s.x_offset + b * n + i) = d;
-            ev.J(r + 1, s.x_offset + b * n + i) = -d;
-          }
-          r += 2;
-        }
+      if (options_.joint_limits) {
+        r = s.add_joint_limit_rows(options_, blocking_, joint_margin(), with_gradients, ev, r);
       }
-      const VecX& S = s.predictor.features();
-      for (Index j = 0; options_.image_bounds && j < np; ++j) {
-        for (Index f = 0; f < m; ++f) {
-          ev.c(r) = S(j * m + f) - options_.image_max(f % 2);
-          ev.c(r + 1) = options_.image_min(f % 2) - S(j * m + f);
-          if (with_gradients) {
-            ev.J.row(r).segment(s.x_offset, n * nc) = s.jacobian().row(j * m + f);
-            ev.J.row(r + 1).segment(s.x_offset, n * nc) = -s.jacobian().row(j * m + f);
-          }
-          r += 2;
-        }
-      }
+      if (options_.image_bounds) r = s.add_image_rows(options_, nc, with_gradients, ev, r);
     }
     const Index nd = distances_->size();
     for (Index j = 0; nd > 0 && j < np; ++j) {
@@ -575,23 +552,11 @@ class VpcProblem {
     }
     for (const auto& sp : slots_) {
       if (!options_.terminal) break;
-      Slot& s = *sp;
-      const Index n = s.task.model.dof(), m = s.task.s_star.size();
       if (!terminal_active_) {
         ev.c(r++) = -1.0;
         continue;
       }
-      // Smooth form of |e| <= delta: sqrt(|e|^2 + eps^2) - sqrt(delta^2 + eps^2) <= 0, the same
-      // set, differentiable at e = 0 and with a gradient bounded by the sensitivity.
-      s.e = s.predictor.features().segment((np - 1) * m, m) - s.task.s_star;
-      const double norm = std::sqrt(s.e.squaredNorm() + kTerminalEps * kTerminalEps);
-      const double delta = options_.terminal_tolerance;
-      ev.c(r) = norm - std::sqrt(delta * delta + kTerminalEps * kTerminalEps);
-      if (with_gradients) {
-        ev.J.row(r).segment(s.x_offset, n * nc).noalias() =
-            (1.0 / norm) * s.e.transpose() * s.jacobian().middleRows((np - 1) * m, m);
-      }
-      ++r;
+      sp->set_terminal_row(options_, nc, kTerminalEps, with_gradients, ev, r++);
     }
     VPC_ASSERT(r == rows(), "row count");
   }

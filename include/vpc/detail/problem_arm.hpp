@@ -4,8 +4,10 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
+#include <vpc/control/evaluation.hpp>
 #include <vpc/control/move_blocking.hpp>
 #include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
@@ -39,6 +41,69 @@ struct ProblemArm {
         drift(VecX::Zero(task.s_star.size())),
         blocked(nc < np) {}
   const MatX& jacobian() const { return blocked ? J_free : predictor.jacobian(); }
+
+  /// Its joint-limit rows (eq. 14) from row r of ev over the horizon: q - (q_max - margin) and
+  /// (q_min + margin) - q per non-continuous joint, with their gradients in its inputs. Returns
+  /// the row after them.
+  Index add_joint_limit_rows(const VpcOptions& o,
+                             const MoveBlocking& blocking,
+                             double margin,
+                             bool with_gradients,
+                             Evaluation& ev,
+                             Index r) const {
+    const Index n = task.model.dof(), np = o.horizon, nc = blocking.control_horizon();
+    const VecX& Q = predictor.joints();
+    for (Index j = 0; j < np; ++j) {
+      for (Index i = 0; i < n; ++i) {
+        if (task.model.is_continuous(i)) continue;
+        ev.c(r) = Q(j * n + i) - (task.model.upper_limits()(i) - margin);
+        ev.c(r + 1) = (task.model.lower_limits()(i) + margin) - Q(j * n + i);
+        for (Index b = 0; with_gradients && b < nc; ++b) {
+          const double d = o.dt * static_cast<double>(blocking.uses(b, j));
+          ev.J(r, x_offset + b * n + i) = d;
+          ev.J(r + 1, x_offset + b * n + i) = -d;
+        }
+        r += 2;
+      }
+    }
+    return r;
+  }
+
+  /// Its image-bound rows (eq. 15) from row r of ev over the horizon: S - S_max and S_min - S per
+  /// predicted feature, with their gradients in its Nc free inputs. Returns the row after them.
+  Index add_image_rows(
+      const VpcOptions& o, Index nc, bool with_gradients, Evaluation& ev, Index r) const {
+    const Index n = task.model.dof(), m = task.s_star.size();
+    const VecX& S = predictor.features();
+    for (Index j = 0; j < o.horizon; ++j) {
+      for (Index f = 0; f < m; ++f) {
+        ev.c(r) = S(j * m + f) - o.image_max(f % 2);
+        ev.c(r + 1) = o.image_min(f % 2) - S(j * m + f);
+        if (with_gradients) {
+          ev.J.row(r).segment(x_offset, n * nc) = jacobian().row(j * m + f);
+          ev.J.row(r + 1).segment(x_offset, n * nc) = -jacobian().row(j * m + f);
+        }
+        r += 2;
+      }
+    }
+    return r;
+  }
+
+  /// Its terminal row (eq. 17), row r of ev, in the smooth form of |e| <= delta:
+  /// sqrt(|e|^2 + eps^2) - sqrt(delta^2 + eps^2) <= 0, the same set, differentiable at e = 0 and
+  /// with a gradient bounded by the sensitivity. `e` keeps the last predicted feature error.
+  void set_terminal_row(
+      const VpcOptions& o, Index nc, double eps, bool with_gradients, Evaluation& ev, Index r) {
+    const Index n = task.model.dof(), m = task.s_star.size(), np = o.horizon;
+    e = predictor.features().segment((np - 1) * m, m) - task.s_star;
+    const double norm = std::sqrt(e.squaredNorm() + eps * eps);
+    const double delta = o.terminal_tolerance;
+    ev.c(r) = norm - std::sqrt(delta * delta + eps * eps);
+    if (with_gradients) {
+      ev.J.row(r).segment(x_offset, n * nc).noalias() =
+          (1.0 / norm) * e.transpose() * jacobian().middleRows((np - 1) * m, m);
+    }
+  }
 
   /// The input-rate term rho sum_{b>=1} |u_b - u_{b-1}|^2 over the arm's Nc free inputs xa,
   /// added into `share`, its gradient into g (contiguous) if not null.
