@@ -10,9 +10,10 @@ option(VPC_BUILD_FUZZERS "Build the libFuzzer targets (clang only; scripts/fuzz.
 # Unity builds of the test executables and of vpc_bench (tests/CMakeLists.txt says why and what
 # it asks of the test files).
 option(VPC_UNITY_BUILD "One translation unit each for vpc_tests, vpc_tests_alloc, vpc_bench" ON)
-# vpc_tests in batches of this many files (0: one translation unit). Each batch pays the
-# controller's template instantiation again, but two batches build on two cores at once.
-set(VPC_UNITY_BATCH_SIZE 0 CACHE STRING "Files per unity batch of vpc_tests (0: all in one)")
+# vpc_tests in batches of this many files (0: one translation unit). The tests link vpc_compiled
+# (cmake/vpc_compiled.cmake), so a batch costs little more than its own code, and the batches
+# build on all cores at once.
+set(VPC_UNITY_BATCH_SIZE 12 CACHE STRING "Files per unity batch of vpc_tests (0: all in one)")
 # vpc_tests_alloc counts the heap allocations of a step (tests/support/allocation_counter.hpp).
 option(VPC_ALLOCATION_TESTS "Build and run the allocation-counting tests (vpc_tests_alloc)" ON)
 
@@ -60,6 +61,8 @@ if(VPC_SANITIZE)
                                                 -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(vpc_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+
+include(cmake/vpc_compiled.cmake)
 
 set(VPC_MODELS_DIR "${PROJECT_SOURCE_DIR}/models")
 

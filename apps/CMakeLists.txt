@@ -7,11 +7,11 @@ find_package(Threads REQUIRED)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
 add_library(vpc_app STATIC ${VPC_APP_SCENARIO_SOURCES} ${VPC_APP_CAMPAIGN_SOURCES})
 target_include_directories(vpc_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vpc_app PUBLIC vpc::vpc yaml-cpp Threads::Threads PRIVATE vpc_warnings)
-# Unity batches (VPC_UNITY_BUILD): every file that includes a vpc header pays GCC's 10-30 s of
-# template instantiation once per batch instead of once per file; batches of 6 keep both cores
-# busy. The files of a batch share one scope, so a name at file scope (anonymous namespaces
-# included) must be unique across apps/; a clash is a "redefinition" compile error.
+target_link_libraries(vpc_app PUBLIC vpc::compiled yaml-cpp Threads::Threads PRIVATE vpc_warnings)
+# Unity batches (VPC_UNITY_BUILD): each file pays GCC's 3-4 s for the headers once per batch
+# instead of once per file; batches of 6 keep both cores busy. The files of a batch share one
+# scope, so a name at file scope (anonymous namespaces included) must be unique across apps/; a
+# clash is a "redefinition" compile error.
 if(VPC_UNITY_BUILD)
   set_target_properties(vpc_app PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 endif()

@@ -3,7 +3,7 @@ file(GLOB _vpc_examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]
 foreach(_src ${_vpc_examples})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src})
-  target_link_libraries(${_name} PRIVATE vpc::vpc vpc_warnings)
+  target_link_libraries(${_name} PRIVATE vpc::compiled vpc_warnings)
   target_compile_definitions(${_name} PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")
   if(VPC_BUILD_TESTS)
     # An example that takes --reproducible runs with it: its deadline out of reach, the step

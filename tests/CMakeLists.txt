@@ -11,14 +11,15 @@ include(GoogleTest)
 #   vpc_tests_alloc  the files that include "support/allocation_counter.hpp" (CMake reads the
 #                    file when it configures): that header replaces the global operator new and
 #                    configures Eigen, so these files never share an executable with the others.
-# With VPC_UNITY_BUILD=ON (the default) each of the two is ONE translation unit (a CMake unity
-# build). Why: GCC spends 30-40 s instantiating the vpc headers' templates in every translation
-# unit that includes vpc/vpc.hpp, whatever the file itself adds, and the optimizer compiles the
-# same instantiations again in each; one translation unit per group pays that once. The price:
-# the files of a group share one scope. A name at file scope, anonymous namespaces included
-# (kPi, TwoArms, a helper function), must not be defined in two files of a group; a clash is a
-# compile error ("redefinition of ..."), fixed by renaming in the new file. Re-run CMake when a
-# file gains or loses the allocation_counter.hpp include (a change of a list re-runs it anyway).
+# With VPC_UNITY_BUILD=ON (the default) they are unity-built: vpc_tests in batches of
+# VPC_UNITY_BATCH_SIZE files, vpc_tests_alloc as one translation unit. Why: GCC spends 3-4 s on
+# the headers of Eigen, FCL and the vpc declarations in every translation unit, and
+# vpc_tests_alloc, header-only, 25-30 s on the vpc definitions; a batch pays that once. The
+# price: the files of a batch share one scope. A name at file scope, anonymous namespaces
+# included (kPi, TwoArms, a helper function), must not be defined in two files of the group; a
+# clash is a compile error ("redefinition of ..."), fixed by renaming in the new file. Re-run
+# CMake when a file gains or loses the allocation_counter.hpp include (a change of a list re-runs
+# it anyway).
 # -DVPC_UNITY_BUILD=OFF compiles one translation unit per file (vpc_tests links them; each
 # allocation-counting file is an executable of its own): quicker while editing one file, and it
 # checks that each file includes what it uses.
@@ -26,10 +27,15 @@ include(GoogleTest)
 # vpc_add_test(<name> <sources...>): a GoogleTest executable of its own (tests/apps uses it), for
 # a file that needs other libraries or must not share the scope of the others.
 #
+# The executables link vpc::compiled (cmake/vpc_compiled.cmake): the library's definitions are
+# compiled once, not in every test's translation unit. The allocation-counting files link the
+# header-only vpc::vpc instead: allocation_counter.hpp configures Eigen for the vpc code too, so
+# it must be compiled in the same unit. That also keeps the header-only build under test.
+#
 # Either way every TEST is one ctest test named Suite.Name (gtest_discover_tests); select them
 # with `ctest -R <regex>`.
-function(vpc_test_target name)
-  target_link_libraries(${name} PRIVATE vpc::vpc vpc_warnings GTest::gtest_main)
+function(vpc_test_target name library)
+  target_link_libraries(${name} PRIVATE ${library} vpc_warnings GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
@@ -37,7 +43,13 @@ endfunction()
 
 function(vpc_add_test name)
   add_executable(${name} ${ARGN})
-  vpc_test_target(${name})
+  vpc_test_target(${name} vpc::compiled)
+endfunction()
+
+# The same, header-only (for the allocation-counting files).
+function(vpc_add_header_only_test name)
+  add_executable(${name} ${ARGN})
+  vpc_test_target(${name} vpc::vpc)
 endfunction()
 
 function(vpc_add_tests)
@@ -77,12 +89,12 @@ if(NOT VPC_ALLOCATION_TESTS)
   set(_sources)
 endif()
 if(_sources AND VPC_UNITY_BUILD)
-  vpc_add_test(vpc_tests_alloc ${_sources})
+  vpc_add_header_only_test(vpc_tests_alloc ${_sources})
   set_target_properties(vpc_tests_alloc PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 else()
   foreach(_src ${_sources})
     get_filename_component(_name ${_src} NAME_WE)
-    vpc_add_test(${_name} ${_src})
+    vpc_add_header_only_test(${_name} ${_src})
   endforeach()
 endif()
 
@@ -98,10 +110,13 @@ endif()
 # checks that they are up to date, compiling what changed since: a header that does not compile
 # alone fails the build and this test. Never unity-built, whatever CMAKE_UNITY_BUILD says: each
 # header needs a translation unit of its own.
+# The headers are compiled with VPC_COMPILED, declarations only (2 s a header instead of up to
+# 25 s): their definitions (.hxx) are compiled by vpc_compiled, and header-only, all of them
+# together, by install_consumer and vpc_tests_alloc.
 file(GLOB_RECURSE _vpc_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/vpc/*.hpp)
 # The internal headers (vpc/detail/) are not part of the API: they are compiled through the
-# public headers that include them, which saves 16 translation units, most of 20-30 s each.
+# public headers that include them.
 list(FILTER _vpc_headers EXCLUDE REGEX "^vpc/detail/")
 set(_vpc_header_sources)
 foreach(_h ${_vpc_headers})
@@ -112,6 +127,7 @@ foreach(_h ${_vpc_headers})
 endforeach()
 add_library(vpc_headers_cxx17 OBJECT ${_vpc_header_sources})
 target_link_libraries(vpc_headers_cxx17 PRIVATE vpc::vpc vpc_warnings)
+target_compile_definitions(vpc_headers_cxx17 PRIVATE VPC_COMPILED)
 set_target_properties(vpc_headers_cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                                                    CXX_EXTENSIONS OFF UNITY_BUILD OFF)
 add_test(NAME headers_compile_alone
@@ -119,6 +135,14 @@ add_test(NAME headers_compile_alone
                  vpc_headers_cxx17)
 # Serial (ctest runs it last, alone): it may re-run CMake and compile on both cores.
 set_tests_properties(headers_compile_alone PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# Every definition in a .hxx is VPC_INLINE, and every header reaches its .hxx only without
+# VPC_COMPILED (include/vpc/core/compiled.hpp): a definition that is not inline links twice in a
+# header-only program of two translation units, which no build of the project has.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME hxx_definitions_inline
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/package/check_hxx.py
+                 ${PROJECT_SOURCE_DIR}/include)
 
 # A consumer project builds against a fresh `cmake --install` of this tree, and runs. Its
 # main.cpp includes vpc/vpc.hpp first and is compiled as C++20 with the project's warnings

@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 
@@ -22,19 +23,7 @@ enum class ProjectionStatus {
 };
 
 /// Human-readable name of a ProjectionStatus.
-inline const char* to_string(ProjectionStatus status) {
-  switch (status) {
-    case ProjectionStatus::Ok:
-      return "ok";
-    case ProjectionStatus::NonFiniteInput:
-      return "non-finite input";
-    case ProjectionStatus::BehindCamera:
-      return "point at or behind the camera (z <= 0)";
-    case ProjectionStatus::TooClose:
-      return "point too close to the camera plane (projection overflows)";
-  }
-  return "unknown";
-}
+VPC_INLINE const char* to_string(ProjectionStatus status);
 
 /// @brief Projects a point of the camera frame to normalised image coordinates s = (x/z, y/z).
 /// @param[in]  cam_p      point in the camera frame (z along the optical axis), metres.
@@ -181,3 +170,7 @@ struct PixelIntrinsics {
 };
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/camera/pinhole_camera.hxx>
+#endif

@@ -8,6 +8,7 @@
 
 #include <vpc/constraints/collision.hpp>
 #include <vpc/control/vpc_options.hpp>
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/types.hpp>
 
 namespace vpc {
@@ -15,23 +16,7 @@ namespace vpc {
 /// Kinds of constraint row, for labels and violation reports.
 enum class RowKind { JointUpper, JointLower, ImageUpper, ImageLower, Distance, Terminal };
 
-inline const char* to_string(RowKind k) {
-  switch (k) {
-    case RowKind::JointUpper:
-      return "joint upper limit";
-    case RowKind::JointLower:
-      return "joint lower limit";
-    case RowKind::ImageUpper:
-      return "image upper bound";
-    case RowKind::ImageLower:
-      return "image lower bound";
-    case RowKind::Distance:
-      return "distance";
-    case RowKind::Terminal:
-      return "terminal";
-  }
-  return "unknown";
-}
+VPC_INLINE const char* to_string(RowKind k);
 
 /// What a row constrains: kind, arm, horizon step (1..Np) and index (joint, feature coordinate or
 /// distance pair).
@@ -50,50 +35,13 @@ namespace detail {
 /// the distances (step, pair), then one terminal row per arm. Each pair of bounds is upper then
 /// lower. Scales: 1 for joints, 2 / (S_max - S_min) for the image, 1 / d_min for distances,
 /// 1 / delta_tc for the terminal rows.
-inline std::vector<RowInfo> constraint_rows(const std::vector<const ArmTask*>& tasks,
-                                            const DistanceSet& distances,
-                                            const VpcOptions& o) {
-  const Index np = o.horizon;
-  std::vector<RowInfo> rows;
-  for (std::size_t a = 0; a < tasks.size(); ++a) {
-    const ArmTask& t = *tasks[a];
-    const Index ai = static_cast<Index>(a);
-    if (o.joint_limits) {
-      for (Index j = 0; j < np; ++j) {
-        for (Index i = 0; i < t.model.dof(); ++i) {
-          if (t.model.is_continuous(i)) continue;
-          rows.push_back({RowKind::JointUpper, ai, j + 1, i, 1.0});
-          rows.push_back({RowKind::JointLower, ai, j + 1, i, 1.0});
-        }
-      }
-    }
-    if (o.image_bounds) {
-      const double range = (o.image_max - o.image_min).maxCoeff();
-      for (Index j = 0; j < np; ++j) {
-        for (Index f = 0; f < t.s_star.size(); ++f) {
-          rows.push_back({RowKind::ImageUpper, ai, j + 1, f, 2.0 / range});
-          rows.push_back({RowKind::ImageLower, ai, j + 1, f, 2.0 / range});
-        }
-      }
-    }
-  }
-  const double dscale = o.d_min > 0 ? 1.0 / o.d_min : 1.0;
-  for (Index j = 0; j < np; ++j) {
-    for (Index p = 0; p < distances.size(); ++p) {
-      const DistancePair& pair = distances.pair(p);
-      const Index arm = pair.kind == DistancePairKind::ArmArm ? -1 : pair.arm_a;
-      rows.push_back({RowKind::Distance, arm, j + 1, p, dscale});
-    }
-  }
-  if (o.terminal) {
-    const double tscale =
-        o.terminal_tolerance > 0 ? 1.0 / std::max(o.terminal_tolerance, 1e-3) : 1.0;
-    for (std::size_t a = 0; a < tasks.size(); ++a) {
-      rows.push_back({RowKind::Terminal, static_cast<Index>(a), np, 0, tscale});
-    }
-  }
-  return rows;
-}
+VPC_INLINE std::vector<RowInfo> constraint_rows(const std::vector<const ArmTask*>& tasks,
+                                                const DistanceSet& distances,
+                                                const VpcOptions& o);
 
 }  // namespace detail
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/control/constraint_rows.hxx>
+#endif

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 
@@ -17,11 +18,7 @@ namespace vpc {
 class MoveBlocking {
  public:
   /// @throws vpc::InvalidArgument unless 1 <= control_horizon <= horizon.
-  MoveBlocking(Index horizon, Index control_horizon) : np_(horizon), nc_(control_horizon) {
-    VPC_CHECK(np_ >= 1 && nc_ >= 1 && nc_ <= np_, "MoveBlocking",
-              "control horizon " + std::to_string(nc_) + " and horizon " + std::to_string(np_) +
-                  "; expected 1 <= control horizon <= horizon");
-  }
+  MoveBlocking(Index horizon, Index control_horizon);
 
   /// Np, the applied inputs (and predicted states) of the horizon.
   Index horizon() const { return np_; }
@@ -41,34 +38,25 @@ class MoveBlocking {
   }
 
   /// @brief The Np applied inputs of an arm of `dof` joints from its Nc free ones (step-major).
-  void expand(const Eigen::Ref<const VecX>& free, Index dof, Eigen::Ref<VecX> applied) const {
-    for (Index j = 0; j < np_; ++j) {
-      applied.segment(j * dof, dof) = free.segment(block_of(j) * dof, dof);
-    }
-  }
+  void expand(const Eigen::Ref<const VecX>& free, Index dof, Eigen::Ref<VecX> applied) const;
 
   /// @brief The derivative in the free inputs of a quantity whose derivative in the applied
   /// inputs is `J_applied` (columns step-major, `dof` per step): the columns of the inputs that
   /// apply the same free input are summed (J_free = J_applied B).
   void compress_columns(const Eigen::Ref<const MatX>& J_applied,
                         Index dof,
-                        Eigen::Ref<MatX> J_free) const {
-    J_free.leftCols((nc_ - 1) * dof) = J_applied.leftCols((nc_ - 1) * dof);
-    auto last = J_free.middleCols((nc_ - 1) * dof, dof);
-    last = J_applied.middleCols((nc_ - 1) * dof, dof);
-    for (Index j = nc_; j < np_; ++j) last += J_applied.middleCols(j * dof, dof);
-  }
+                        Eigen::Ref<MatX> J_free) const;
 
   /// @brief The free inputs of the same plan one period later: free input b becomes the applied
   /// input b + 1 of `free`, so the held input stays held (the receding horizon's shift).
-  void shift(const Eigen::Ref<const VecX>& free, Index dof, Eigen::Ref<VecX> shifted) const {
-    for (Index b = 0; b < nc_; ++b) {
-      shifted.segment(b * dof, dof) = free.segment(block_of(b + 1) * dof, dof);
-    }
-  }
+  void shift(const Eigen::Ref<const VecX>& free, Index dof, Eigen::Ref<VecX> shifted) const;
 
  private:
   Index np_, nc_;
 };
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/control/move_blocking.hxx>
+#endif

@@ -17,6 +17,7 @@
 #include <nlopt.h>
 
 #include <vpc/control/step_clock.hpp>
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/detail/iteration_estimate.hpp>
@@ -38,27 +39,7 @@ enum class SolverStatus {
 };
 
 /// Human-readable name of a SolverStatus.
-inline const char* to_string(SolverStatus s) {
-  switch (s) {
-    case SolverStatus::Converged:
-      return "converged";
-    case SolverStatus::MaxEvaluations:
-      return "evaluation cap reached";
-    case SolverStatus::MaxTime:
-      return "time budget reached";
-    case SolverStatus::RoundoffLimited:
-      return "roundoff limited";
-    case SolverStatus::CallbackError:
-      return "callback error";
-    case SolverStatus::InvalidArguments:
-      return "invalid arguments";
-    case SolverStatus::OutOfMemory:
-      return "out of memory";
-    case SolverStatus::Failure:
-      return "solver failure";
-  }
-  return "unknown";
-}
+VPC_INLINE const char* to_string(SolverStatus s);
 
 /// Options of one NLopt run. Tolerances are on the problem's own (scaled) quantities; the time
 /// budget of a run and a lower cap on its evaluations are arguments of NloptSolver::solve().
@@ -96,17 +77,7 @@ struct SolverOutcome {
 class NloptSolver {
  public:
   /// @throws vpc::InvalidArgument for n = 0, or options out of range.
-  NloptSolver(unsigned n, unsigned m, const SolverOptions& options) : n_(n), m_(m), iteration_(n) {
-    VPC_CHECK(n > 0, "NloptSolver", "number of variables: expected > 0, got 0");
-    VPC_CHECK(options.max_evaluations > 0, "NloptSolver",
-              "max_evaluations = " + std::to_string(options.max_evaluations) + "; expected > 0");
-    opt_ = nlopt_create(options.algorithm, n);
-    VPC_CHECK(opt_ != nullptr, "NloptSolver", "nlopt_create failed for this algorithm");
-    options_ = options;
-    tol_.assign(m, options.constraint_tolerance);
-    lower_.assign(n, -HUGE_VAL);
-    upper_.assign(n, HUGE_VAL);
-  }
+  NloptSolver(unsigned n, unsigned m, const SolverOptions& options);
   ~NloptSolver() {
     if (opt_ != nullptr) nlopt_destroy(opt_);
   }
@@ -281,44 +252,9 @@ class NloptSolver {
   // the machine's clock, the run reads its deadline's clock).
   nlopt_result configure(const std::vector<double>& lower,
                          const std::vector<double>& upper,
-                         int max_evaluations) {
-    nlopt_result rc = NLOPT_SUCCESS;
-    auto chain = [&rc](nlopt_result r) {
-      if (rc > 0) rc = r;
-    };
-    chain(nlopt_set_lower_bounds(opt_, lower.data()));
-    chain(nlopt_set_upper_bounds(opt_, upper.data()));
-    chain(nlopt_set_maxtime(opt_, 0.0));
-    chain(nlopt_set_maxeval(opt_, max_evaluations));
-    chain(nlopt_set_ftol_rel(opt_, options_.ftol_rel));
-    chain(nlopt_set_ftol_abs(opt_, options_.ftol_abs));
-    chain(nlopt_set_xtol_rel(opt_, options_.xtol_rel));
-    chain(nlopt_set_xtol_abs1(opt_, options_.xtol_abs));
-    return rc;
-  }
+                         int max_evaluations);
 
-  static SolverStatus map(nlopt_result rc, bool callback_error) {
-    if (callback_error) return SolverStatus::CallbackError;
-    switch (rc) {
-      case NLOPT_SUCCESS:
-      case NLOPT_STOPVAL_REACHED:
-      case NLOPT_FTOL_REACHED:
-      case NLOPT_XTOL_REACHED:
-        return SolverStatus::Converged;
-      case NLOPT_MAXEVAL_REACHED:
-        return SolverStatus::MaxEvaluations;
-      case NLOPT_MAXTIME_REACHED:
-        return SolverStatus::MaxTime;
-      case NLOPT_ROUNDOFF_LIMITED:
-        return SolverStatus::RoundoffLimited;
-      case NLOPT_INVALID_ARGS:
-        return SolverStatus::InvalidArguments;
-      case NLOPT_OUT_OF_MEMORY:
-        return SolverStatus::OutOfMemory;
-      default:  // NLOPT_FAILURE, NLOPT_FORCED_STOP
-        return SolverStatus::Failure;
-    }
-  }
+  static SolverStatus map(nlopt_result rc, bool callback_error);
 
   unsigned n_, m_;
   nlopt_opt opt_ = nullptr;
@@ -328,3 +264,7 @@ class NloptSolver {
 };
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/control/nlopt_solver.hxx>
+#endif

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include <vpc/camera/interaction_matrix.hpp>
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/detail/jacobi_svd.hpp>
@@ -50,53 +51,20 @@ class ResolvedRate {
                       const Eigen::Ref<const VecX>& z,
                       const Eigen::Ref<const VecX>& s_star,
                       double gain,
-                      double bound) {
-    VPC_CHECK_SIZE("ResolvedRate::command", "s_star (desired features)", 2 * points_,
-                   s_star.size());
-    linearize(q, s, z);
-    e_ = s - s_star;
-    return rate(e_, gain, bound);
-  }
+                      double bound);
 
   /// @brief The image Jacobian A = L(s, z) J(q) (2N x dof) at a state, kept for rate().
   /// @throws vpc::InvalidArgument on a size mismatch, a non-finite value or a depth <= 0.
   const MatX& linearize(const Eigen::Ref<const VecX>& q,
                         const Eigen::Ref<const VecX>& s,
-                        const Eigen::Ref<const VecX>& z) {
-    constexpr const char* kWhere = "ResolvedRate::linearize";
-    VPC_CHECK_SIZE(kWhere, "q (joints)", model_.dof(), q.size());
-    VPC_CHECK_FINITE(q, kWhere, "q (joints)", "finite joint values");
-    stacked_interaction_matrix<double>(s, z, L_);  // checks s, z
-    forward_kinematics(model_, q, data_);
-    camera_jacobian(model_, data_, J_);
-    A_.noalias() = L_ * J_;
-    svd_.compute(A_);
-    return A_;
-  }
+                        const Eigen::Ref<const VecX>& z);
 
   /// @brief -gain A^+ e at the last linearize(), scaled down uniformly so that no joint exceeds
   /// bound: the rate that removes the image error e (2N) in 1/gain seconds to first order.
   /// @return the command, valid until the next call.
   /// @throws vpc::InvalidArgument for a gain or bound that is not finite and > 0, or an e of
   /// another size than 2N.
-  const VecX& rate(const Eigen::Ref<const VecX>& e, double gain, double bound) {
-    VPC_CHECK_SIZE("ResolvedRate::rate", "e (feature error)", 2 * points_, e.size());
-    VPC_CHECK(std::isfinite(gain) && gain > 0 && std::isfinite(bound) && bound > 0,
-              "ResolvedRate::rate",
-              "gain = " + detail::to_text(gain) + ", bound = " + detail::to_text(bound) +
-                  "; expected finite values > 0");
-    // (L J)^+ e over the singular values above a relative threshold (the redundant directions
-    // of a 7-joint arm and a 6-dof camera have none).
-    svd_.solve(e, kRelativeRankThreshold, dq_);
-    dq_ *= -gain;
-    const double top = dq_.cwiseAbs().maxCoeff();
-    if (!std::isfinite(top)) {
-      dq_.setZero();  // a degenerate L J: no direction to follow
-    } else if (top > bound) {
-      dq_ *= bound / top;
-    }
-    return dq_;
-  }
+  const VecX& rate(const Eigen::Ref<const VecX>& e, double gain, double bound);
 
  private:
   static constexpr double kRelativeRankThreshold = 1e-9;
@@ -113,3 +81,7 @@ class ResolvedRate {
 };
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/control/resolved_rate.hxx>
+#endif

@@ -17,6 +17,8 @@
 
 #include <time.h>
 
+#include <vpc/core/compiled.hpp>
+
 namespace vpc {
 
 /// Seconds on a monotonic clock, from any origin: what a controller's deadline is read on.
@@ -30,15 +32,7 @@ inline double steady_seconds() {
 /// @brief The CPU time of the calling thread, in seconds (POSIX CLOCK_THREAD_CPUTIME_ID; the
 /// steady clock where it does not exist): what one iteration costs the thread, without the time
 /// the machine gave to other work while it waited.
-inline double thread_cpu_seconds() {
-#if defined(CLOCK_THREAD_CPUTIME_ID)
-  timespec ts{};
-  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) == 0) {
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  }
-#endif
-  return steady_seconds();
-}
+VPC_INLINE double thread_cpu_seconds();
 
 /// @brief A deadline on a StepClock: the clock's time it ends at, and the clock (null or empty:
 /// steady_seconds()); and the clock an iteration's cost is measured on (null or empty:
@@ -60,3 +54,7 @@ struct Deadline {
 };
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/control/step_clock.hxx>
+#endif

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <vpc/control/nlopt_solver.hpp>
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/types.hpp>
 
 namespace vpc {
@@ -31,27 +32,7 @@ enum class StepStatus {
                ///< and what the rest of the step did.
 };
 
-inline const char* to_string(StepStatus s) {
-  switch (s) {
-    case StepStatus::Solved:
-      return "solved";
-    case StepStatus::TerminalInfeasible:
-      return "terminal infeasible";
-    case StepStatus::TimeBudgetHit:
-      return "time budget hit";
-    case StepStatus::Infeasible:
-      return "infeasible";
-    case StepStatus::InvalidInput:
-      return "invalid input";
-    case StepStatus::StateInfeasible:
-      return "state infeasible";
-    case StepStatus::SolverFailure:
-      return "solver failure";
-    case StepStatus::TargetLost:
-      return "target lost";
-  }
-  return "unknown";
-}
+VPC_INLINE const char* to_string(StepStatus s);
 
 /// Where the applied command comes from.
 enum class CommandSource {
@@ -60,17 +41,7 @@ enum class CommandSource {
   Zero,          ///< zero joint velocity.
 };
 
-inline const char* to_string(CommandSource s) {
-  switch (s) {
-    case CommandSource::Solution:
-      return "solution";
-    case CommandSource::PreviousPlan:
-      return "previous plan";
-    case CommandSource::Zero:
-      return "zero";
-  }
-  return "unknown";
-}
+VPC_INLINE const char* to_string(CommandSource s);
 
 /// Measured state of one arm at time t_k.
 struct ArmMeasurement {
@@ -123,3 +94,7 @@ struct StepResult {
 };
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/control/step_result.hxx>
+#endif

@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <vpc/core/compiled.hpp>
+
 namespace vpc {
 
 /// Base of every exception thrown by the library.
@@ -47,11 +49,7 @@ class GeometryError : public Error {
 namespace detail {
 
 /// Builds "[vpc] where: message".
-inline std::string format_message(const char* where, const std::string& message) {
-  std::ostringstream os;
-  os << "[vpc] " << where << ": " << message;
-  return os.str();
-}
+VPC_INLINE std::string format_message(const char* where, const std::string& message);
 
 /// Throws `Exception` with a formatted message. Kept out of line so that the checks stay cheap.
 template <typename Exception = InvalidArgument>
@@ -61,19 +59,11 @@ template <typename Exception = InvalidArgument>
 }
 
 /// "expected N, got M" for size checks.
-inline std::string size_message(const char* what, long expected, long got) {
-  std::ostringstream os;
-  os << what << ": expected size " << expected << ", got " << got;
-  return os.str();
-}
+VPC_INLINE std::string size_message(const char* what, long expected, long got);
 
 /// A number for messages, with 8 significant digits: "-0.1", "1e-09", "nan", "inf" (std::to_string
 /// would print 1e-09 as "0.000000").
-inline std::string to_text(double value) {
-  std::ostringstream os;
-  os << std::setprecision(8) << value;
-  return os.str();
-}
+VPC_INLINE std::string to_text(double value);
 
 /// A vector for messages: "(x, y, z)". `V` is any vector with size() and operator() (Eigen).
 template <typename V>
@@ -139,4 +129,8 @@ template <typename V>
 #else
 #include <cassert>
 #define VPC_ASSERT(cond, msg) assert((cond) && (msg))
+#endif
+
+#ifndef VPC_COMPILED
+#include <vpc/core/error.hxx>
 #endif

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/types.hpp>
 
 namespace vpc {
@@ -27,19 +28,7 @@ enum class ShapeKind {
 };
 
 /// Human-readable name of a ShapeKind ("box", "cylinder", "sphere", "mesh").
-inline const char* to_string(ShapeKind kind) {
-  switch (kind) {
-    case ShapeKind::Box:
-      return "box";
-    case ShapeKind::Cylinder:
-      return "cylinder";
-    case ShapeKind::Sphere:
-      return "sphere";
-    case ShapeKind::Mesh:
-      return "mesh";
-  }
-  return "unknown";
-}
+VPC_INLINE const char* to_string(ShapeKind kind);
 
 /// @brief A closed triangle mesh, as read from a mesh file (STL, OBJ, DAE).
 ///
@@ -89,3 +78,7 @@ struct DisabledPair {
 };
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/core/shape.hxx>
+#endif

@@ -10,6 +10,7 @@
 
 #include <vpc/control/resolved_rate.hpp>
 #include <vpc/control/vpc_problem.hpp>
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/detail/admissible.hpp>
 #include <vpc/detail/recheck.hpp>
@@ -23,45 +24,18 @@ namespace vpc::detail {
 /// space) meets every row to `tol` (terminal rows aside): one evaluation without gradients and
 /// one small SVD per arm. Returns the number of arms started from it (0: x unchanged, also where
 /// a degenerate state has no resolved rate).
-inline long resolved_rate_start(VpcProblem& p,
-                                const std::vector<std::unique_ptr<ResolvedRate>>& rates,
-                                const std::vector<VecX>& q,
-                                const std::vector<VecX>& s,
-                                const std::vector<VecX>& z,
-                                const std::vector<char>& cold,
-                                double tol,
-                                VecX& candidate,
-                                VecX& x) {
-  const VpcOptions& o = p.options();
-  const Index nc = p.blocking().control_horizon();
-  const double span = static_cast<double>(o.horizon) * o.dt;
-  candidate = x;
-  long arms = 0;
-  try {
-    for (Index a = 0; a < p.arms(); ++a) {
-      const std::size_t k = static_cast<std::size_t>(a);
-      if (cold[k] == 0) continue;
-      const ArmTask& t = p.task(a);
-      const Index off = p.x_offset(a), dof = t.model.dof();
-      const VecX& dq =
-          rates[k]->command(q[k], s[k], z[k], t.s_star, 1.0 / span, o.velocity_bound_first);
-      for (Index i = 0; i < dof; ++i) {
-        double u = dq(i);
-        if (o.joint_limits && !t.model.is_continuous(i)) {  // q0 + Np T_s u inside the limits
-          u = std::min(std::max(u, (p.joint_row_lower(a, i) - q[k](i)) / span),
-                       (p.joint_row_upper(a, i) - q[k](i)) / span);
-        }
-        for (Index b = 0; b < nc; ++b) candidate(off + b * dof + i) = u;
-      }
-      ++arms;
-    }
-  } catch (const std::exception&) {
-    return 0;  // no resolved rate here: the cold arms start from zero
-  }
-  make_admissible(p, candidate);
-  if (arms == 0 || !judge(p, candidate, tol).feasible) return 0;
-  x = candidate;
-  return arms;
-}
+VPC_INLINE long resolved_rate_start(VpcProblem& p,
+                                    const std::vector<std::unique_ptr<ResolvedRate>>& rates,
+                                    const std::vector<VecX>& q,
+                                    const std::vector<VecX>& s,
+                                    const std::vector<VecX>& z,
+                                    const std::vector<char>& cold,
+                                    double tol,
+                                    VecX& candidate,
+                                    VecX& x);
 
 }  // namespace vpc::detail
+
+#ifndef VPC_COMPILED
+#include <vpc/detail/cold_start.hxx>
+#endif

@@ -7,6 +7,8 @@
 #include <array>
 #include <cstddef>
 
+#include <vpc/core/compiled.hpp>
+
 namespace vpc {
 namespace detail {
 
@@ -46,19 +48,10 @@ class IterationEstimate {
   }
 
   /// A run's longest time between two evaluations, with its rows. Replaces an assumed value.
-  void measure(double seconds, unsigned rows) {
-    window_[next_] = {seconds, rows};
-    next_ = (next_ + 1) % kWindow;
-    count_ = std::min(count_ + 1, kWindow);
-    assumed_s_ = 0.0;
-  }
+  void measure(double seconds, unsigned rows);
   /// Before any measurement: the caller's estimate (from a smaller problem's solver, for
   /// instance). Does nothing once one is known, or for a value not > 0.
-  void assume(double seconds, unsigned rows) {
-    if (known() || !(seconds > 0)) return;
-    assumed_s_ = seconds;
-    assumed_rows_ = rows;
-  }
+  void assume(double seconds, unsigned rows);
   /// A run that did not start because its iteration did not fit: halves an assumed value (a
   /// measured estimate stays: it is what such iterations take).
   void skip() { assumed_s_ *= 0.5; }
@@ -75,16 +68,7 @@ class IterationEstimate {
   }
 
   // The lower median of the window's measurements, each scaled to `rows`.
-  double median(unsigned rows) const {
-    std::array<double, kWindow> v{};
-    for (std::size_t i = 0; i < count_; ++i) {
-      v[i] = scaled(window_[i].seconds, window_[i].rows, rows);
-    }
-    const std::size_t mid = (count_ - 1) / 2;
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid),
-                     v.begin() + static_cast<std::ptrdiff_t>(count_));
-    return v[mid];
-  }
+  double median(unsigned rows) const;
 
   double bound_rows_;                     // 2n: the bound rows SLSQP's subproblem keeps
   std::array<Sample, kWindow> window_{};  // the last kWindow measurements (a ring)
@@ -96,3 +80,7 @@ class IterationEstimate {
 
 }  // namespace detail
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/detail/iteration_estimate.hxx>
+#endif

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <vpc/control/resolved_rate.hpp>
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 
@@ -32,25 +33,12 @@ class CommandHistory {
         ds_(VecX::Zero(2 * points)) {}
 
   /// Records the command dq applied from time t at joints q (the oldest one is dropped).
-  void record(double t, const VecX& q, const VecX& dq) {
-    head_ = (head_ + 1) % kPeriods;
-    const std::size_t h = static_cast<std::size_t>(head_);
-    t_[h] = t;
-    q_[h] = q;
-    dq_[h] = dq;
-    size_ = std::min(size_ + 1, kPeriods);
-  }
+  void record(double t, const VecX& q, const VecX& dq);
   /// Forgets every command.
   void clear() { size_ = 0; }
   /// @brief Records a zero command from time t of a step without a valid measurement, from the
   /// joints the last command reached (nothing if none is recorded).
-  void record_stop(double t, double dt) {
-    if (size_ == 0) return;
-    const std::size_t last = static_cast<std::size_t>(head_);
-    q_at_ = q_[last] + std::min(std::max(t - t_[last], 0.0), dt) * dq_[last];
-    record(t, q_at_, dq_[last]);
-    dq_[static_cast<std::size_t>(head_)].setZero();
-  }
+  void record_stop(double t, double dt);
 
   /// @brief Moves the seen points of s (2N), captured at tc, to time t > tc: per recorded
   /// command over [tc, t), s += L(s, z) J(q(tau)) dq * (its share of the interval), the unseen
@@ -62,37 +50,7 @@ class CommandHistory {
                const VecX& fill,
                double tc,
                double t,
-               double dt) {
-    if (size_ == 0) return false;
-    const int oldest = (head_ - size_ + 1 + kPeriods) % kPeriods;
-    if (t_[static_cast<std::size_t>(oldest)] > tc + 1e-9 * dt) return false;
-    if (t_[static_cast<std::size_t>(head_)] + 1.5 * dt < t) return false;  // a period missing
-    const auto unseen = [&](Index p) {
-      return !seen.empty() && !seen[static_cast<std::size_t>(p)];
-    };
-    w_ = s;
-    for (Index p = 0; p < w_.size() / 2; ++p) {
-      if (unseen(p)) w_.segment(2 * p, 2) = fill.segment(2 * p, 2);
-    }
-    try {
-      for (int i = 0; i < size_; ++i) {
-        const std::size_t j = static_cast<std::size_t>((oldest + i) % kPeriods);
-        const double from = std::max(tc, t_[j]);
-        const double to = std::min(t, t_[j] + dt);
-        if (to <= from) continue;
-        q_at_ = q_[j] + (from - t_[j]) * dq_[j];
-        ds_.noalias() = rate_.linearize(q_at_, w_, z) * dq_[j];
-        w_ += (to - from) * ds_;
-      }
-    } catch (const std::exception&) {
-      return false;
-    }
-    if (!w_.allFinite()) return false;
-    for (Index p = 0; p < w_.size() / 2; ++p) {
-      if (!unseen(p)) s.segment(2 * p, 2) = w_.segment(2 * p, 2);
-    }
-    return true;
-  }
+               double dt);
 
  private:
   ResolvedRate rate_;
@@ -104,3 +62,7 @@ class CommandHistory {
 };
 
 }  // namespace vpc::detail
+
+#ifndef VPC_COMPILED
+#include <vpc/detail/latency.hxx>
+#endif

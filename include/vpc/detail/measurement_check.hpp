@@ -9,18 +9,14 @@
 
 #include <vpc/control/step_result.hpp>
 #include <vpc/control/vpc_options.hpp>
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 
 namespace vpc::detail {
 
 /// Index of the first non-finite entry of v, or -1.
-inline Index first_non_finite(const VecX& v) {
-  for (Index i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v(i))) return i;
-  }
-  return -1;
-}
+VPC_INLINE Index first_non_finite(const VecX& v);
 
 /// @brief Whether the measurements at time t fit the arms' tasks (task(a) for a in 0 .. arms-1;
 /// depths are checked only if `real_depth`); if not, `why` names the arm, the field, the value
@@ -105,3 +101,7 @@ bool measurement_valid(const char* where,
 }
 
 }  // namespace vpc::detail
+
+#ifndef VPC_COMPILED
+#include <vpc/detail/measurement_check.hxx>
+#endif

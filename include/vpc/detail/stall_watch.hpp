@@ -10,6 +10,7 @@
 #include <vpc/control/controller_options.hpp>
 #include <vpc/control/evaluation.hpp>
 #include <vpc/control/vpc_problem.hpp>
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/types.hpp>
 
 namespace vpc::detail {
@@ -22,24 +23,10 @@ inline constexpr double kPressedTolerance = 1e-3;
 inline constexpr double kStallFloor = 1e-14;
 
 /// Whether a joint-limit or distance row of e (eq. 14, 16) is pressed (kPressedTolerance).
-inline bool pressed(const VpcProblem& p, const Evaluation& e) {
-  for (Index r = 0; r < p.rows(); ++r) {
-    const RowInfo& info = p.row(r);
-    const bool bounding = info.kind == RowKind::JointUpper || info.kind == RowKind::JointLower ||
-                          info.kind == RowKind::Distance;
-    if (bounding && !(info.scale * e.c(r) < -kPressedTolerance)) return true;
-  }
-  return false;
-}
+VPC_INLINE bool pressed(const VpcProblem& p, const Evaluation& e);
 
 /// The image error of the measured features s (one vector per arm): sum_a |s_a - s*_a|^2.
-inline double image_error(const VpcProblem& p, const std::vector<VecX>& s) {
-  double error = 0.0;
-  for (Index a = 0; a < p.arms(); ++a) {
-    error += (s[static_cast<std::size_t>(a)] - p.task(a).s_star).squaredNorm();
-  }
-  return error;
-}
+VPC_INLINE double image_error(const VpcProblem& p, const std::vector<VecX>& s);
 
 /// @brief Watches the image error of the loop's steps and says when it has stalled and for how
 /// long the escape lasts. State: the errors of the last `window` + 1 consecutive pressed steps (a
@@ -65,29 +52,7 @@ class StallWatch {
 
   /// @brief After a step: its measured image error (sum of squares over the arms) and whether its
   /// plan is pressed. Returns true when this step detects a stall (escaping() becomes true).
-  bool update(double error, bool is_pressed, const StallEscape& o) {
-    if (escaping_) {
-      ++periods_;
-      if (!(error < o.release * at_stall_) && periods_ < o.max_periods) return false;
-      clear();
-      return false;
-    }
-    if (!is_pressed || !(error > kStallFloor)) {
-      count_ = next_ = 0;
-      return false;
-    }
-    const std::size_t n = errors_.size();
-    errors_[next_] = error;
-    next_ = (next_ + 1) % n;
-    if (count_ < n) ++count_;
-    if (count_ < n) return false;
-    const double oldest = errors_[next_];  // window steps ago
-    if (error < (1.0 - o.min_decrease) * oldest) return false;
-    escaping_ = true;
-    at_stall_ = error;
-    periods_ = 0;
-    return true;
-  }
+  bool update(double error, bool is_pressed, const StallEscape& o);
 
  private:
   std::vector<double> errors_;  // a ring of the last window + 1 errors of pressed steps
@@ -98,3 +63,7 @@ class StallWatch {
 };
 
 }  // namespace vpc::detail
+
+#ifndef VPC_COMPILED
+#include <vpc/detail/stall_watch.hxx>
+#endif

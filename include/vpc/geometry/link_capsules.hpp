@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
@@ -29,25 +30,13 @@ inline constexpr int kMaxCapsulesPerLink = 2;
 /// @param[in] max_capsules  capsules per link at most (fit_capsules(): a link gets another only
 ///                          where it encloses a quarter less volume), >= 1.
 /// @throws vpc::InvalidArgument for a bad radius or shape.
-inline LinkGeometry<double> link_capsules(const ArmModel<double>& model,
-                                          CollisionModel kind,
-                                          double paper_radius,
-                                          int max_capsules = kMaxCapsulesPerLink) {
-  if (kind == CollisionModel::PaperSegments) return LinkGeometry<double>(model, paper_radius);
-  LinkGeometry<double> out = LinkGeometry<double>::empty(model);
-  std::vector<char> shaped(static_cast<std::size_t>(model.dof() + 1), 0);  // per body, base first
-  for (const LinkCollision& link : model.chain().links) {
-    if (link.shapes.empty()) continue;
-    for (const Capsule& c : fit_capsules(link_points(link), max_capsules)) {
-      out.add_capsule(link.link, link.body, c.a, c.b, c.radius);
-    }
-    shaped[static_cast<std::size_t>(link.body + 1)] = 1;
-  }
-  for (Index body = 0; body < model.dof(); ++body) {
-    if (!shaped[static_cast<std::size_t>(body + 1)])
-      out.add_paper_segments(model, body, paper_radius);
-  }
-  return out;
-}
+VPC_INLINE LinkGeometry<double> link_capsules(const ArmModel<double>& model,
+                                              CollisionModel kind,
+                                              double paper_radius,
+                                              int max_capsules = kMaxCapsulesPerLink);
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/geometry/link_capsules.hxx>
+#endif

@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/geometry/segment_distance.hpp>
@@ -28,19 +29,7 @@ enum class ObstacleShape {
 };
 
 /// Human-readable name of an ObstacleShape.
-inline const char* to_string(ObstacleShape shape) {
-  switch (shape) {
-    case ObstacleShape::Sphere:
-      return "sphere";
-    case ObstacleShape::Box:
-      return "box";
-    case ObstacleShape::Cylinder:
-      return "cylinder";
-    case ObstacleShape::Capsule:
-      return "capsule";
-  }
-  return "unknown";
-}
+VPC_INLINE const char* to_string(ObstacleShape shape);
 
 /// @brief A convex obstacle of the workspace, possibly moving, in the common base frame of the
 /// arms.
@@ -63,79 +52,27 @@ struct Obstacle {
   /// @param[in] t  time, seconds (finite when the obstacle moves).
   /// @throws vpc::InvalidArgument if the obstacle moves and t is not finite, or motion(t) returns
   ///         a non-finite pose (checked on every call: 16 comparisons).
-  Pose pose_at(double t) const {
-    if (!motion) return base_T_obstacle;
-    VPC_CHECK(
-        std::isfinite(t), "Obstacle::pose_at",
-        "obstacle '" + name + "': t = " + detail::to_text(t) + "; expected a finite time in s");
-    const Pose pose = motion(t);
-    VPC_CHECK(pose.matrix().allFinite(), "Obstacle::pose_at",
-              "obstacle '" + name + "': motion(t = " + detail::to_text(t) +
-                  ") is not finite; expected a finite rigid transform (check the motion "
-                  "function)");
-    return pose;
-  }
+  Pose pose_at(double t) const;
 
   /// @brief Checks what the factories guarantee, for an Obstacle whose fields were set by hand:
   /// the dimensions of its shape in range, a finite rigid base_T_obstacle.
   /// @param[in] where  the public function, for the message.
   /// @throws vpc::InvalidArgument naming the bad field and its expected range.
-  void validate(const char* where) const {
-    const std::string prefix = "obstacle '" + name + "' (" + to_string(shape) + "): ";
-    check_pose(where, base_T_obstacle, prefix);
-    switch (shape) {
-      case ObstacleShape::Sphere:
-        check_dimension(where, (prefix + "radius").c_str(), radius, true);
-        break;
-      case ObstacleShape::Box:
-        check_dimension(where, (prefix + "half_extents.x").c_str(), half_extents.x(), false);
-        check_dimension(where, (prefix + "half_extents.y").c_str(), half_extents.y(), false);
-        check_dimension(where, (prefix + "half_extents.z").c_str(), half_extents.z(), false);
-        break;
-      case ObstacleShape::Cylinder:
-        check_dimension(where, (prefix + "radius").c_str(), radius, false);
-        check_dimension(where, (prefix + "length").c_str(), length, false);
-        break;
-      case ObstacleShape::Capsule:
-        check_dimension(where, (prefix + "radius").c_str(), radius, false);
-        check_dimension(where, (prefix + "length").c_str(), length, true);
-        break;
-    }
-  }
+  void validate(const char* where) const;
 
   /// @brief A sphere (radius 0: a point obstacle, as in the paper).
   /// @param[in] base_center  centre in the base frame, metres (finite).
   /// @param[in] radius       radius, metres, finite and >= 0.
   /// @param[in] name         label.
   /// @throws vpc::InvalidArgument naming the bad field and its expected range.
-  static Obstacle sphere(const Vec3& base_center, double radius, std::string name = "sphere") {
-    check_finite_vector("Obstacle::sphere", "center", base_center);
-    check_dimension("Obstacle::sphere", "radius", radius, true);
-    Obstacle o;
-    o.name = std::move(name);
-    o.shape = ObstacleShape::Sphere;
-    o.radius = radius;
-    o.base_T_obstacle.translation() = base_center;
-    return o;
-  }
+  static Obstacle sphere(const Vec3& base_center, double radius, std::string name = "sphere");
 
   /// @brief A box centred on the origin of base_T_box, with the given half sizes along its axes.
   /// @param[in] base_T_box    pose of the box frame in the base frame (finite rigid transform).
   /// @param[in] half_extents  half sizes along local x, y, z, metres, each finite and > 0.
   /// @param[in] name          label.
   /// @throws vpc::InvalidArgument naming the bad field and its expected range.
-  static Obstacle box(const Pose& base_T_box, const Vec3& half_extents, std::string name = "box") {
-    check_pose("Obstacle::box", base_T_box);
-    check_dimension("Obstacle::box", "half_extents.x", half_extents.x(), false);
-    check_dimension("Obstacle::box", "half_extents.y", half_extents.y(), false);
-    check_dimension("Obstacle::box", "half_extents.z", half_extents.z(), false);
-    Obstacle o;
-    o.name = std::move(name);
-    o.shape = ObstacleShape::Box;
-    o.half_extents = half_extents;
-    o.base_T_obstacle = base_T_box;
-    return o;
-  }
+  static Obstacle box(const Pose& base_T_box, const Vec3& half_extents, std::string name = "box");
 
   /// @brief A cylinder centred on the origin of base_T_cylinder, axis along its local z.
   /// @param[in] base_T_cylinder  pose of the cylinder frame in the base frame.
@@ -146,18 +83,7 @@ struct Obstacle {
   static Obstacle cylinder(const Pose& base_T_cylinder,
                            double radius,
                            double length,
-                           std::string name = "cylinder") {
-    check_pose("Obstacle::cylinder", base_T_cylinder);
-    check_dimension("Obstacle::cylinder", "radius", radius, false);
-    check_dimension("Obstacle::cylinder", "length", length, false);
-    Obstacle o;
-    o.name = std::move(name);
-    o.shape = ObstacleShape::Cylinder;
-    o.radius = radius;
-    o.length = length;
-    o.base_T_obstacle = base_T_cylinder;
-    return o;
-  }
+                           std::string name = "cylinder");
 
   /// @brief A capsule: the points within `radius` of the segment from (0, 0, -length/2) to
   /// (0, 0, length/2) of the frame base_T_capsule (the FCL convention).
@@ -169,62 +95,23 @@ struct Obstacle {
   static Obstacle capsule(const Pose& base_T_capsule,
                           double radius,
                           double length,
-                          std::string name = "capsule") {
-    check_pose("Obstacle::capsule", base_T_capsule);
-    check_dimension("Obstacle::capsule", "radius", radius, false);
-    check_dimension("Obstacle::capsule", "length", length, true);
-    Obstacle o;
-    o.name = std::move(name);
-    o.shape = ObstacleShape::Capsule;
-    o.radius = radius;
-    o.length = length;
-    o.base_T_obstacle = base_T_capsule;
-    return o;
-  }
+                          std::string name = "capsule");
 
   /// @brief A copy of this obstacle that moves: pose_at(t) = base_T_obstacle_of_t(t).
   /// @param[in] base_T_obstacle_of_t  pose of the obstacle frame in the base at time t; must be
   ///                                   callable (non-empty).
   /// @throws vpc::InvalidArgument if the function is empty.
-  Obstacle with_motion(std::function<Pose(double)> base_T_obstacle_of_t) const {
-    VPC_CHECK(static_cast<bool>(base_T_obstacle_of_t), "Obstacle::with_motion",
-              "motion is empty; expected a callable returning base_T_obstacle(t)");
-    Obstacle o = *this;
-    o.motion = std::move(base_T_obstacle_of_t);
-    return o;
-  }
+  Obstacle with_motion(std::function<Pose(double)> base_T_obstacle_of_t) const;
 
  private:
-  static void check_dimension(const char* where, const char* field, double value, bool zero_ok) {
-    VPC_CHECK(std::isfinite(value) && (zero_ok ? value >= 0.0 : value > 0.0), where,
-              std::string(field) + " = " + detail::to_text(value) + "; expected a finite value " +
-                  (zero_ok ? ">= 0 m" : "> 0 m"));
-  }
-  static void check_finite_vector(const char* where, const char* field, const Vec3& v) {
-    VPC_CHECK(v.allFinite(), where,
-              std::string(field) + " = " + detail::vector_text(v) +
-                  "; expected finite coordinates in metres (base frame)");
-  }
-  static void check_pose(const char* where, const Pose& pose, const std::string& prefix = "") {
-    VPC_CHECK(pose.matrix().allFinite(), where,
-              prefix + "base_T_obstacle is not finite; expected a finite rigid transform");
-    const double orthonormality =
-        (pose.linear().transpose() * pose.linear() - Mat3::Identity()).cwiseAbs().maxCoeff();
-    VPC_CHECK(orthonormality <= 1e-6 && pose.linear().determinant() > 0.0, where,
-              prefix + "base_T_obstacle rotation is not a rotation (|R^T R - I| = " +
-                  detail::to_text(orthonormality) +
-                  "); expected an orthonormal R with det R = +1 (build it from a quaternion or "
-                  "an angle-axis)");
-  }
+  static void check_dimension(const char* where, const char* field, double value, bool zero_ok);
+  static void check_finite_vector(const char* where, const char* field, const Vec3& v);
+  static void check_pose(const char* where, const Pose& pose, const std::string& prefix = "");
 };
 
 namespace detail {
 /// Radius check of the distance functions: finite and >= 0 metres. O(1).
-inline void check_radius(const char* where, const char* field, double radius) {
-  VPC_CHECK(std::isfinite(radius) && radius >= 0.0, where,
-            std::string(field) + " = " + to_text(radius) +
-                "; expected a finite radius >= 0 m (0 for a bare segment or a point)");
-}
+VPC_INLINE void check_radius(const char* where, const char* field, double radius);
 }  // namespace detail
 
 /// @brief Distance between a link (a capsule: a segment with a radius) and an obstacle, with the
@@ -259,23 +146,11 @@ struct LinkObstacleDistance {
 ///         ends or centre give a non-finite distance (hot path: not scanned, no exception).
 /// @throws vpc::InvalidArgument if a radius is negative or not finite (O(1) checks).
 /// @note Paper Fig. 13 and 16: distance of the right arm links to the point obstacle.
-inline LinkObstacleDistance capsule_sphere_distance(const Vec3& a0,
-                                                    const Vec3& a1,
-                                                    double link_radius,
-                                                    const Vec3& base_center,
-                                                    double sphere_radius) {
-  detail::check_radius("capsule_sphere_distance", "link_radius", link_radius);
-  detail::check_radius("capsule_sphere_distance", "sphere_radius", sphere_radius);
-  const PointSegmentDistance<double> ps = point_segment_distance(base_center, a0, a1);
-  LinkObstacleDistance out;
-  out.t = ps.t;
-  out.link_p = ps.closest;
-  out.distance = ps.distance - sphere_radius - link_radius;
-  // d|link_p - c|/d(link_p) is the outward radial direction, inside the sphere as well.
-  out.normal_defined = distance_normal(out.link_p, base_center, &out.normal);
-  out.obstacle_p = base_center + sphere_radius * out.normal;
-  return out;
-}
+VPC_INLINE LinkObstacleDistance capsule_sphere_distance(const Vec3& a0,
+                                                        const Vec3& a1,
+                                                        double link_radius,
+                                                        const Vec3& base_center,
+                                                        double sphere_radius);
 
 /// @brief Native distance between a link capsule and a sphere Obstacle at time t.
 /// @param[in] a0, a1       ends of the link axis, base frame, metres.
@@ -285,13 +160,11 @@ inline LinkObstacleDistance capsule_sphere_distance(const Vec3& a0,
 /// @throws vpc::InvalidArgument if the obstacle is not a sphere (use capsule_obstacle_distance()
 ///         of vpc/geometry/fcl_distance.hpp for the other shapes), for a bad radius, or as
 ///         Obstacle::pose_at().
-inline LinkObstacleDistance capsule_sphere_distance(
-    const Vec3& a0, const Vec3& a1, double link_radius, const Obstacle& sphere, double t = 0.0) {
-  VPC_CHECK(sphere.shape == ObstacleShape::Sphere, "capsule_sphere_distance",
-            "obstacle '" + sphere.name + "' is a " + to_string(sphere.shape) +
-                "; expected a sphere (other shapes need vpc/geometry/fcl_distance.hpp)");
-  return capsule_sphere_distance(a0, a1, link_radius, sphere.pose_at(t).translation(),
-                                 sphere.radius);
-}
+VPC_INLINE LinkObstacleDistance capsule_sphere_distance(
+    const Vec3& a0, const Vec3& a1, double link_radius, const Obstacle& sphere, double t = 0.0);
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/geometry/obstacle.hxx>
+#endif

@@ -25,6 +25,7 @@
 #include <sstream>
 #include <string>
 
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 
@@ -55,20 +56,8 @@ inline Eigen::Matrix<double, 7, 1> pr2_paper_offset() {
 namespace detail {
 
 /// Checks that `q` holds a positive multiple of 7 finite values; throws vpc::InvalidArgument.
-inline void check_pr2_joint_vector(const char* where, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  if (q.size() == 0 || q.size() % kPr2ArmDof != 0) {
-    raise(where, "joint vector: expected a multiple of 7 values (7 per PR2 arm), got " +
-                     std::to_string(q.size()) + " (give 7 values for one arm, 14 for both)");
-  }
-  for (Index i = 0; i < q.size(); ++i) {
-    if (!std::isfinite(q(i))) {
-      std::ostringstream os;
-      os << "joint vector: entry " << i << " (arm " << i / kPr2ArmDof + 1 << ", joint "
-         << i % kPr2ArmDof + 1 << ") = " << q(i) << "; expected a finite angle in rad";
-      raise(where, os.str());
-    }
-  }
-}
+VPC_INLINE void check_pr2_joint_vector(const char* where,
+                                       const Eigen::Ref<const Eigen::VectorXd>& q);
 
 }  // namespace detail
 
@@ -79,16 +68,7 @@ inline void check_pr2_joint_vector(const char* where, const Eigen::Ref<const Eig
 /// @throws vpc::InvalidArgument if the size is not a positive multiple of 7 or a value is not
 ///         finite (the message names the index).
 /// @note docs/pr2_arms.md, "Proposed mapping"; paper §5.
-inline Eigen::VectorXd paper_to_urdf(const Eigen::Ref<const Eigen::VectorXd>& q_paper) {
-  detail::check_pr2_joint_vector("paper_to_urdf", q_paper);
-  const Eigen::Matrix<double, 7, 1> s = pr2_paper_sign();
-  const Eigen::Matrix<double, 7, 1> o = pr2_paper_offset();
-  Eigen::VectorXd q_urdf(q_paper.size());
-  for (Index arm = 0; arm < q_paper.size() / kPr2ArmDof; ++arm) {
-    q_urdf.segment<7>(arm * kPr2ArmDof) = s.cwiseProduct(q_paper.segment<7>(arm * kPr2ArmDof)) + o;
-  }
-  return q_urdf;
-}
+VPC_INLINE Eigen::VectorXd paper_to_urdf(const Eigen::Ref<const Eigen::VectorXd>& q_paper);
 
 /// @brief Inverse of paper_to_urdf(): q_paper = s ⊙ (q_urdf - o), i.e. per arm
 /// (q1, pi/2 - q2, q3, -q4, q5, -q6, q7).
@@ -97,16 +77,7 @@ inline Eigen::VectorXd paper_to_urdf(const Eigen::Ref<const Eigen::VectorXd>& q_
 /// @throws vpc::InvalidArgument if the size is not a positive multiple of 7 or a value is not
 ///         finite (the message names the index).
 /// @note docs/pr2_arms.md, "Proposed mapping".
-inline Eigen::VectorXd urdf_to_paper(const Eigen::Ref<const Eigen::VectorXd>& q_urdf) {
-  detail::check_pr2_joint_vector("urdf_to_paper", q_urdf);
-  const Eigen::Matrix<double, 7, 1> s = pr2_paper_sign();  // s ⊙ s = 1, so s is its own inverse.
-  const Eigen::Matrix<double, 7, 1> o = pr2_paper_offset();
-  Eigen::VectorXd q_paper(q_urdf.size());
-  for (Index arm = 0; arm < q_urdf.size() / kPr2ArmDof; ++arm) {
-    q_paper.segment<7>(arm * kPr2ArmDof) = s.cwiseProduct(q_urdf.segment<7>(arm * kPr2ArmDof) - o);
-  }
-  return q_paper;
-}
+VPC_INLINE Eigen::VectorXd urdf_to_paper(const Eigen::Ref<const Eigen::VectorXd>& q_urdf);
 
 namespace detail {
 
@@ -128,36 +99,20 @@ inline Eigen::VectorXd pr2_two_arms(const std::array<double, 14>& values) {
 /// [0 pi/2 0 0 0 0 0 | 0 pi/2 0 0 0 0 0]. The paper prints only 12 values (typo); each arm is read
 /// as (0, pi/2, 0, 0, 0, 0, 0), which maps to the all-zero URDF configuration (both arms straight
 /// forward).
-inline Eigen::VectorXd pr2_paper_q_init() {
-  constexpr double pi = detail::kPr2Pi;
-  return detail::pr2_two_arms({0, pi / 2, 0, 0, 0, 0, 0,  //
-                               0, pi / 2, 0, 0, 0, 0, 0});
-}
+VPC_INLINE Eigen::VectorXd pr2_paper_q_init();
 
 /// @brief q* of §5.1 (comparison of the prediction models):
 /// [-pi/8 pi/2 0 0 0 0 0 | 0 pi/2 0 0 0 0 0]. The paper prints only 12 values (typo), read as
 /// in docs/pr2_arms.md: only the right pan moves.
-inline Eigen::VectorXd pr2_paper_q_star_5_1() {
-  constexpr double pi = detail::kPr2Pi;
-  return detail::pr2_two_arms({-pi / 8, pi / 2, 0, 0, 0, 0, 0,  //
-                               0, pi / 2, 0, 0, 0, 0, 0});
-}
+VPC_INLINE Eigen::VectorXd pr2_paper_q_star_5_1();
 
 /// @brief q* of §5.2 (collision-free scenario):
 /// [-pi/16 3pi/8 0 pi/4 0 pi/8 0 | pi/16 pi/2 pi/4 pi/8 0 0 0].
-inline Eigen::VectorXd pr2_paper_q_star_5_2() {
-  constexpr double pi = detail::kPr2Pi;
-  return detail::pr2_two_arms({-pi / 16, 3 * pi / 8, 0, pi / 4, 0, pi / 8, 0,  //
-                               pi / 16, pi / 2, pi / 4, pi / 8, 0, 0, 0});
-}
+VPC_INLINE Eigen::VectorXd pr2_paper_q_star_5_2();
 
 /// @brief q* of §5.3 (auto-collision scenario, the arms cross):
 /// [pi/16 3pi/8 0 pi/4 0 pi/8 0 | -pi/16 pi/2 pi/4 pi/8 0 0 0].
-inline Eigen::VectorXd pr2_paper_q_star_5_3() {
-  constexpr double pi = detail::kPr2Pi;
-  return detail::pr2_two_arms({pi / 16, 3 * pi / 8, 0, pi / 4, 0, pi / 8, 0,  //
-                               -pi / 16, pi / 2, pi / 4, pi / 8, 0, 0, 0});
-}
+VPC_INLINE Eigen::VectorXd pr2_paper_q_star_5_3();
 
 /// @brief q* of §5.4 (external collision scenario, obstacle on the right-arm path): the same
 /// configuration as §5.2, [-pi/16 3pi/8 0 pi/4 0 pi/8 0 | pi/16 pi/2 pi/4 pi/8 0 0 0].
@@ -165,22 +120,18 @@ inline Eigen::VectorXd pr2_paper_q_star_5_4() { return pr2_paper_q_star_5_2(); }
 
 /// @brief q_init of §5.5 (auto/external-collision scenario):
 /// [-pi/8 3pi/8 0 pi/4 0 pi/8 0 | pi/16 pi/2 pi/4 pi/8 0 0 0].
-inline Eigen::VectorXd pr2_paper_q_init_5_5() {
-  constexpr double pi = detail::kPr2Pi;
-  return detail::pr2_two_arms({-pi / 8, 3 * pi / 8, 0, pi / 4, 0, pi / 8, 0,  //
-                               pi / 16, pi / 2, pi / 4, pi / 8, 0, 0, 0});
-}
+VPC_INLINE Eigen::VectorXd pr2_paper_q_init_5_5();
 
 /// @brief q* of §5.5 (auto/external-collision scenario):
 /// [pi/20 pi/2 -pi/2 pi/6 pi pi/4 0 | -pi/20 pi/2 pi/2 pi/6 0 0 0]. Arm 1's roll -pi/2 is only in
 /// the right arm's range [-3.9, 0.8], arm 2's +pi/2 only in the left arm's [-0.8, 3.9]. With the
 /// mapping, the two forearms intersect at this q*: the controller must keep away from it.
-inline Eigen::VectorXd pr2_paper_q_star_5_5() {
-  constexpr double pi = detail::kPr2Pi;
-  return detail::pr2_two_arms({pi / 20, pi / 2, -pi / 2, pi / 6, pi, pi / 4, 0,  //
-                               -pi / 20, pi / 2, pi / 2, pi / 6, 0, 0, 0});
-}
+VPC_INLINE Eigen::VectorXd pr2_paper_q_star_5_5();
 
 /// @}
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/kinematics/pr2_convention.hxx>
+#endif

@@ -12,6 +12,7 @@
 
 #include <vpc/camera/interaction_matrix.hpp>
 #include <vpc/camera/pinhole_camera.hpp>
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/detail/camera_twist_derivative.hpp>
@@ -40,39 +41,13 @@ enum class PredictionStatus {
 };
 
 /// Name of a PredictionModel ("Global", "LocalEuler", "LocalRK4"), usable as a table key.
-inline const char* to_string(PredictionModel model) {
-  switch (model) {
-    case PredictionModel::Global:
-      return "Global";
-    case PredictionModel::LocalEuler:
-      return "LocalEuler";
-    case PredictionModel::LocalRK4:
-      return "LocalRK4";
-  }
-  return "unknown";
-}
+VPC_INLINE const char* to_string(PredictionModel model);
 
 /// Name of a DepthPolicy ("Real", "Desired").
-inline const char* to_string(DepthPolicy depth) {
-  switch (depth) {
-    case DepthPolicy::Real:
-      return "Real";
-    case DepthPolicy::Desired:
-      return "Desired";
-  }
-  return "unknown";
-}
+VPC_INLINE const char* to_string(DepthPolicy depth);
 
 /// Human-readable name of a PredictionStatus.
-inline const char* to_string(PredictionStatus status) {
-  switch (status) {
-    case PredictionStatus::Ok:
-      return "ok";
-    case PredictionStatus::PointBehindCamera:
-      return "a predicted point reached z <= 0 (behind the camera) or could not be projected";
-  }
-  return "unknown";
-}
+VPC_INLINE const char* to_string(PredictionStatus status);
 
 /// @brief Predicts S(k+1) ... S(k+Np) of one camera of N points from S(k), Q(k) and the control
 /// sequence Q_dot(k) ... Q_dot(k+Np-1), and, on request, the exact derivative of every predicted
@@ -570,3 +545,7 @@ class FeaturePredictor {
 };
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/prediction/feature_predictor.hxx>
+#endif

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <vpc/control/vpc_controller.hpp>
+#include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/simulation/closed_loop_types.hpp>
@@ -40,28 +41,10 @@ void check_same_arms(const char* where, const Controller& c, const Simulator& si
 /// @brief True smallest inter-arm and arm-obstacle distances at the simulator's state, with a
 /// distance set over the simulator's arms (e.g. the controller's, the same pairs its rows use).
 /// @throws vpc::InvalidArgument if an output is null or the set's arms are not the simulator's.
-inline void true_distances(const DistanceSet& set,
-                           const Simulator& sim,
-                           double* d_arms,
-                           double* d_obstacle) {
-  constexpr const char* kWhere = "true_distances";
-  VPC_CHECK(d_arms != nullptr && d_obstacle != nullptr, kWhere,
-            "d_arms and d_obstacle must not be null; expected pointers to the two outputs");
-  VPC_CHECK(set.arms() == sim.arms(), kWhere,
-            "the distance set has " + std::to_string(set.arms()) + " arms and the simulator " +
-                std::to_string(sim.arms()) + "; expected the same arms");
-  std::vector<const ArmData<double>*> data;
-  for (Index a = 0; a < sim.arms(); ++a) data.push_back(&sim.data(a));
-  VecX d(set.size());
-  MatX J(set.size(), set.total_dof());
-  set.compute(data, sim.time(), d, J);
-  *d_arms = std::numeric_limits<double>::infinity();
-  *d_obstacle = std::numeric_limits<double>::infinity();
-  for (Index i = 0; i < set.size(); ++i) {
-    double* target = set.pair(i).kind == DistancePairKind::ArmArm ? d_arms : d_obstacle;
-    *target = std::min(*target, d(i));
-  }
-}
+VPC_INLINE void true_distances(const DistanceSet& set,
+                               const Simulator& sim,
+                               double* d_arms,
+                               double* d_obstacle);
 
 /// @brief Runs `controller` (VpcController, IbvsController, or any type with arms(), task(a),
 /// dt(), set_target(a, s_star, z_star) and step(measurements, t) -> StepResult) against `sim`
@@ -208,3 +191,7 @@ inline ClosedLoopResult run_closed_loop(
 }
 
 }  // namespace vpc
+
+#ifndef VPC_COMPILED
+#include <vpc/simulation/closed_loop.hxx>
+#endif

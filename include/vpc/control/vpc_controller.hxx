@@ -1,0 +1,430 @@
+/// @file
+/// @brief The definitions of <vpc/control/vpc_controller.hpp>, which includes this file unless
+/// VPC_COMPILED is defined (vpc/core/compiled.hpp).
+#pragma once
+
+#include <vpc/control/vpc_controller.hpp>
+
+namespace vpc {
+
+VPC_INLINE VpcController::VpcController(std::vector<ArmTask> tasks,
+                                        std::vector<Obstacle> obstacles,
+                                        const VpcOptions& options,
+                                        const ControllerOptions& controller)
+    : problem_(std::make_unique<VpcProblem>(std::move(tasks), std::move(obstacles), options)),
+      options_((detail::validate(controller), controller)),
+      n_(problem_->variables()),
+      x_(VecX::Zero(n_)),
+      x0_(VecX::Zero(n_)),
+      x2_(VecX::Zero(n_)),
+      plan_(VecX::Zero(n_)),
+      candidate_(VecX::Zero(n_)),
+      fresh_(static_cast<std::size_t>(problem_->arms()), 1),
+      trusted_(static_cast<std::size_t>(problem_->arms()), 0),
+      cold_(static_cast<std::size_t>(problem_->arms()), 0),
+      vision_(problem_->arms()),
+      stall_(options_.stall_escape ? options_.stall_escape->window : 0) {
+  solver_ = std::make_unique<detail::StepSolver>(*problem_, options_);
+  for (Index a = 0; a < problem_->arms(); ++a) {
+    const ArmTask& t = problem_->task(a);
+    rates_.push_back(std::make_unique<ResolvedRate>(t.model, t.s_star.size() / 2));
+    history_.push_back(std::make_unique<detail::CommandHistory>(t.model, t.s_star.size() / 2));
+    late_.push_back(t.s_star);
+    q_.push_back(VecX::Zero(t.model.dof()));
+    s_.push_back(t.s_star);
+    z_.push_back(t.z_star);
+    expected_.push_back(t.s_star);
+    drift_.push_back(VecX::Zero(t.s_star.size()));
+  }
+}
+
+VPC_INLINE void VpcController::reset() {
+  have_plan_ = false;
+  hint_ = {};
+  last_cost_ = kNoCost;
+  stall_.clear();
+}
+
+VPC_INLINE void VpcController::set_target(Index a, const VecX& s_star, const VecX& z_star) {
+  problem_->set_target(a, s_star, z_star);
+  fresh_[static_cast<std::size_t>(a)] = 1;    // a new fruit: its motion is estimated afresh
+  trusted_[static_cast<std::size_t>(a)] = 0;  // and its points were never predicted
+  last_cost_ = kNoCost;                       // and the plan's cost is not comparable
+  stall_.clear();                             // nor its image error
+}
+
+VPC_INLINE void VpcController::set_obstacles(std::vector<Obstacle> obstacles) {
+  problem_->set_obstacles(std::move(obstacles));
+  const StrategyCounters counted = solver_->counters();
+  solver_ = std::make_unique<detail::StepSolver>(*problem_, options_);
+  solver_->counters() = counted;
+  hint_ = {};
+}
+
+VPC_INLINE void VpcController::set_warm_start(const Eigen::Ref<const VecX>& plan,
+                                              bool coupled,
+                                              bool stalled) {
+  VPC_CHECK_SIZE("VpcController::set_warm_start", "plan (problem().variables())", n_, plan.size());
+  VPC_CHECK(plan.allFinite(), "VpcController::set_warm_start",
+            "plan has a non-finite value; expected the finite plan of an earlier step");
+  plan_ = plan;
+  have_plan_ = true;
+  hint_ = {coupled, stalled};
+  last_cost_ = kNoCost;
+  std::fill(fresh_.begin(), fresh_.end(), 0);
+}
+
+VPC_INLINE StepResult VpcController::step(const std::vector<ArmMeasurement>& measurements,
+                                          double t) {
+  StepResult res;
+  step(measurements, t, res);
+  return res;
+}
+
+VPC_INLINE void VpcController::step(const std::vector<ArmMeasurement>& measurements,
+                                    double t,
+                                    StepResult& res) {
+  const Deadline clock{&clock_, 0.0, &work_};
+  const double start = clock.now();
+  detail::StepBudget budget{{&clock_, start + options_.max_time_s, &work_},
+                            options_.max_step_evaluations};
+  clear(res);
+  if (accept(measurements, t, res)) {
+    escape();
+    const bool warm = start_point(x0_);
+    if (res.held_arms > 0) vision_.hold(*problem_, x0_);
+    Candidate c = solve(warm, budget);
+    if (res.held_arms > 0) {
+      vision_.hold(*problem_, x_);
+      c.check = detail::recheck(*problem_, x_);
+    }
+    choose_command(c, res);
+    if (res.held_arms > 0) vision_.report(options_.max_lost_periods, res);
+    expect_next(res, t);
+    watch_stall(res);
+  } else {
+    stall_.clear();
+  }
+  for (std::size_t a = 0; a < history_.size(); ++a) {  // the commands, for late measurements
+    if (!std::isfinite(t)) {
+      history_[a]->clear();
+    } else if (res.status == StepStatus::InvalidInput) {  // the command was zero
+      history_[a]->record_stop(t, dt());
+    } else {
+      history_[a]->record(t, q_[a], res.command[a]);
+    }
+  }
+  res.solve_time_s = clock.now() - start;
+}
+
+VPC_INLINE void VpcController::clear(StepResult& res) const {
+  res.status = StepStatus::SolverFailure;
+  res.source = CommandSource::Zero;
+  res.command.resize(static_cast<std::size_t>(problem_->arms()));
+  for (Index a = 0; a < problem_->arms(); ++a) {
+    res.command[static_cast<std::size_t>(a)].setZero(problem_->task(a).model.dof());
+  }
+  res.plan.setZero(n_);
+  res.cost = res.max_violation = res.terminal_violation = 0.0;
+  res.worst_constraint.clear();
+  res.evaluations = 0;
+  res.coupled = res.stalled = res.stuck = false;
+  res.solver_status = SolverStatus::Failure;
+  res.nlopt_code = 0;
+  res.message.clear();
+  res.predicted_points = res.outliers = res.held_arms = 0;
+  res.held.assign(static_cast<std::size_t>(problem_->arms()), false);
+}
+
+VPC_INLINE bool VpcController::accept(const std::vector<ArmMeasurement>& m,
+                                      double t,
+                                      StepResult& res) {
+  const auto task_of = [this](Index a) -> const ArmTask& { return problem_->task(a); };
+  const bool real = problem_->options().depth == DepthPolicy::Real;
+  if (!detail::measurement_valid("[vpc] VpcController::step: ", problem_->arms(), task_of, real, m,
+                                 t, &res.message, true) ||
+      !bring_forward(m, t, res.message)) {
+    res.status = StepStatus::InvalidInput;
+    have_plan_ = false;
+    expected_valid_ = false;
+    vision_.clear_holds();
+    return false;
+  }
+  const double dt = problem_->options().dt;
+  const bool follows = expected_valid_ && std::abs(t - expected_t_ - dt) <= 0.5 * dt;
+  for (std::size_t a = 0; a < m.size(); ++a) {
+    const ArmTask& task = problem_->task(static_cast<Index>(a));
+    q_[a] = m[a].q;
+    const VecX* predicted = follows && trusted_[a] != 0 ? &expected_[a] : nullptr;
+    const detail::Sight sight =
+        vision_.fill(a, m[a], m[a].captured_at ? late_[a] : m[a].s, predicted,
+                     options_.outlier_gate, options_.outlier_reacquire_periods,
+                     options_.max_lost_periods, s_[a], res.predicted_points, res.outliers);
+    if (sight != detail::Sight::Held) continue;
+    ++res.held_arms;
+    res.held[a] = true;
+    s_[a] = task.s_star;  // no image error: the solver leaves the arm where it is
+  }
+  if (res.held_arms > 0 && have_plan_) vision_.hold(*problem_, plan_);
+  problem_->set_state(q_, s_, z_, t);
+  problem_->set_terminal_active(true);
+  estimate_target_motion(t);
+  try {
+    if (problem_->state_inside(options_.feasibility_tolerance, &res.message)) return true;
+    res.status = StepStatus::StateInfeasible;
+    res.message.insert(0, "[vpc] VpcController::step: ");
+  } catch (const std::exception& e) {  // the rows cannot be evaluated at all
+    res.status = StepStatus::SolverFailure;
+    res.message.assign("[vpc] VpcController::step: the constraints cannot be evaluated: ")
+        .append(e.what());
+  }
+  have_plan_ = false;
+  expected_valid_ = false;
+  return false;
+}
+
+VPC_INLINE bool VpcController::bring_forward(const std::vector<ArmMeasurement>& m,
+                                             double t,
+                                             std::string& why) {
+  const bool real = problem_->options().depth == DepthPolicy::Real;
+  const double dt = problem_->options().dt;
+  for (std::size_t a = 0; a < m.size(); ++a) {
+    const ArmTask& task = problem_->task(static_cast<Index>(a));
+    for (Index i = 0; i < z_[a].size(); ++i) {
+      z_[a](i) = !real ? task.z_star(i) : detail::point_seen(m[a], i) ? m[a].z(i) : z_[a](i);
+    }
+    if (!m[a].captured_at) continue;
+    const double tc = *m[a].captured_at;
+    late_[a] = m[a].s;
+    if (std::isfinite(tc) && tc <= t &&
+        (tc >= t - 1e-9 * dt ||
+         history_[a]->advance(late_[a], m[a].seen, z_[a], task.s_star, tc, t, dt))) {
+      continue;
+    }
+    why = "[vpc] VpcController::step: arm " + std::to_string(a + 1) +
+          ": captured_at = " + detail::to_text(tc) +
+          " s; expected a finite time <= t = " + detail::to_text(t) + " s, within the " +
+          std::to_string(detail::CommandHistory::kPeriods) +
+          " periods of commands kept since the last invalid step";
+    return false;
+  }
+  return true;
+}
+
+VPC_INLINE void VpcController::estimate_target_motion(double t) {
+  if (!options_.target_motion) return;
+  const double dt = problem_->options().dt;
+  const bool follows = expected_valid_ && std::abs(t - expected_t_ - dt) <= 0.5 * dt;
+  for (Index a = 0; a < problem_->arms(); ++a) {
+    const std::size_t k = static_cast<std::size_t>(a);
+    drift_[k] = problem_->feature_drift(a);
+    if (follows && fresh_[k] == 0 && !vision_.held(k)) {
+      drift_[k] += (options_.target_motion->gain / dt) * (s_[k] - expected_[k]);
+    } else {
+      drift_[k].setZero();
+    }
+    problem_->set_feature_drift(a, drift_[k]);
+  }
+  expected_valid_ = false;
+}
+
+VPC_INLINE void VpcController::expect_next(const StepResult& res, double t) {
+  try {
+    problem_->evaluate(res.plan, false);
+    for (Index a = 0; a < problem_->arms(); ++a) {
+      const std::size_t k = static_cast<std::size_t>(a);
+      if (vision_.held(k)) continue;
+      expected_[k] = problem_->predicted_features(a).head(problem_->task(a).s_star.size());
+      trusted_[k] = 1;
+    }
+    expected_t_ = t;
+    expected_valid_ = true;
+  } catch (const std::exception&) {
+    expected_valid_ = false;
+  }
+}
+
+VPC_INLINE bool VpcController::start_point(VecX& x) {
+  const WarmStart mode = options_.strategy.warm_start;
+  const bool plan = have_plan_ && mode != WarmStart::None;
+  bool warm = plan;
+  x.setZero();
+  for (Index a = 0; a < problem_->arms(); ++a) {
+    const bool arm_warm = warm_arm(static_cast<std::size_t>(a));
+    warm = warm && arm_warm;
+    const Index off = problem_->x_offset(a), nb = problem_->arm_variables(a);
+    const Index dof = problem_->task(a).model.dof();
+    if (arm_warm) problem_->blocking().shift(plan_.segment(off, nb), dof, x.segment(off, nb));
+  }
+  detail::make_admissible(*problem_, x);
+  if (!warm) cold_start(x);
+  if (warm && mode == WarmStart::ShiftedOrUnshifted) {
+    candidate_ = plan_;
+    detail::make_admissible(*problem_, candidate_);
+    const detail::Verdict shifted = detail::judge(*problem_, x, options_.feasibility_tolerance),
+                          unshifted =
+                              detail::judge(*problem_, candidate_, options_.feasibility_tolerance);
+    if (unshifted.feasible && (!shifted.feasible || unshifted.cost < shifted.cost)) {
+      x = candidate_;
+      ++solver_->counters().unshifted_starts;
+    }
+  }
+  return warm;
+}
+
+VPC_INLINE void VpcController::cold_start(VecX& x) {
+  if (options_.strategy.cold_start != ColdStart::ResolvedRate) return;
+  for (std::size_t k = 0; k < cold_.size(); ++k) cold_[k] = warm_arm(k) ? 0 : 1;
+  solver_->counters().resolved_rate_starts += detail::resolved_rate_start(
+      *problem_, rates_, q_, s_, z_, cold_, options_.feasibility_tolerance, candidate_, x);
+}
+
+VPC_INLINE VpcController::Candidate VpcController::solve(bool warm, detail::StepBudget& budget) {
+  const double tol = options_.feasibility_tolerance;
+  Candidate c;
+  x_ = x0_;
+  c.attempt = solver_->solve(x_, warm, hint_, budget);
+  c.check = detail::recheck(*problem_, x_);
+  if (!problem_->options().terminal || detail::is_broken(c.attempt.outcome.status) ||
+      (c.check.violation.value <= tol && c.check.terminal <= tol) || budget.evaluations < 1 ||
+      budget.deadline.left() <= kMinRetryS) {
+    return c;
+  }
+  problem_->set_terminal_active(false);
+  Candidate d;
+  d.terminal_dropped = true;
+  x2_ = c.check.violation.value <= tol ? x_ : x0_;
+  d.attempt = solver_->solve(x2_, warm, hint_, budget);
+  d.check = detail::recheck(*problem_, x2_);
+  problem_->set_terminal_active(true);
+  d.attempt.outcome.evaluations += c.attempt.outcome.evaluations;
+  if (d.check.violation.value <= tol || d.check.violation.value < c.check.violation.value) {
+    x_ = x2_;
+    d.check =
+        detail::recheck(*problem_, x_);  // the terminal violation, with the terminal rows back on
+    d.terminal_dropped = true;
+    return d;
+  }
+  c.terminal_dropped = true;
+  c.attempt.outcome.evaluations = d.attempt.outcome.evaluations;
+  return c;
+}
+
+VPC_INLINE void VpcController::choose_command(const Candidate& c, StepResult& res) {
+  const double tol = options_.feasibility_tolerance;
+  const SolverOutcome& out = c.attempt.outcome;
+  res.evaluations = out.evaluations;
+  res.solver_status = out.status;
+  res.nlopt_code = out.nlopt_code;
+  res.max_violation = c.check.violation.value;
+  res.terminal_violation = c.check.terminal;
+  double cost = std::numeric_limits<double>::infinity();
+  try {
+    cost = problem_->evaluate(x_, false).cost;
+  } catch (const std::exception&) {
+  }
+  res.cost = cost;
+  if (c.check.violation.value > tol) res.worst_constraint = label(c.check.violation.row);
+  const bool capped =
+      out.status == SolverStatus::MaxTime || out.status == SolverStatus::MaxEvaluations;
+  const bool feasible =
+      c.check.violation.value <= tol && !detail::is_broken(out.status) && std::isfinite(cost);
+  hint_ = {};
+  const double last_cost = std::exchange(last_cost_, kNoCost);
+  if (feasible) {
+    res.source = CommandSource::Solution;
+    plan_ = x_;
+    have_plan_ = true;
+    std::fill(fresh_.begin(), fresh_.end(), 0);
+    // Where a solve with the arm-arm rows ends with one near active, the arms solved alone at
+    // the next step would cross it; a split solution may have one near active and the next
+    // split solve still succeed: no hold then.
+    res.coupled = hint_.coupled =
+        solver_->splittable() && c.attempt.route != detail::SolveRoute::Apart &&
+        options_.strategy.screening &&
+        detail::coupling_near_active(*problem_, problem_->evaluate(x_, false),
+                                     options_.strategy.screening->margin);
+    // With the arms in turn, a plan whose cost barely fell, or one near the other arm with an
+    // arm idle at its goal (which its own solve never moves out of the way), stalled.
+    res.stalled = hint_.stalled =
+        solver_->in_turn() &&
+        (!(cost < (1.0 - detail::kInTurnMinDecrease) * last_cost) ||
+         (res.coupled && detail::one_arm_idle(problem_->evaluate(x_, false))));
+    last_cost_ = cost;
+    if (capped) {
+      res.status = StepStatus::TimeBudgetHit;
+      res.message.append("solver stopped by ")
+          .append(to_string(out.status))
+          .append("; its point is feasible and applied");
+    } else if (problem_->options().terminal && (c.check.terminal > tol || c.terminal_dropped)) {
+      res.status = StepStatus::TerminalInfeasible;
+      res.message.append(
+          "the terminal constraint (eq. 17) cannot be met within the horizon; applying the best "
+          "safe input without it");
+    } else if (out.status == SolverStatus::Converged) {
+      res.status = StepStatus::Solved;
+    } else {
+      res.status = StepStatus::SolverFailure;
+      res.message.append("NLopt: ")
+          .append(to_string(out.status))
+          .append("; its last point is feasible and applied");
+    }
+  } else {
+    res.status = capped                                  ? StepStatus::TimeBudgetHit
+                 : out.status == SolverStatus::Converged ? StepStatus::Infeasible
+                                                         : StepStatus::SolverFailure;
+    res.message.append("NLopt: ").append(to_string(out.status));
+    if (!out.message.empty()) res.message.append(" (").append(out.message).append(")");
+    res.message.append("; largest violation ").append(detail::to_text(c.check.violation.value));
+    if (!res.worst_constraint.empty()) res.message.append(" at ").append(res.worst_constraint);
+    res.source = fallback();
+  }
+  if (res.source == CommandSource::Zero) return;
+  for (Index a = 0; a < problem_->arms(); ++a) {
+    res.command[static_cast<std::size_t>(a)] =
+        plan_.segment(problem_->x_offset(a), problem_->task(a).model.dof());
+  }
+  res.plan = plan_;
+}
+
+VPC_INLINE CommandSource VpcController::fallback() {
+  if (!have_plan_) return CommandSource::Zero;
+  for (Index a = 0; a < problem_->arms(); ++a) {
+    const Index off = problem_->x_offset(a), nb = problem_->arm_variables(a);
+    problem_->blocking().shift(plan_.segment(off, nb), problem_->task(a).model.dof(),
+                               candidate_.segment(off, nb));
+  }
+  detail::make_admissible(*problem_, candidate_);
+  if (detail::judge(*problem_, candidate_, options_.feasibility_tolerance).feasible) {
+    plan_ = candidate_;
+    return CommandSource::PreviousPlan;
+  }
+  have_plan_ = false;
+  return CommandSource::Zero;
+}
+
+VPC_INLINE void VpcController::escape() {
+  const bool on = options_.stall_escape && stall_.escaping();
+  if (on) ++solver_->counters().escape_steps;
+  problem_->set_limit_push(on ? options_.stall_escape->push_weight : 0.0,
+                           on ? options_.stall_escape->push_margin : 0.0);
+}
+
+VPC_INLINE void VpcController::watch_stall(StepResult& res) {
+  if (!options_.stall_escape) return;
+  const bool pressed = res.held_arms == 0 && res.source != CommandSource::Zero && expected_valid_ &&
+                       detail::pressed(*problem_, problem_->evaluate(res.plan, false));
+  if (stall_.update(detail::image_error(*problem_, s_), pressed, *options_.stall_escape)) {
+    ++solver_->counters().stalls;
+  }
+  res.stuck = stall_.escaping();
+}
+
+VPC_INLINE std::string VpcController::label(Index row) const {
+  if (row >= 0) return problem_->row_label(row);
+  if (row == Violation::kBox) return "velocity bound (eq. 13)";
+  if (row == Violation::kPrediction) return "prediction: a target point behind its camera";
+  return "";
+}
+
+}  // namespace vpc
