@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
 #include "ground_truth.hpp"

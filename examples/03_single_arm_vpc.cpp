@@ -10,6 +10,7 @@
 #include <cstring>
 #include <string>
 
+#include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
 int main(int argc, char** argv) {

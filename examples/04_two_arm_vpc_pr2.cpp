@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
 int main(int argc, char** argv) {

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include <vpc/simulation/shape_truth.hpp>
+#include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
 namespace {

@@ -1,5 +1,6 @@
 /// @file
-/// @brief Umbrella header: includes every public header of vpc.
+/// @brief Umbrella header: includes every public header of the library. The simulator, the
+/// closed loop and the ground truth that test it have their own, <vpc/simulation.hpp>.
 #pragma once
 
 #include <vpc/camera/interaction_matrix.hpp>
@@ -36,7 +37,3 @@
 #include <vpc/parsers/srdf.hpp>
 #include <vpc/parsers/urdf_collision.hpp>
 #include <vpc/prediction/feature_predictor.hpp>
-#include <vpc/simulation/closed_loop.hpp>
-#include <vpc/simulation/fault_injection.hpp>
-#include <vpc/simulation/simulator.hpp>
-#include <vpc/simulation/square_target.hpp>

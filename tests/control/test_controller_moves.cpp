@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
 #include "support/controller_setup.hpp"

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
 #include "support/pr2_setup.hpp"

@@ -12,6 +12,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
 #include "support/pr2_setup.hpp"

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
 #include "support/matrix_compare.hpp"

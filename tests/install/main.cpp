@@ -4,6 +4,8 @@
 // warnings (tests/CMakeLists.txt), this file is also the check that the umbrella header compiles
 // alone as C++20.
 #include <vpc/vpc.hpp>
+// Then the simulation layer's umbrella header, header-only too.
+#include <vpc/simulation.hpp>
 // Then the standard headers this file uses.
 #include <cmath>
 #include <cstdio>

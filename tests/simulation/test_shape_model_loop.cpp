@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <vpc/simulation.hpp>
 #include <vpc/simulation/shape_truth.hpp>
 #include <vpc/vpc.hpp>
 

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
 namespace vpc::test {

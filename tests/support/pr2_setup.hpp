@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
 namespace vpc::test {
