@@ -13,7 +13,7 @@ option(VPC_UNITY_BUILD "One translation unit each for vpc_tests, vpc_tests_alloc
 # vpc_tests in batches of this many files (0: one translation unit). The tests link vpc_compiled
 # (cmake/vpc_compiled.cmake), so a batch costs little more than its own code, and the batches
 # build on all cores at once.
-set(VPC_UNITY_BATCH_SIZE 12 CACHE STRING "Files per unity batch of vpc_tests (0: all in one)")
+set(VPC_UNITY_BATCH_SIZE 8 CACHE STRING "Files per unity batch of vpc_tests (0: all in one)")
 # vpc_tests_alloc counts the heap allocations of a step (tests/support/allocation_counter.hpp).
 option(VPC_ALLOCATION_TESTS "Build and run the allocation-counting tests (vpc_tests_alloc)" ON)
 
