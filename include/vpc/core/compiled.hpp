@@ -2,13 +2,14 @@
 /// @brief Header-only by default, or compiled once: VPC_INLINE and VPC_COMPILED.
 ///
 /// vpc is header-only: including a header gives every definition, and a program needs no vpc
-/// library. The heavy classes (the controller, the problem, the solver, ...) keep their
-/// definitions in a `.hxx` file next to their header, which the header includes. A program that
-/// includes them in many translation units pays GCC's optimiser for the same code in each (tens of
-/// seconds per unit). Defining VPC_COMPILED (in every translation unit of the program, e.g. with
-/// target_compile_definitions) stops the headers from including their `.hxx`; the program then
-/// compiles them once, in one translation unit that includes <vpc/compiled.ipp>, or links
-/// vpc::compiled, the CMake library of the project that does so (docs/install.md).
+/// library. Each header keeps its declarations and short inline functions; its longer
+/// definitions are in the `.hxx` file of the same name, which the header includes at its end.
+/// A program that includes vpc in many translation units pays GCC for those definitions in each
+/// (25-30 s for <vpc/vpc.hpp>, mostly template instantiation). Defining VPC_COMPILED (in every
+/// translation unit of the program, e.g. with target_compile_definitions) stops the headers
+/// before their `.hxx`; the program then compiles the definitions once, in one translation unit
+/// that includes <vpc/compiled.hxx>. A project that adds vpc with add_subdirectory() links
+/// vpc::compiled instead, which does both (docs/your-robot.md, "Installing").
 #pragma once
 
 #if defined(VPC_COMPILED)
