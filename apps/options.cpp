@@ -171,7 +171,9 @@ ControllerOptions read_solver(const detail::Reader& r, const YAML::Node& n, Cont
   if (n["algorithm"].IsDefined()) {
     const std::string a =
         r.choice(n["algorithm"], child_path(p, "algorithm"), {"slsqp", "mma", "ccsaq"});
-    o.algorithm = a == "slsqp" ? NLOPT_LD_SLSQP : a == "mma" ? NLOPT_LD_MMA : NLOPT_LD_CCSAQ;
+    o.algorithm = a == "slsqp" ? SolverAlgorithm::Slsqp
+                  : a == "mma" ? SolverAlgorithm::Mma
+                               : SolverAlgorithm::Ccsaq;
   }
   if (n["max_step_evaluations"].IsDefined()) {
     s.max_step_evaluations = static_cast<int>(
@@ -419,17 +421,16 @@ std::optional<ArmSplit> arms_from_name(const std::string& name) {
   return std::nullopt;
 }
 
-std::string algorithm_name(nlopt_algorithm a) {
+std::string algorithm_name(SolverAlgorithm a) {
   switch (a) {
-    case NLOPT_LD_SLSQP:
-      return "slsqp";
-    case NLOPT_LD_MMA:
+    case SolverAlgorithm::Mma:
       return "mma";
-    case NLOPT_LD_CCSAQ:
+    case SolverAlgorithm::Ccsaq:
       return "ccsaq";
-    default:
-      return nlopt_algorithm_name(a);
+    case SolverAlgorithm::Slsqp:
+      break;
   }
+  return "slsqp";
 }
 
 // --- The campaign's settings ---------------------------------------------------------------------

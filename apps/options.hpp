@@ -61,7 +61,7 @@ std::string arms_name(ArmSplit a);
 std::optional<ArmSplit> arms_from_name(const std::string& name);
 
 /// Name of the NLopt algorithm as written in the file ("slsqp", "mma", "ccsaq"), or its NLopt name.
-std::string algorithm_name(nlopt_algorithm a);
+std::string algorithm_name(SolverAlgorithm a);
 
 /// The controller settings vpc_campaign runs with: the library's defaults, with a deadline of
 /// 1 s, so that the evaluation cap ends every solve and a campaign gives the same runs on any

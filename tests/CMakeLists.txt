@@ -130,9 +130,25 @@ target_link_libraries(vpc_headers_cxx17 PRIVATE vpc::vpc vpc_warnings)
 target_compile_definitions(vpc_headers_cxx17 PRIVATE VPC_COMPILED)
 set_target_properties(vpc_headers_cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                                                    CXX_EXTENSIONS OFF UNITY_BUILD OFF)
+# The controller's options, StepResult and the solver's types compile without NLopt: nlopt.h's
+# include guard is defined, so that an #include <nlopt.h> brings nothing and any use of it fails.
+# Header-only, as a user includes them.
+set(_vpc_nlopt_free vpc/control/solver_types.hpp vpc/control/step_result.hpp
+                    vpc/control/controller_options.hpp vpc/control/vpc_options.hpp)
+set(_vpc_nlopt_free_sources)
+foreach(_h ${_vpc_nlopt_free})
+  string(MAKE_C_IDENTIFIER ${_h} _id)
+  set(_src ${CMAKE_CURRENT_BINARY_DIR}/headers_without_nlopt/${_id}.cpp)
+  file(GENERATE OUTPUT ${_src} CONTENT "#include <${_h}>\n")
+  list(APPEND _vpc_nlopt_free_sources ${_src})
+endforeach()
+add_library(vpc_headers_without_nlopt OBJECT ${_vpc_nlopt_free_sources})
+target_link_libraries(vpc_headers_without_nlopt PRIVATE vpc::vpc vpc_warnings)
+target_compile_definitions(vpc_headers_without_nlopt PRIVATE NLOPT_H)
+set_target_properties(vpc_headers_without_nlopt PROPERTIES UNITY_BUILD OFF)
 add_test(NAME headers_compile_alone
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --parallel 2 --target
-                 vpc_headers_cxx17)
+                 vpc_headers_cxx17 vpc_headers_without_nlopt)
 # Serial (ctest runs it last, alone): it may re-run CMake and compile on both cores.
 set_tests_properties(headers_compile_alone PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 

@@ -23,6 +23,7 @@
 #include <vpc/control/move_blocking.hxx>
 #include <vpc/control/nlopt_solver.hxx>
 #include <vpc/control/resolved_rate.hxx>
+#include <vpc/control/solver_types.hxx>
 #include <vpc/control/step_clock.hxx>
 #include <vpc/control/step_result.hxx>
 #include <vpc/control/vpc_controller.hxx>

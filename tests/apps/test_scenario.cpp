@@ -70,7 +70,7 @@ TEST(Scenario, PaperFilesHaveThePapersValues) {
     EXPECT_EQ(c.control_horizon, lib.control_horizon);
     EXPECT_EQ(sc.solver.strategy.screening.has_value(), f != 0);
     EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, durations[f]);
-    EXPECT_EQ(sc.solver.solver.algorithm, NLOPT_LD_SLSQP);
+    EXPECT_EQ(sc.solver.solver.algorithm, vpc::SolverAlgorithm::Slsqp);
     EXPECT_DOUBLE_EQ(sc.solver.max_time_s, f == 0 ? 1.0 : vpc::ControllerOptions().max_time_s);
     EXPECT_EQ(sc.solver.solver.max_evaluations, 60);
     if (f == 0) {

@@ -86,7 +86,7 @@ TEST_F(ScenarioFiles, EveryOptionIsRead) {
   EXPECT_DOUBLE_EQ(sc.controller.link_radius, 0.02);
   EXPECT_EQ(sc.controller.control_horizon, 2);
   const vpc::ControllerOptions& s = sc.solver;
-  EXPECT_EQ(s.solver.algorithm, NLOPT_LD_MMA);
+  EXPECT_EQ(s.solver.algorithm, vpc::SolverAlgorithm::Mma);
   EXPECT_DOUBLE_EQ(s.max_time_s, 2.0);
   EXPECT_EQ(s.max_step_evaluations, 77);
   EXPECT_FALSE(s.stall_escape.has_value());

@@ -70,13 +70,13 @@ using vpc::bench::WarmStarts;
 struct Variant {
   std::string name;  // the benchmark's
   std::size_t scenario = 0;
-  bool cold = false;                         // reset() before every step
-  int horizon = 0;                           // 0: the scenario's Np
-  std::optional<nlopt_algorithm> algorithm;  // none: the scenario's
-  std::optional<bool> precondition;          // none: the scenario's
-  std::optional<bool> screening;             // none: the scenario's
-  std::optional<vpc::ArmSplit> arms;         // none: the scenario's
-  bool replay = false;                       // the loop's own step: check it
+  bool cold = false;                              // reset() before every step
+  int horizon = 0;                                // 0: the scenario's Np
+  std::optional<vpc::SolverAlgorithm> algorithm;  // none: the scenario's
+  std::optional<bool> precondition;               // none: the scenario's
+  std::optional<bool> screening;                  // none: the scenario's
+  std::optional<vpc::ArmSplit> arms;              // none: the scenario's
+  bool replay = false;                            // the loop's own step: check it
 };
 
 void bm_controller_step(benchmark::State& state, const Variant& v) {
@@ -179,8 +179,10 @@ const bool kRegistered = [] {
   // The algorithms with the scenario's options (preconditioned variables: the box bounds of eq. 13
   // are rows, the variables are free), and in the problem's own variables with the box bounds as
   // bounds (precondition:0), the form that LD_MMA and LD_CCSAQ are designed for.
-  const std::pair<const char*, nlopt_algorithm> algorithms[] = {
-      {"SLSQP", NLOPT_LD_SLSQP}, {"MMA", NLOPT_LD_MMA}, {"CCSAQ", NLOPT_LD_CCSAQ}};
+  const std::pair<const char*, vpc::SolverAlgorithm> algorithms[] = {
+      {"SLSQP", vpc::SolverAlgorithm::Slsqp},
+      {"MMA", vpc::SolverAlgorithm::Mma},
+      {"CCSAQ", vpc::SolverAlgorithm::Ccsaq}};
   for (std::size_t s = 0; s < kScenarioCount; ++s) {
     for (const bool precondition : {true, false}) {
       for (const auto& [name, algorithm] : algorithms) {

@@ -11,7 +11,7 @@
 #include <optional>
 #include <string>
 
-#include <vpc/control/nlopt_solver.hpp>
+#include <vpc/control/solver_types.hpp>
 #include <vpc/control/vpc_options.hpp>
 #include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>

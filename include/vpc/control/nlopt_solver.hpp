@@ -2,7 +2,8 @@
 /// @brief The NLopt adapter: one dense NLP, min f(x) s.t. c(x) <= 0 (one vector constraint) and
 /// box bounds, solved by NLopt (LD_SLSQP by default) through its C interface.
 ///
-/// This is the only header that includes NLopt. It uses NLopt's C API, which reports every outcome
+/// This is the only header that includes NLopt (control/solver_types.hpp holds the options, the
+/// statuses and the outcome without it). It uses NLopt's C API, which reports every outcome
 /// as a return code (the C++ wrapper of NLopt 2.7.1 throws after overwriting x); every code maps to
 /// a SolverStatus, and exceptions thrown by the problem's callbacks are caught here, stop the
 /// solver and come back as SolverStatus::CallbackError with their message.
@@ -16,6 +17,7 @@
 
 #include <nlopt.h>
 
+#include <vpc/control/solver_types.hpp>
 #include <vpc/control/step_clock.hpp>
 #include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
@@ -24,45 +26,8 @@
 
 namespace vpc {
 
-/// Outcome of one NLopt run, one enumerator per family of NLopt return codes.
-enum class SolverStatus {
-  Converged,  ///< NLOPT_SUCCESS, FTOL/XTOL/STOPVAL reached: a local optimum (check feasibility).
-  MaxEvaluations,    ///< NLOPT_MAXEVAL_REACHED: the evaluation cap stopped the run.
-  MaxTime,           ///< the time budget stopped the run (its clock passed the run's end).
-  RoundoffLimited,   ///< NLOPT_ROUNDOFF_LIMITED: no further progress in floating point; SLSQP
-                     ///< gives it for singular subproblems, e.g. incompatible linearised
-                     ///< constraints.
-  CallbackError,     ///< a callback threw or produced a non-finite value; the run was stopped.
-  InvalidArguments,  ///< NLOPT_INVALID_ARGS (e.g. x0 outside the bounds, reversed bounds).
-  OutOfMemory,       ///< NLOPT_OUT_OF_MEMORY.
-  Failure,           ///< NLOPT_FAILURE or NLOPT_FORCED_STOP without a callback error.
-};
-
-/// Human-readable name of a SolverStatus.
-VPC_INLINE const char* to_string(SolverStatus s);
-
-/// Options of one NLopt run. Tolerances are on the problem's own (scaled) quantities; the time
-/// budget of a run and a lower cap on its evaluations are arguments of NloptSolver::solve().
-struct SolverOptions {
-  nlopt_algorithm algorithm = NLOPT_LD_SLSQP;  ///< a gradient-based algorithm accepting inequality
-                                               ///< constraints: LD_SLSQP, LD_MMA or LD_CCSAQ.
-  int max_evaluations = 60;                    ///< cap on objective evaluations of a run (> 0).
-  double ftol_rel = 1e-6;                      ///< relative tolerance on f.
-  double ftol_abs = 1e-14;                     ///< absolute tolerance on f.
-  double xtol_rel = 1e-6;                      ///< relative tolerance on x.
-  double xtol_abs = 0.0;                       ///< absolute tolerance on every x_i (0: off).
-  double constraint_tolerance = 1e-9;          ///< NLopt tolerance on each scaled row.
-};
-
-/// What one run returned.
-struct SolverOutcome {
-  SolverStatus status = SolverStatus::Failure;  ///< mapped return code.
-  int nlopt_code = 0;                           ///< raw nlopt_result.
-  double f = 0.0;                               ///< objective at the returned x (as NLopt saw it).
-  int evaluations = 0;                          ///< objective evaluations of this run.
-  double time_s = 0.0;                          ///< wall time of the run.
-  std::string message;                          ///< callback error text, if any.
-};
+/// NLopt's algorithm for a SolverAlgorithm.
+VPC_INLINE nlopt_algorithm to_nlopt(SolverAlgorithm a);
 
 /// @brief RAII owner of an nlopt_opt for problems of n variables and at most m rows.
 ///

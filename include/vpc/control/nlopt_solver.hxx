@@ -12,7 +12,7 @@ VPC_INLINE NloptSolver::NloptSolver(unsigned n, unsigned m, const SolverOptions&
   VPC_CHECK(n > 0, "NloptSolver", "number of variables: expected > 0, got 0");
   VPC_CHECK(options.max_evaluations > 0, "NloptSolver",
             "max_evaluations = " + std::to_string(options.max_evaluations) + "; expected > 0");
-  opt_ = nlopt_create(options.algorithm, n);
+  opt_ = nlopt_create(to_nlopt(options.algorithm), n);
   VPC_CHECK(opt_ != nullptr, "NloptSolver", "nlopt_create failed for this algorithm");
   options_ = options;
   tol_.assign(m, options.constraint_tolerance);
@@ -61,26 +61,16 @@ VPC_INLINE SolverStatus NloptSolver::map(nlopt_result rc, bool callback_error) {
   }
 }
 
-VPC_INLINE const char* to_string(SolverStatus s) {
-  switch (s) {
-    case SolverStatus::Converged:
-      return "converged";
-    case SolverStatus::MaxEvaluations:
-      return "evaluation cap reached";
-    case SolverStatus::MaxTime:
-      return "time budget reached";
-    case SolverStatus::RoundoffLimited:
-      return "roundoff limited";
-    case SolverStatus::CallbackError:
-      return "callback error";
-    case SolverStatus::InvalidArguments:
-      return "invalid arguments";
-    case SolverStatus::OutOfMemory:
-      return "out of memory";
-    case SolverStatus::Failure:
-      return "solver failure";
+VPC_INLINE nlopt_algorithm to_nlopt(SolverAlgorithm a) {
+  switch (a) {
+    case SolverAlgorithm::Mma:
+      return NLOPT_LD_MMA;
+    case SolverAlgorithm::Ccsaq:
+      return NLOPT_LD_CCSAQ;
+    case SolverAlgorithm::Slsqp:
+      break;
   }
-  return "unknown";
+  return NLOPT_LD_SLSQP;
 }
 
 }  // namespace vpc

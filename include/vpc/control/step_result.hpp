@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <vpc/control/nlopt_solver.hpp>
+#include <vpc/control/solver_types.hpp>
 #include <vpc/core/compiled.hpp>
 #include <vpc/core/types.hpp>
 
