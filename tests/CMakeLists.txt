@@ -118,34 +118,30 @@ file(GLOB_RECURSE _vpc_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_
 # The internal headers (vpc/detail/) are not part of the API: they are compiled through the
 # public headers that include them.
 list(FILTER _vpc_headers EXCLUDE REGEX "^vpc/detail/")
-set(_vpc_header_sources)
-foreach(_h ${_vpc_headers})
-  string(MAKE_C_IDENTIFIER ${_h} _id)
-  set(_src ${CMAKE_CURRENT_BINARY_DIR}/headers/${_id}.cpp)
-  file(GENERATE OUTPUT ${_src} CONTENT "#include <${_h}>\n#include <${_h}>  // include guard\n")
-  list(APPEND _vpc_header_sources ${_src})
-endforeach()
-add_library(vpc_headers_cxx17 OBJECT ${_vpc_header_sources})
-target_link_libraries(vpc_headers_cxx17 PRIVATE vpc::vpc vpc_warnings)
-target_compile_definitions(vpc_headers_cxx17 PRIVATE VPC_COMPILED)
-set_target_properties(vpc_headers_cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
-                                                   CXX_EXTENSIONS OFF UNITY_BUILD OFF)
+# vpc_header_objects(<target> <definition> <headers...>): an OBJECT library of one translation
+# unit per header, which includes it twice (the second checks its include guard), compiled as
+# C++17 with <definition> defined.
+function(vpc_header_objects target definition)
+  set(_sources)
+  foreach(_h ${ARGN})
+    string(MAKE_C_IDENTIFIER ${_h} _id)
+    set(_src ${CMAKE_CURRENT_BINARY_DIR}/${target}/${_id}.cpp)
+    file(GENERATE OUTPUT ${_src} CONTENT "#include <${_h}>\n#include <${_h}>  // include guard\n")
+    list(APPEND _sources ${_src})
+  endforeach()
+  add_library(${target} OBJECT ${_sources})
+  target_link_libraries(${target} PRIVATE vpc::vpc vpc_warnings)
+  target_compile_definitions(${target} PRIVATE ${definition})
+  set_target_properties(${target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                                             CXX_EXTENSIONS OFF UNITY_BUILD OFF)
+endfunction()
+vpc_header_objects(vpc_headers_cxx17 VPC_COMPILED ${_vpc_headers})
 # The controller's options, StepResult and the solver's types compile without NLopt: nlopt.h's
 # include guard is defined, so that an #include <nlopt.h> brings nothing and any use of it fails.
 # Header-only, as a user includes them.
-set(_vpc_nlopt_free vpc/control/solver_types.hpp vpc/control/step_result.hpp
-                    vpc/control/controller_options.hpp vpc/control/vpc_options.hpp)
-set(_vpc_nlopt_free_sources)
-foreach(_h ${_vpc_nlopt_free})
-  string(MAKE_C_IDENTIFIER ${_h} _id)
-  set(_src ${CMAKE_CURRENT_BINARY_DIR}/headers_without_nlopt/${_id}.cpp)
-  file(GENERATE OUTPUT ${_src} CONTENT "#include <${_h}>\n")
-  list(APPEND _vpc_nlopt_free_sources ${_src})
-endforeach()
-add_library(vpc_headers_without_nlopt OBJECT ${_vpc_nlopt_free_sources})
-target_link_libraries(vpc_headers_without_nlopt PRIVATE vpc::vpc vpc_warnings)
-target_compile_definitions(vpc_headers_without_nlopt PRIVATE NLOPT_H)
-set_target_properties(vpc_headers_without_nlopt PROPERTIES UNITY_BUILD OFF)
+vpc_header_objects(vpc_headers_without_nlopt NLOPT_H vpc/control/solver_types.hpp
+                   vpc/control/step_result.hpp vpc/control/controller_options.hpp
+                   vpc/control/vpc_options.hpp)
 add_test(NAME headers_compile_alone
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --parallel 2 --target
                  vpc_headers_cxx17 vpc_headers_without_nlopt)
