@@ -18,9 +18,11 @@ set(VPC_APP_SCENARIO_SOURCES
     ${VPC_APP_DIR}/scenario_resolver.cpp
     ${VPC_APP_DIR}/scenario_reader.cpp
     ${VPC_APP_DIR}/scenario_json.cpp)
-# The ground-truth checker (vpc_run, vpc_campaign) and the campaign (campaign.hpp).
+# The ground-truth checker (vpc_run, vpc_campaign), the run of one scenario (vpc_run, the Python
+# module) and the campaign (campaign.hpp).
 set(VPC_APP_CAMPAIGN_SOURCES
     ${VPC_APP_DIR}/ground_truth.cpp
+    ${VPC_APP_DIR}/scenario_run.cpp
     ${VPC_APP_DIR}/campaign_generator.cpp
     ${VPC_APP_DIR}/campaign_run.cpp
     ${VPC_APP_DIR}/campaign_faults.cpp
