@@ -72,6 +72,18 @@ if(VPC_BUILD_APPS AND EXISTS ${PROJECT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)
 endif()
 
+# The Python module (python/CMakeLists.txt): AUTO builds it when pybind11 and the Python headers
+# are found, ON requires them. It is built for the system Python, /usr/bin/python3, whose
+# packages (numpy, pytest) scripts/setup.sh installs, unless -DPython3_EXECUTABLE names another.
+set(VPC_BUILD_PYTHON AUTO CACHE STRING "Build the Python module vpc (AUTO, ON, OFF)")
+set_property(CACHE VPC_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
+if(NOT VPC_BUILD_PYTHON MATCHES "^(AUTO|ON|OFF)$")
+  message(FATAL_ERROR "VPC_BUILD_PYTHON = '${VPC_BUILD_PYTHON}'; expected AUTO, ON or OFF")
+endif()
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python of the module and the tests")
+endif()
+
 if(VPC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -84,6 +96,9 @@ if(VPC_BUILD_BENCHMARKS)
 endif()
 if(VPC_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
+endif()
+if(NOT VPC_BUILD_PYTHON STREQUAL "OFF")
+  add_subdirectory(python)  # after the examples: its tests run example 05 beside its own
 endif()
 
 set(VPC_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/vpc/cmake)

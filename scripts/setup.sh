@@ -9,6 +9,7 @@ packages=(
   libtinyxml2-dev
   libgtest-dev libbenchmark-dev
   libyaml-cpp-dev python3 python3-matplotlib python3-pil graphviz
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools python3-pip  # vpc for Python
   coinor-libipopt-dev   # the peer solver of vpc_bench only; graphviz draws docs/figures/data_flow.png
 )
 
