@@ -174,13 +174,16 @@ void bind_vpc(py::module_& m) {
       .def_property_readonly(
           "options", [](const VpcController& self) { return self.problem().options(); },
           "the problem's VpcOptions (a copy)")
-      .def_property_readonly("controller_options", &VpcController::options,
-                             "the ControllerOptions (a copy)")
+      .def_property_readonly(
+          "controller_options", [](const VpcController& self) { return self.options(); },
+          "the ControllerOptions (a copy)")
       .def_property_readonly("variables",
                              [](const VpcController& self) { return self.problem().variables(); })
       .def_property_readonly("counters",
                              [](const VpcController& self) { return counters(self.counters()); })
-      .def("task", &VpcController::task, py::arg("arm"));
+      .def(
+          "task", [](const VpcController& self, Index a) { return self.task(a); }, py::arg("arm"),
+          "arm `arm`'s ArmTask (a copy: set_target() changes the target)");
 }
 
 void bind_ibvs(py::module_& m) {

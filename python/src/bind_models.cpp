@@ -254,9 +254,8 @@ void bind_obstacles(py::module_& m) {
       .def(
           "with_motion",
           [](const Obstacle& o, py::function f) {
-            return o.with_motion([f = std::move(f)](double t) {
-              py::gil_scoped_acquire gil;
-              return to_pose(f(t).cast<Eigen::Matrix4d>(), "Obstacle motion");
+            return o.with_motion([f = PythonCallable(std::move(f))](double t) {
+              return to_pose(f.call<Eigen::Matrix4d>(t), "Obstacle motion");
             });
           },
           py::arg("pose_of_t"),

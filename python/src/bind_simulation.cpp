@@ -19,9 +19,8 @@ void bind_simulator(py::module_& m) {
       .def(py::init([](const Eigen::Ref<const Eigen::MatrixXd>& points, py::object motion) {
              SimulatedTarget t{to_points(points, "SimulatedTarget"), {}};
              if (!motion.is_none()) {
-               t.motion = [f = motion.cast<py::function>()](double time) {
-                 py::gil_scoped_acquire gil;
-                 return to_pose(f(time).cast<Eigen::Matrix4d>(), "SimulatedTarget motion");
+               t.motion = [f = PythonCallable(motion.cast<py::function>())](double time) {
+                 return to_pose(f.call<Eigen::Matrix4d>(time), "SimulatedTarget motion");
                };
              }
              return t;

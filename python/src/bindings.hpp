@@ -2,7 +2,7 @@
 // library's declarations, and the helpers that make the C++ structs Pythonic.
 #pragma once
 
-#include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,19 +39,30 @@ std::vector<Vec3> to_points(const Eigen::Ref<const Eigen::MatrixXd>& points, con
 /// Points as a (N, 3) array.
 Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> to_array(const std::vector<Vec3>& points);
 
-/// A std::function called from C++ with the GIL released: it takes the GIL for the call.
-template <typename R, typename... A>
-std::function<R(A...)> with_gil(py::function f) {
-  return [f = std::move(f)](A... a) {
+/// @brief A Python callable for a std::function that the library may call, copy or destroy
+/// while the GIL is released (a step): the call takes the GIL, the copies share one reference,
+/// and the last one drops it under the GIL.
+class PythonCallable {
+ public:
+  explicit PythonCallable(py::function f)
+      : f_(new py::function(std::move(f)), [](py::function* p) {
+          py::gil_scoped_acquire gil;
+          delete p;
+        }) {}
+  template <typename R, typename... A>
+  R call(A... a) const {
     py::gil_scoped_acquire gil;
-    return f(a...).template cast<R>();
-  };
-}
+    return (*f_)(a...).template cast<R>();
+  }
+
+ private:
+  std::shared_ptr<py::function> f_;
+};
 
 /// @brief The fields of a bound struct: each is a read-write attribute, and the struct gets
 /// `__init__(**fields)` (unknown names raise TypeError, the values are then checked by
 /// `validate`, whose vpc::InvalidArgument becomes ValueError with the library's message),
-/// `__repr__` with every field, and `__eq__`-free value semantics (copies, as in C++).
+/// `validate()`, `__repr__` with every field, and copies (copy.copy, copy.deepcopy).
 template <typename T>
 class Fields {
  public:

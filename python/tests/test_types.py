@@ -249,3 +249,26 @@ def test_distance_set(models_dir):
     assert any("on the elbow" in label for label in on_it.labels)
     with pytest.raises(vpc.InvalidArgument, match="one per arm"):
         check.distances(q0[:1])
+
+
+def test_moving_obstacle_called_while_the_step_solves(models_dir):
+    """A moving obstacle's Python motion is called by the step (with the GIL released around
+    it), at the times of the horizon."""
+    arms, tasks, targets, q0, _ = paper_setup("5.4", models_dir)
+    times = []
+
+    def pose(t):
+        times.append(t)
+        T = np.eye(4)
+        T[:3, 3] = [0.79, -0.27, -0.08 + 0.01 * t]
+        return T
+
+    branch = vpc.Obstacle.sphere(np.zeros(3), 0.0, "branch").with_motion(pose)
+    np.testing.assert_allclose(branch.pose_at(2.0)[:3, 3], [0.79, -0.27, -0.06])
+    controller = reproducible_controller(tasks, [branch])
+    sim = vpc.Simulator(arms, targets)
+    sim.reset(q0)
+    r = controller.step(sim.measurements(), 0.0)
+    assert r.source == vpc.CommandSource.Solution, r.message
+    assert max(times) >= 0.2  # the horizon's last state, Np T_s = 0.25 s ahead
+    del controller, branch  # the last references drop the callable under the GIL
