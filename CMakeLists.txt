@@ -63,6 +63,9 @@ if(VPC_SANITIZE)
 endif()
 
 include(cmake/vpc_compiled.cmake)
+if(PROJECT_IS_TOP_LEVEL)
+  include(cmake/vpc_doxygen.cmake)  # vpc_api_docs, on demand
+endif()
 
 set(VPC_MODELS_DIR "${PROJECT_SOURCE_DIR}/models")
 

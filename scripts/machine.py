@@ -1,6 +1,9 @@
 """The machine line of the result pages: `Machine: <CPU model>, <cores> cores[ at <MHz> MHz];
-<when>.`, shared by scripts/results_table.py (the tables of scripts/main.sh) and
-scripts/bench_page.py (docs/benchmarks.md, from a vpc_bench run)."""
+vpc <version>; <when>.`, shared by scripts/results_table.py and scripts/results_page.py (the
+tables of scripts/main.sh), scripts/bench_page.py (docs/benchmarks.md, from a vpc_bench run) and
+python/benchmarks/step_overhead.py."""
+import re
+from pathlib import Path
 
 
 def cpu_model(default=None):
@@ -16,6 +19,15 @@ def cpu_model(default=None):
     return default
 
 
+def project_version():
+    """The library's version, `project(vpc VERSION x.y.z)` of the CMakeLists.txt of this tree."""
+    text = (Path(__file__).resolve().parent.parent / "CMakeLists.txt").read_text()
+    match = re.search(r"project\(vpc VERSION (\S+)", text)
+    return match.group(1) if match else "unknown"
+
+
 def machine_line(cpu, cores, when, mhz=None):
-    """One line: the CPU, its cores (and clock, if known), then `when` (the run's date, ...)."""
-    return f"Machine: {cpu}, {cores} cores" + (f" at {mhz} MHz" if mhz else "") + f"; {when}."
+    """One line: the CPU, its cores (and clock, if known), the library's version, then `when` (the
+    run's date, ...)."""
+    return (f"Machine: {cpu}, {cores} cores" + (f" at {mhz} MHz" if mhz else "") +
+            f"; vpc {project_version()}; {when}.")

@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev liburdfdom-dev libfcl-dev libqhull-dev libassimp-dev
   libtinyxml2-dev
   libgtest-dev libbenchmark-dev
-  libyaml-cpp-dev python3 python3-matplotlib python3-pil graphviz
+  libyaml-cpp-dev python3 python3-matplotlib python3-pil graphviz doxygen
   pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools python3-pip  # vpc for Python
   coinor-libipopt-dev   # the peer solver of vpc_bench only; graphviz draws docs/figures/data_flow.png
 )

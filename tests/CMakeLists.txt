@@ -175,3 +175,12 @@ add_test(NAME install_consumer
                  -DCXX_COMPILER=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${_vpc_consumer_flags}" -P
                  ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900 COST 1000)
+
+# The API reference (cmake/vpc_doxygen.cmake) builds, has VpcController's page, and Doxygen warns
+# of nothing: every documented parameter list is complete and every reference resolves.
+if(TARGET vpc_api_docs)
+  add_test(NAME api_docs
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -P
+                   ${CMAKE_CURRENT_SOURCE_DIR}/package/run_api_docs.cmake)
+  set_tests_properties(api_docs PROPERTIES TIMEOUT 300)
+endif()

@@ -133,6 +133,9 @@ Vector2<Scalar> feature_velocity(const Vector2<Scalar>& s,
 
 /// @brief Depth velocity of a static point seen by a moving camera: z_dot = -v_z - z (w_x Y - w_y
 /// X).
+/// @param[in]  s       the normalised image point (X, Y).
+/// @param[in]  z       its depth, metres (> 0).
+/// @param[in]  T       the camera twist (v, w) in the camera frame.
 /// @param[out] J_zd_s  optional 1x2 d(z_dot)/ds.
 /// @param[out] J_zd_z  optional d(z_dot)/dz.
 /// @throws vpc::InvalidArgument as feature_velocity() (z finite and > 0, s finite; T unchecked).

@@ -120,7 +120,7 @@ struct ControllerOptions {
                                         ///< units, >= 0.
   /// The target-motion estimate (swaying targets); nullopt (the default): the targets are taken
   /// as static. Off by default: on section 5.3's static targets it holds the loop in a stall
-  /// (docs/robustness.md, "Swaying targets").
+  /// (docs/campaigns.md, "Swaying targets").
   std::optional<TargetMotion> target_motion;
   /// Consecutive periods a target may have no usable point (all unseen or outliers), its
   /// features then all predicted, >= 0; beyond them its arm holds (StepStatus::TargetLost).

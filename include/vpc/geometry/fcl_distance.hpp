@@ -129,8 +129,10 @@ VPC_INLINE LinkObstacleDistance native_axis_distance(const Obstacle& o,
 /// @brief FCL's distance between two capsules given by their axis segments and radii, for the
 /// cross-check of segment_segment_distance(). Closed form in FCL 0.7 (both solver types) because
 /// the request is unsigned.
-/// @param[in] a0, a1  axis of capsule a, metres; ra its radius (>= 0).
-/// @param[in] b0, b1  axis of capsule b, metres; rb its radius (>= 0).
+/// @param[in] a0, a1  axis of capsule a, metres.
+/// @param[in] ra      its radius, metres (>= 0).
+/// @param[in] b0, b1  axis of capsule b, metres.
+/// @param[in] rb      its radius, metres (>= 0).
 /// @param[in] solver  FCL solver type; both give the closed form for this pair.
 /// @return FCL's signed distance and its nearest points on the two surfaces (world frame).
 /// @throws vpc::InvalidArgument if an end is not finite or a radius is negative or not finite.

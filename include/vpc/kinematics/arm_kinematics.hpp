@@ -273,6 +273,8 @@ void forward_kinematics(const ArmModel<Scalar>& model,
 
 /// @brief Linear-velocity Jacobian of a point rigidly attached to the body moved by joints
 /// 0..body: base_p_dot = J q_dot, in the base frame.
+/// @param[in]  model   the arm.
+/// @param[in]  data    its forward kinematics (forward_kinematics()) at the joints of interest.
 /// @param[in]  body    index of the last joint that moves the point, in [-1, dof-1] (-1: the base;
 ///                     dof-1: the last link, e.g. a point of the wrist-to-tool segment).
 /// @param[in]  base_p  the point in F_b, at the configuration of the last FK call.
@@ -304,7 +306,9 @@ void point_jacobian(const ArmModel<Scalar>& model,
 /// @brief Geometric Jacobian of the camera (tip) frame, T_c = J q_dot, with the twist
 /// T_c = (v, w) of the camera expressed in the camera frame: the form that the interaction matrix
 /// multiplies (s_dot = L J q_dot, paper eq. 8).
-/// @param[out] J  resized to 6 x dof.
+/// @param[in]  model  the arm.
+/// @param[in]  data   its forward kinematics (forward_kinematics()) at the joints of interest.
+/// @param[out] J      resized to 6 x dof.
 /// @throws vpc::InvalidArgument if data was built for another model.
 /// @note Paper eq. (5).
 template <typename Scalar>

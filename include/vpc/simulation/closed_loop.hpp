@@ -55,7 +55,12 @@ VPC_INLINE void true_distances(const DistanceSet& set,
 /// starts with. An arm that has held its target (feature error <= the tolerance) for
 /// options.dwell_s moves on to the next: the controller and the simulator get it between two
 /// steps. The run converges when every arm holds the last target of its sequence.
-/// @param[in] on_step  optional callback after each period (progress printing, logging).
+/// @param[in,out] controller  the controller, stepped once per period.
+/// @param[in,out] sim         the ground truth, advanced by each command.
+/// @param[in] truth      the distance set the true distances are measured with.
+/// @param[in] options    duration, convergence tolerance, dwell.
+/// @param[in] on_step    optional callback after each period (progress printing, logging).
+/// @param[in] sequences  optional: per arm, the targets it takes after its first.
 /// @throws vpc::InvalidArgument if an option is negative or not finite, the simulator's arms are
 ///         not the controller's, or there are more sequences than arms. A controller step that
 ///         fails is a status in the records, not an exception.
