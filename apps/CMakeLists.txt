@@ -22,14 +22,14 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vpc_run.cpp)
   target_compile_definitions(vpc_run PRIVATE VPC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 endif()
 
-# vpc_campaign: randomized closed-loop campaigns (campaign.hpp, docs/robustness.md).
+# vpc_campaign: randomized closed-loop campaigns (campaign.hpp, docs/campaigns.md).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vpc_campaign.cpp)
   add_executable(vpc_campaign vpc_campaign.cpp)
   target_link_libraries(vpc_campaign PRIVATE vpc_app vpc_warnings)
   target_compile_definitions(vpc_campaign PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")
 endif()
 
-# vpc_stall_probe: whether the machine gives a busy thread its CPU (docs/robustness.md).
+# vpc_stall_probe: whether the machine gives a busy thread its CPU (docs/campaigns.md, "The deadline").
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vpc_stall_probe.cpp)
   add_executable(vpc_stall_probe vpc_stall_probe.cpp)
   target_link_libraries(vpc_stall_probe PRIVATE vpc_warnings)

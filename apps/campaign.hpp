@@ -1,5 +1,5 @@
 /// @file
-/// @brief vpc_campaign in one include (docs/robustness.md): randomized closed-loop campaigns of
+/// @brief vpc_campaign in one include (docs/campaigns.md): randomized closed-loop campaigns of
 /// the two PR2 arms against the ground-truth simulator. The generator (campaign_generator.hpp),
 /// the runs and the thread pool (campaign_run.hpp), the fault keys (campaign_faults.hpp), the
 /// figures (campaign_summary.hpp, campaign_tally.hpp), the reports (campaign_report.hpp), the

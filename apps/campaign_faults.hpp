@@ -1,5 +1,5 @@
 /// @file
-/// @brief The fault keys of vpc_campaign (docs/robustness.md): the `--faults` preset, the
+/// @brief The fault keys of vpc_campaign (docs/campaigns.md): the `--faults` preset, the
 /// overrides `--set faults.<key>=<value>`, and the same keys in campaign.json, where a merge
 /// compares them. One table: a key added here is read, written and compared everywhere.
 #pragma once

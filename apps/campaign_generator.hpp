@@ -1,5 +1,5 @@
 /// @file
-/// @brief The scenarios of vpc_campaign (docs/robustness.md): scenario i of a campaign is a pure
+/// @brief The scenarios of vpc_campaign (docs/campaigns.md): scenario i of a campaign is a pure
 /// function of (seed, i): random starts near the paper's q_init, 1-3 targets per arm in the
 /// shared zone in front of the robot (each seen at S* from a random collision-free goal
 /// configuration), 0-3 sphere obstacles, feature noise, an error of up to +-30 % on the

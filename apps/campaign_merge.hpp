@@ -1,5 +1,5 @@
 /// @file
-/// @brief The merge of vpc_campaign's shards (`--merge DIR...`, docs/robustness.md): each
+/// @brief The merge of vpc_campaign's shards (`--merge DIR...`, docs/campaigns.md): each
 /// shard's campaign.json read back into its configuration and Summary (yaml-cpp reads the JSON),
 /// the shards checked to be of one campaign (the same seed, durations, tolerances, target
 /// motion, deadline and faults) over scenario ranges that do not overlap, and their summaries,

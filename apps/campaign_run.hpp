@@ -86,7 +86,7 @@ struct TargetOutcome {
   double rms_error = 0.0;    ///< RMS of the true feature error over the target's last
                              ///< RunOptions::tracking_hold for a swaying target (its tracking
                              ///< error), the last stall_window for a static one.
-  std::string cause;         ///< for a target not reached: why (docs/robustness.md).
+  std::string cause;         ///< for a target not reached: why (docs/campaigns.md).
   StepStatus dominant_status = StepStatus::Solved;  ///< most frequent status while it was active.
 };
 

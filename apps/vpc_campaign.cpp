@@ -1,7 +1,7 @@
 // vpc_campaign: N randomized closed-loop scenarios of the two PR2 arms (random starts, sequences
 // of targets in the shared zone, obstacles, feature noise, depth error, swaying targets), run in
 // parallel, every applied step checked in the simulator's ground truth
-// (docs/robustness.md).
+// (docs/campaigns.md).
 //
 // Usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] [--duration T]
 //                     [--deadline S] [--faults] [--set faults.KEY=VALUE ...] [--only I]
@@ -91,7 +91,7 @@ constexpr const char* kHelp =
     "                     CPU time, so that the machine's load cuts no step)\n"
     "  --quiet            no line per run\n"
     "  --merge DIR...     merge the outputs of shards (run with --seed-range) into --out\n"
-    "Writes DIR/campaign.json, runs.csv and targets.csv (docs/robustness.md). Exit codes: 0 no\n"
+    "Writes DIR/campaign.json, runs.csv and targets.csv (docs/campaigns.md). Exit codes: 0 no\n"
     "ground-truth violation, 1 a run failed, 2 bad command line, model or shard, 3 a violation.";
 
 /// The number `text` if all of it is one.

@@ -1,5 +1,5 @@
 // vpc_stall_probe: whether this machine gives a busy thread its CPU, which a step deadline
-// needs (docs/robustness.md, "The deadline"). One thread spins, reading the monotonic clock and
+// needs (docs/campaigns.md, "The deadline"). One thread spins, reading the monotonic clock and
 // its own CPU time; a gap longer than the threshold between two reads is a stall. Where the
 // thread's CPU time advanced through the gap as the clock did, the kernel counted the thread as
 // running while its code did not run: the virtual CPU was taken away (by the host or the

@@ -5,8 +5,9 @@
 #   - the classical IBVS baseline on the same scenarios and the two-arm harvest;
 #   - the loop of example 05 on sections 5.2-5.5, in C++ and from Python (the module vpc), side
 #     by side;
-# then prints the result tables (scripts/results_table.py). Run as root (as on a fresh machine),
-# it also installs the Python module where the system Python finds it (`python3 -c "import vpc"`).
+# then prints the result tables (scripts/results_table.py) and writes docs/results.md
+# (scripts/results_page.py). Run as root (as on a fresh machine), it also installs the Python
+# module where the system Python finds it (`python3 -c "import vpc"`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -66,4 +67,5 @@ else
 fi
 echo
 python3 scripts/results_table.py results
+python3 scripts/results_page.py results
 exit $status

@@ -1,6 +1,6 @@
 # Harvesting a dense zone of a tree with two arms: eight fruit where both PR2 arms reach, four for
 # each arm, taken one after the other, and a branch among them. harvest-one-arm.yaml picks the
-# same fruit with the right arm alone; `bash scripts/main.sh` prints both (README, "The harvest").
+# same fruit with the right arm alone; `bash scripts/main.sh` prints both (docs/results.md, "The harvest").
 # Each fruit: the four corners of a 0.1 m square 1 m in front of where the camera picks it, seen
 # centred in the image (s_star) at 1 m (z_star), as the paper's targets; an arm moves on to its
 # next fruit once it has held the current one within the tolerance for the dwell time

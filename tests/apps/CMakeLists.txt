@@ -250,7 +250,7 @@ if(TARGET vpc_campaign)
   vpc_campaign_test(bad_out 2 "--out;--quiet" "vpc_campaign: --out: expected a path")
   vpc_campaign_test(bad_unknown 2 "--frobnicate" "vpc_campaign: unknown option '--frobnicate'")
   vpc_campaign_test(bad_extra 2 "extra" "vpc_campaign: unknown option 'extra'")
-  # Faults, deadline, sharding and merge (docs/robustness.md): bad values are named, and two
+  # Faults, deadline, sharding and merge (docs/campaigns.md): bad values are named, and two
   # faulted shards merge into one campaign.
   vpc_campaign_test(bad_seed_range 2 "--seed-range;5:5"
                     "vpc_campaign: --seed-range: expected A:B, scenarios A .. B-1 with 0 <= A < B")
