@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/geometry/obstacle.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
+#include <vpc/problem/vpc_options.hpp>
 #include <vpc/simulation/simulator.hpp>
 
 #include "options.hpp"

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include <vpc/control/controller_options.hpp>
-#include <vpc/control/step_result.hpp>
-#include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/problem/vpc_options.hpp>
 #include <vpc/simulation/fault_injection.hpp>
+#include <vpc/solver/step_result.hpp>
 
 #include "campaign_generator.hpp"
 #include "campaign_tally.hpp"

@@ -11,8 +11,8 @@
 #include <limits>
 #include <map>
 
-#include <vpc/control/step_result.hpp>
 #include <vpc/simulation/fault_injection.hpp>
+#include <vpc/solver/step_result.hpp>
 
 namespace vpc::campaign {
 

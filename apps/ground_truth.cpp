@@ -5,8 +5,8 @@
 #include <memory>
 
 #include <vpc/constraints/collision.hpp>
-#include <vpc/control/collision_setup.hpp>
 #include <vpc/geometry/self_collision.hpp>
+#include <vpc/problem/collision_setup.hpp>
 
 namespace vpc::app {
 

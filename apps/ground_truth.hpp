@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include <vpc/control/vpc_options.hpp>
+#include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/geometry/obstacle.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
-#include <vpc/core/shape.hpp>
+#include <vpc/problem/vpc_options.hpp>
 #include <vpc/simulation/shape_truth.hpp>
 #include <vpc/simulation/simulator.hpp>
 
@@ -59,7 +59,7 @@ double joint_margin(const ArmModel<double>& model, const VecX& q);
 
 /// The true state of the constrained quantities at one instant.
 struct TrueState {
-  double t = 0.0;  ///< simulated time, s.
+  double t = 0.0;   ///< simulated time, s.
   TrueDistances d;  ///< the guarantee's distances: the URDF's shapes, or the paper's segments.
   /// The URDF's shapes (exact, FCL) where the arms have them; all +inf otherwise.
   TrueDistances shapes;
@@ -160,9 +160,9 @@ class GroundTruth {
 /// The checks of a run (or of several): every violation and the extremes of the true state.
 struct GroundTruthRecord {
   Violations violations;
-  double min_d_arms = std::numeric_limits<double>::infinity();        ///< m (the guarantee's).
-  double min_d_obstacle = std::numeric_limits<double>::infinity();    ///< m (the guarantee's).
-  double min_d_self = std::numeric_limits<double>::infinity();        ///< m (the guarantee's).
+  double min_d_arms = std::numeric_limits<double>::infinity();      ///< m (the guarantee's).
+  double min_d_obstacle = std::numeric_limits<double>::infinity();  ///< m (the guarantee's).
+  double min_d_self = std::numeric_limits<double>::infinity();      ///< m (the guarantee's).
   TrueDistances shapes;  ///< the smallest distances of the URDF's shapes, per kind.
   TrueDistances model;   ///< the smallest distances of the controller's representation.
   double min_joint_margin = std::numeric_limits<double>::infinity();  ///< rad.

@@ -14,8 +14,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <vpc/control/controller_options.hpp>
-#include <vpc/control/nlopt_solver.hpp>
-#include <vpc/control/vpc_options.hpp>
+#include <vpc/problem/vpc_options.hpp>
+#include <vpc/solver/nlopt_solver.hpp>
 
 #include "scenario_types.hpp"
 

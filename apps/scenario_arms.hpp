@@ -10,8 +10,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <vpc/control/vpc_options.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/problem/vpc_options.hpp>
 
 #include "scenario_types.hpp"
 

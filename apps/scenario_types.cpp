@@ -1,8 +1,8 @@
 #include "scenario_types.hpp"
 
 #include <vpc/constraints/collision.hpp>
-#include <vpc/control/collision_setup.hpp>
 #include <vpc/geometry/link_geometry.hpp>
+#include <vpc/problem/collision_setup.hpp>
 
 namespace vpc::app {
 

@@ -13,13 +13,13 @@
 
 #include <vpc/control/controller_options.hpp>
 #include <vpc/control/ibvs_controller.hpp>
-#include <vpc/control/vpc_options.hpp>
 #include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/geometry/obstacle.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/kinematics/urdf_chain.hpp>
 #include <vpc/parsers/mesh_file.hpp>
+#include <vpc/problem/vpc_options.hpp>
 #include <vpc/simulation/closed_loop_types.hpp>
 
 namespace vpc::app {

@@ -139,9 +139,9 @@ vpc_header_objects(vpc_headers_cxx17 VPC_COMPILED ${_vpc_headers})
 # The controller's options, StepResult and the solver's types compile without NLopt: nlopt.h's
 # include guard is defined, so that an #include <nlopt.h> brings nothing and any use of it fails.
 # Header-only, as a user includes them.
-vpc_header_objects(vpc_headers_without_nlopt NLOPT_H vpc/control/solver_types.hpp
-                   vpc/control/step_result.hpp vpc/control/controller_options.hpp
-                   vpc/control/vpc_options.hpp)
+vpc_header_objects(vpc_headers_without_nlopt NLOPT_H vpc/solver/solver_types.hpp
+                   vpc/solver/step_result.hpp vpc/control/controller_options.hpp
+                   vpc/problem/vpc_options.hpp vpc/solver/strategy.hpp)
 add_test(NAME headers_compile_alone
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --parallel 2 --target
                  vpc_headers_cxx17 vpc_headers_without_nlopt)
@@ -152,6 +152,11 @@ set_tests_properties(headers_compile_alone PROPERTIES TIMEOUT 900 RUN_SERIAL TRU
 # VPC_COMPILED (include/vpc/core/compiled.hpp): a definition that is not inline links twice in a
 # header-only program of two translation units, which no build of the project has.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# The include folders are layers (tests/package/check_layers.py): none includes a folder above it,
+# and NLopt, FCL and assimp are included only by the files that own them.
+add_test(NAME include_layers
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/package/check_layers.py
+                 ${PROJECT_SOURCE_DIR}/include)
 add_test(NAME hxx_definitions_inline
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/package/check_hxx.py
                  ${PROJECT_SOURCE_DIR}/include)

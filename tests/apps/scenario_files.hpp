@@ -17,9 +17,9 @@
 
 #include <vpc/camera/pinhole_camera.hpp>
 #include <vpc/control/controller_options.hpp>
-#include <vpc/control/vpc_options.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
+#include <vpc/problem/vpc_options.hpp>
 #include <vpc/simulation/closed_loop_types.hpp>
 
 #include "json_writer.hpp"

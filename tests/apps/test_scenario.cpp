@@ -15,9 +15,9 @@
 
 #include <vpc/camera/pinhole_camera.hpp>
 #include <vpc/control/vpc_controller.hpp>
-#include <vpc/control/vpc_problem.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
+#include <vpc/problem/vpc_problem.hpp>
 #include <vpc/simulation/closed_loop.hpp>
 
 #include "json_writer.hpp"

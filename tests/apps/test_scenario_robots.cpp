@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include <vpc/control/vpc_problem.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
+#include <vpc/problem/vpc_problem.hpp>
 
 #include "scenario_files.hpp"
 #include "support/mesh_files.hpp"

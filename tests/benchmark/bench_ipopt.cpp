@@ -36,8 +36,8 @@
 #include <coin/IpTNLP.hpp>
 
 #include <vpc/control/vpc_controller.hpp>
-#include <vpc/control/vpc_problem.hpp>
-#include <vpc/detail/admissible.hpp>
+#include <vpc/problem/vpc_problem.hpp>
+#include <vpc/solver/admissible.hpp>
 
 #include "bench_recording.hpp"
 

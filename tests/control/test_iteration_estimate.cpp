@@ -3,7 +3,7 @@
 // wears away.
 #include <gtest/gtest.h>
 
-#include <vpc/detail/iteration_estimate.hpp>
+#include <vpc/solver/iteration_estimate.hpp>
 
 namespace {
 namespace iteration_estimate {

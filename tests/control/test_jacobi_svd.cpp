@@ -1,4 +1,4 @@
-// The small one-sided Jacobi SVD behind ResolvedRate (detail/jacobi_svd.hpp): its pseudo-inverse
+// The small one-sided Jacobi SVD behind ResolvedRate (core/jacobi_svd.hpp): its pseudo-inverse
 // solve meets the four Penrose conditions and equals Eigen's JacobiSVD solve, for full-rank,
 // rank-deficient (the 8 x 7 image Jacobian of 4 points and a 7-joint arm has rank 6), wide and
 // tall matrices; the threshold drops the directions below it.
@@ -9,7 +9,7 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
-#include <vpc/detail/jacobi_svd.hpp>
+#include <vpc/core/jacobi_svd.hpp>
 
 #include "support/random.hpp"
 

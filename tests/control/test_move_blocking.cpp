@@ -1,11 +1,11 @@
-// Move blocking (control/move_blocking.hpp): the applied inputs repeat the last free one, the
+// Move blocking (problem/move_blocking.hpp): the applied inputs repeat the last free one, the
 // derivative in the free inputs is the applied one's with the held columns summed, and the
 // receding shift keeps the held input held.
 #include <string>
 
 #include <gtest/gtest.h>
 
-#include <vpc/control/move_blocking.hpp>
+#include <vpc/problem/move_blocking.hpp>
 
 #include "support/matrix_compare.hpp"
 #include "support/num_diff.hpp"

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <vpc/control/nlopt_solver.hpp>
+#include <vpc/solver/nlopt_solver.hpp>
 
 namespace {
 

@@ -1,4 +1,4 @@
-// The resolved-rate law (control/resolved_rate.hpp): its image Jacobian L J against finite
+// The resolved-rate law (prediction/resolved_rate.hpp): its image Jacobian L J against finite
 // differences of the true projection, its command removes the error to first order, and it is
 // cut to the bound without changing direction.
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <vpc/control/resolved_rate.hpp>
+#include <vpc/prediction/resolved_rate.hpp>
 #include <vpc/simulation/square_target.hpp>
 
 #include "support/matrix_compare.hpp"

@@ -1,4 +1,4 @@
-// The problem as the solver sees it (detail/solver_view.hpp, detail/preconditioner.hpp):
+// The problem as the solver sees it (solver/solver_view.hpp, solver/preconditioner.hpp):
 // preconditioned variables, the rows of a working set with one guard row, over every arm or one
 // arm alone. Values and gradients against central finite differences, and P's whitening.
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Row screening (detail/working_set.hpp): the guard row bounds every row it stands for, the box
+// Row screening (solver/working_set.hpp): the guard row bounds every row it stands for, the box
 // rows are left out only far from the box, and a crossing is caught.
 #include <algorithm>
 #include <cmath>

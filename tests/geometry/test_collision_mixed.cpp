@@ -45,7 +45,7 @@ ArmModel<double> mixed_arm(const std::string& file,
 }
 
 // A scene of arms with the distance set of one collision model, as the controller builds it
-// (control/collision_setup.hpp), and the ground truth with the same pairs and clearances.
+// (problem/collision_setup.hpp), and the ground truth with the same pairs and clearances.
 struct MixedScene {
   std::vector<ArmModel<double>> models;
   std::vector<const ArmModel<double>*> ptrs;

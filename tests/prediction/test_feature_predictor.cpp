@@ -17,7 +17,7 @@
 
 #include <gtest/gtest.h>
 
-#include <vpc/detail/camera_twist_derivative.hpp>
+#include <vpc/kinematics/camera_twist_derivative.hpp>
 #include <vpc/prediction/feature_predictor.hpp>
 #include <vpc/simulation/simulator.hpp>
 

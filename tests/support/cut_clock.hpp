@@ -5,7 +5,7 @@
 /// any machine, so the cut falls at the same point of the same steps every time.
 #pragma once
 
-#include <vpc/control/step_clock.hpp>
+#include <vpc/solver/step_clock.hpp>
 
 namespace vpc::test {
 

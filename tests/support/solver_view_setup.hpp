@@ -1,16 +1,16 @@
-// Shared set-up of the tests of the solver's view of the problem (detail/working_set.hpp,
-// detail/preconditioner.hpp, detail/solver_view.hpp): the two PR2 arms of section 5.2 at q = 0
+// Shared set-up of the tests of the solver's view of the problem (solver/working_set.hpp,
+// solver/preconditioner.hpp, solver/solver_view.hpp): the two PR2 arms of section 5.2 at q = 0
 // with the paper's point obstacle, features a little off their goal, and a plan inside the box.
 #pragma once
 
 #include <cmath>
 #include <vector>
 
-#include <vpc/control/vpc_problem.hpp>
-#include <vpc/detail/preconditioner.hpp>
-#include <vpc/detail/solver_view.hpp>
-#include <vpc/detail/working_set.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
+#include <vpc/problem/vpc_problem.hpp>
+#include <vpc/solver/preconditioner.hpp>
+#include <vpc/solver/solver_view.hpp>
+#include <vpc/solver/working_set.hpp>
 
 #include "support/pr2_setup.hpp"
 

@@ -13,13 +13,13 @@
 #include <utility>
 #include <vector>
 
-#include <vpc/control/resolved_rate.hpp>
-#include <vpc/control/step_result.hpp>
-#include <vpc/control/vpc_options.hpp>
 #include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
-#include <vpc/detail/measurement_check.hpp>
+#include <vpc/perception/measurement_check.hpp>
+#include <vpc/prediction/resolved_rate.hpp>
+#include <vpc/problem/vpc_options.hpp>
+#include <vpc/solver/step_result.hpp>
 
 namespace vpc {
 

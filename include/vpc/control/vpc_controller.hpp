@@ -6,7 +6,7 @@
 /// state, a solver fault or the deadline each give a StepStatus and a safe command. Targets and
 /// obstacles may change between any two steps (set_target(), set_obstacles()). Points the camera
 /// does not see (ArmMeasurement::seen) or gated out as outliers are taken from the model's
-/// prediction (detail/vision_faults.hpp).
+/// prediction (perception/vision_faults.hpp).
 #pragma once
 
 #include <algorithm>
@@ -18,34 +18,41 @@
 #include <vector>
 
 #include <vpc/control/controller_options.hpp>
-#include <vpc/control/resolved_rate.hpp>
-#include <vpc/control/step_clock.hpp>
-#include <vpc/control/step_result.hpp>
-#include <vpc/control/vpc_problem.hpp>
+#include <vpc/control/stall_watch.hpp>
 #include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
-#include <vpc/detail/admissible.hpp>
-#include <vpc/detail/cold_start.hpp>
-#include <vpc/detail/latency.hpp>
-#include <vpc/detail/measurement_check.hpp>
-#include <vpc/detail/recheck.hpp>
-#include <vpc/detail/stall_watch.hpp>
-#include <vpc/detail/step_solver.hpp>
-#include <vpc/detail/vision_faults.hpp>
+#include <vpc/perception/latency.hpp>
+#include <vpc/perception/measurement_check.hpp>
+#include <vpc/perception/vision_faults.hpp>
+#include <vpc/prediction/resolved_rate.hpp>
+#include <vpc/problem/vpc_problem.hpp>
+#include <vpc/solver/admissible.hpp>
+#include <vpc/solver/cold_start.hpp>
+#include <vpc/solver/recheck.hpp>
+#include <vpc/solver/step_clock.hpp>
+#include <vpc/solver/step_result.hpp>
+#include <vpc/solver/step_solver.hpp>
 
 namespace vpc {
+
+namespace detail {
+/// The step solver's part of the controller's options.
+inline StepSolverOptions solver_options(const ControllerOptions& o) {
+  return {o.strategy, o.solver, o.feasibility_tolerance};
+}
+}  // namespace detail
 
 /// @brief Receding-horizon VPC of several arms: each step solves the problem from the measured
 /// state and applies only the first input of its solution.
 ///
 /// State kept between steps: the last feasible plan (the warm start, and the fallback when a
 /// solve fails), its cost and whether it was a coupled solution near an arm-arm row or a stalled
-/// one (which route the next step takes, detail/step_solver.hpp), which arms have a new target
+/// one (which route the next step takes, solver/step_solver.hpp), which arms have a new target
 /// since it was made (they start cold), the strategy's counters, the features the model predicts
 /// for the next period (for unseen points and the target-motion estimate), each target's periods
 /// without a usable point and the last commands (for late measurements), the stall watch
-/// (detail/stall_watch.hpp) and the clock the deadline is read on. Everything else is work
+/// (control/stall_watch.hpp) and the clock the deadline is read on. Everything else is work
 /// space, sized at construction, so that a step after the first allocates nothing in vpc.
 ///
 /// Movable, not copyable: the problem, which the solvers refer to, lives on the heap, so that a
@@ -168,7 +175,7 @@ class VpcController {
   bool start_point(VecX& x);
 
   // The cold arms' part of x (the arms without a usable plan) from ColdStart::ResolvedRate
-  // (detail/cold_start.hpp).
+  // (solver/cold_start.hpp).
   void cold_start(VecX& x);
 
   // Whether arm k starts from the previous plan.

@@ -24,7 +24,7 @@ VPC_INLINE VpcController::VpcController(std::vector<ArmTask> tasks,
       cold_(static_cast<std::size_t>(problem_->arms()), 0),
       vision_(problem_->arms()),
       stall_(options_.stall_escape ? options_.stall_escape->window : 0) {
-  solver_ = std::make_unique<detail::StepSolver>(*problem_, options_);
+  solver_ = std::make_unique<detail::StepSolver>(*problem_, detail::solver_options(options_));
   for (Index a = 0; a < problem_->arms(); ++a) {
     const ArmTask& t = problem_->task(a);
     rates_.push_back(std::make_unique<ResolvedRate>(t.model, t.s_star.size() / 2));
@@ -56,7 +56,7 @@ VPC_INLINE void VpcController::set_target(Index a, const VecX& s_star, const Vec
 VPC_INLINE void VpcController::set_obstacles(std::vector<Obstacle> obstacles) {
   problem_->set_obstacles(std::move(obstacles));
   const StrategyCounters counted = solver_->counters();
-  solver_ = std::make_unique<detail::StepSolver>(*problem_, options_);
+  solver_ = std::make_unique<detail::StepSolver>(*problem_, detail::solver_options(options_));
   solver_->counters() = counted;
   hint_ = {};
 }

@@ -23,7 +23,7 @@
 #include <vpc/core/error.hpp>
 #include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
-#include <vpc/detail/file_read.hpp>
+#include <vpc/parsers/file_read.hpp>
 #include <vpc/parsers/mesh_file.hpp>
 #include <vpc/parsers/urdf_collision.hpp>
 

@@ -8,7 +8,7 @@
 /// use, identified by the file's extension, and serves it the one file it was asked for (already
 /// read, bounded in size): a file the mesh refers to (an OBJ's material library, a texture) is not
 /// opened. A COLLADA file is checked with tinyxml2 before assimp reads it
-/// (detail/collada_check.hpp says why).
+/// (parsers/collada_check.hpp says why).
 #pragma once
 
 #include <algorithm>
@@ -32,9 +32,9 @@
 #include <vpc/core/error.hpp>
 #include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
-#include <vpc/detail/collada_check.hpp>
-#include <vpc/detail/file_read.hpp>
-#include <vpc/detail/mesh_weld.hpp>
+#include <vpc/parsers/collada_check.hpp>
+#include <vpc/parsers/file_read.hpp>
+#include <vpc/parsers/mesh_weld.hpp>
 
 namespace vpc {
 

@@ -19,7 +19,7 @@
 #include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/shape.hpp>
-#include <vpc/detail/file_read.hpp>
+#include <vpc/parsers/file_read.hpp>
 
 namespace vpc {
 

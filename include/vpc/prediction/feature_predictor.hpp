@@ -15,8 +15,8 @@
 #include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
-#include <vpc/detail/camera_twist_derivative.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
+#include <vpc/kinematics/camera_twist_derivative.hpp>
 
 namespace vpc {
 

@@ -7,9 +7,9 @@
 #include <limits>
 #include <vector>
 
-#include <vpc/control/step_result.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/simulation/simulator.hpp>
+#include <vpc/solver/step_result.hpp>
 
 namespace vpc {
 

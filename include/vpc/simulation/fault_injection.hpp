@@ -15,11 +15,11 @@
 #include <utility>
 #include <vector>
 
-#include <vpc/control/step_result.hpp>
 #include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/simulation/simulator.hpp>
+#include <vpc/solver/step_result.hpp>
 
 namespace vpc {
 
