@@ -115,9 +115,7 @@ endif()
 # together, by install_consumer and vpc_tests_alloc.
 file(GLOB_RECURSE _vpc_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/vpc/*.hpp)
-# The internal headers (vpc/detail/) are not part of the API: they are compiled through the
-# public headers that include them.
-list(FILTER _vpc_headers EXCLUDE REGEX "^vpc/detail/")
+# The internal ones too (the step's parts in solver/ and perception/): each must compile alone.
 # vpc_header_objects(<target> <definition> <headers...>): an OBJECT library of one translation
 # unit per header, which includes it twice (the second checks its include guard), compiled as
 # C++17 with <definition> defined.
