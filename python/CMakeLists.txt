@@ -39,7 +39,8 @@ set(VPC_PYTHON_INSTALL_DIR
 
 set(VPC_PYTHON_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR})
 # The module is a shared object: the static libraries it links must be position independent.
-set_target_properties(vpc_compiled vpc_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(vpc_compiled vpc_app_common vpc_app_scenario vpc_app_campaign
+                      PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # NO_EXTRAS: no -flto (a link-time pass over the bindings for nothing measurable: the step runs
 # in vpc_compiled) and no strip, as the project's other targets.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fuzzes vpc's readers of outside files with libFuzzer for a bounded total time:
-#   fuzz_scenario  the scenario parser of vpc_run (apps/scenario.hpp);
+#   fuzz_scenario  the scenario parser of vpc_run (apps/scenario/scenario.hpp);
 #   fuzz_urdf      the URDF chain reader with its collision shapes and meshes;
 #   fuzz_mesh      the mesh file reader (STL, OBJ, COLLADA through assimp).
 #

@@ -1,5 +1,5 @@
 // The simulation part of the Python module: the ground-truth simulator, the paper's square
-// target, and run_scenario (the vpc_run program's run, apps/scenario_run.hpp).
+// target, and run_scenario (the vpc_run program's run, apps/scenario/scenario_run.hpp).
 #include "bindings.hpp"
 #include "scenario.hpp"
 #include "scenario_run.hpp"

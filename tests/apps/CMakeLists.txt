@@ -1,4 +1,4 @@
-# The scenario reader of vpc_run (apps/scenario.hpp, in the library vpc_app); needs the apps
+# The scenario reader of vpc_run (apps/scenario/scenario.hpp, in the library vpc_app); needs the apps
 # folder (VPC_BUILD_APPS).
 if(TARGET vpc_app)
   vpc_add_test(test_scenario test_scenario.cpp test_scenario_errors.cpp test_scenario_robots.cpp
@@ -186,8 +186,8 @@ if(TARGET vpc_run)
   endif()
 endif()
 
-# The campaign of vpc_campaign (apps/campaign.hpp) and the ground-truth checker it shares with
-# vpc_run (apps/ground_truth.hpp): the generator, the ground-truth counters, reproducible runs.
+# The campaign of vpc_campaign (apps/campaign/campaign.hpp) and the ground-truth checker it shares with
+# vpc_run (apps/common/ground_truth.hpp): the generator, the ground-truth counters, reproducible runs.
 if(TARGET vpc_app)
   vpc_add_test(test_campaign test_campaign.cpp test_campaign_merge.cpp)
   target_link_libraries(test_campaign PRIVATE vpc_app)

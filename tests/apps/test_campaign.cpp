@@ -1,5 +1,5 @@
-// Tests of the campaign of vpc_campaign (apps/campaign.hpp) and of the ground-truth checker it
-// shares with vpc_run (apps/ground_truth.hpp): the scenario generator is a pure function of
+// Tests of the campaign of vpc_campaign (apps/campaign/campaign.hpp) and of the ground-truth checker it
+// shares with vpc_run (apps/common/ground_truth.hpp): the scenario generator is a pure function of
 // (seed, index) and every start and goal it returns satisfies the constraints, the ground-truth
 // violation counters count and agree with the closed loop's records, and runs and campaigns are
 // reproducible. The command line is tested through the program (tests/apps/CMakeLists.txt).

@@ -1,4 +1,4 @@
-// Tests of vpc_campaign's faults and shards (apps/campaign_faults.hpp, campaign_summary.hpp,
+// Tests of vpc_campaign's faults and shards (apps/campaign/campaign_faults.hpp, campaign_summary.hpp,
 // campaign_merge.hpp): a faulted campaign run as one process and as two shards merged gives the
 // same figures, exactly; the step-time percentiles are those of the histograms; a merge refuses
 // shards of another campaign or with overlapping scenarios, naming the shard and the key; a

@@ -1,6 +1,6 @@
-// Tests of the scenario reader (apps/scenario.hpp): the paper's scenario files, the expression
+// Tests of the scenario reader (apps/scenario/scenario.hpp): the paper's scenario files, the expression
 // evaluator, the controller-size bound, the JSON dump and the JSON writer every output of the
-// apps shares (apps/json_writer.hpp). The errors of malformed files: test_scenario_errors.cpp.
+// apps shares (apps/common/json_writer.hpp). The errors of malformed files: test_scenario_errors.cpp.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

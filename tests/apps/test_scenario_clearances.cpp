@@ -1,4 +1,4 @@
-// Tests of the `clearances` list of a scenario (apps/scenario_clearances.hpp): each entry is a
+// Tests of the `clearances` list of a scenario (apps/scenario/scenario_clearances.hpp): each entry is a
 // vpc::PairRule of the controller's options, the arms by index; scenario.json gives them by arm
 // name; every error names the entry, and a link or an obstacle the distance set does not have is
 // refused while the scenario is read. The collision models of the paper's files.

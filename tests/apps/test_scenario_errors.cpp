@@ -1,4 +1,4 @@
-// Tests of the scenario reader's errors (apps/scenario.hpp): every malformed file, bad value and
+// Tests of the scenario reader's errors (apps/scenario/scenario.hpp): every malformed file, bad value and
 // bad override gives one ScenarioError line naming the file, the key path and the problem; the
 // levers, the preset and the controller kind resolve to the library's options.
 #include <cmath>

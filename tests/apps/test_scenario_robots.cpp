@@ -1,4 +1,4 @@
-// Tests of the robots of a scenario (apps/scenario_robot.hpp): a model file per arm, read with
+// Tests of the robots of a scenario (apps/scenario/scenario_robot.hpp): a model file per arm, read with
 // its collision shapes and the packages of its meshes; arms placed in F_b by base_pose; the
 // camera axes; the SRDF of an arm's disabled self-collision pairs; what scenario.json records of
 // them; and every error of these keys.

@@ -13,11 +13,12 @@ set(_fuzz_compile_options
     $<$<BOOL:${VPC_WARNINGS_AS_ERRORS}>:-Werror> -fsanitize=fuzzer,address,undefined
     -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
-# The scenario reader of vpc_run (the scenario part of vpc_app, apps/sources.cmake), compiled
+# The scenario reader of vpc_run (VPC_APP_READER_SOURCES of apps/sources.cmake), compiled
 # here with the fuzzer's flags: the fuzz build has no apps folder (VPC_BUILD_APPS=OFF).
 include(${PROJECT_SOURCE_DIR}/apps/sources.cmake)
-add_library(vpc_app_fuzz STATIC ${VPC_APP_SCENARIO_SOURCES})
-target_include_directories(vpc_app_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/apps)
+add_library(vpc_app_fuzz STATIC ${VPC_APP_READER_SOURCES})
+target_include_directories(vpc_app_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/apps/common
+                                               ${PROJECT_SOURCE_DIR}/apps/scenario)
 target_link_libraries(vpc_app_fuzz PUBLIC vpc::vpc yaml-cpp)
 target_compile_options(vpc_app_fuzz PRIVATE ${_fuzz_compile_options})
 # The batches of vpc_app (apps/CMakeLists.txt): the same files share a translation unit.

@@ -1,4 +1,4 @@
-// libFuzzer target of the scenario reader (apps/scenario.hpp, compiled into vpc_app_fuzz with the
+// libFuzzer target of the scenario reader (apps/scenario/scenario.hpp, compiled into vpc_app_fuzz with the
 // same sanitizer and coverage flags, tests/fuzz/CMakeLists.txt): the input bytes are a scenario
 // file, read by vpc::app::load_scenario_string() with examples/scenarios as its folder, so that the
 // seeds' `model_file: ../../models/pr2_arms.urdf` resolves. Leading lines `#set key.path=value`
