@@ -13,8 +13,8 @@ include(GoogleTest)
 #                    configures Eigen, so these files never share an executable with the others.
 # With VPC_UNITY_BUILD=ON (the default) they are unity-built: vpc_tests in batches of
 # VPC_UNITY_BATCH_SIZE files, vpc_tests_alloc as one translation unit. Why: GCC spends 3-4 s on
-# the headers of Eigen, FCL and the vpc declarations in every translation unit, and
-# vpc_tests_alloc, header-only, 25-30 s on the vpc definitions; a batch pays that once. The
+# the headers of Eigen, FCL and the vpc declarations in every translation unit; a batch pays
+# that once. The
 # price: the files of a batch share one scope. A name at file scope, anonymous namespaces
 # included (kPi, TwoArms, a helper function), must not be defined in two files of the group; a
 # clash is a compile error ("redefinition of ..."), fixed by renaming in the new file. Re-run
@@ -28,9 +28,10 @@ include(GoogleTest)
 # a file that needs other libraries or must not share the scope of the others.
 #
 # The executables link vpc::compiled (cmake/vpc_compiled.cmake): the library's definitions are
-# compiled once, not in every test's translation unit. The allocation-counting files link the
-# header-only vpc::vpc instead: allocation_counter.hpp configures Eigen for the vpc code too, so
-# it must be compiled in the same unit. That also keeps the header-only build under test.
+# compiled once, not in every test's translation unit. The allocation-counting files link
+# vpc_compiled_alloc instead: the same definitions compiled with their Eigen configuration
+# (support/eigen_alloc_config.hpp, force-included in both), which must be the same in every unit.
+# The header-only build is under test in install_consumer (tests/install/).
 #
 # Either way every TEST is one ctest test named Suite.Name (gtest_discover_tests); select them
 # with `ctest -R <regex>`.
@@ -46,10 +47,10 @@ function(vpc_add_test name)
   vpc_test_target(${name} vpc::compiled)
 endfunction()
 
-# The same, header-only (for the allocation-counting files).
-function(vpc_add_header_only_test name)
+# The same for the allocation-counting files, on vpc_compiled_alloc.
+function(vpc_add_alloc_test name)
   add_executable(${name} ${ARGN})
-  vpc_test_target(${name} vpc::vpc)
+  vpc_test_target(${name} vpc_compiled_alloc)
 endfunction()
 
 function(vpc_add_tests)
@@ -88,13 +89,24 @@ get_property(_sources GLOBAL PROPERTY VPC_ALLOC_TEST_SOURCES)
 if(NOT VPC_ALLOCATION_TESTS)
   set(_sources)
 endif()
+if(_sources)
+  # The library's definitions with the allocation tests' Eigen configuration, in the units of
+  # vpc_compiled (cmake/vpc_compiled.cmake).
+  add_library(vpc_compiled_alloc STATIC EXCLUDE_FROM_ALL ${VPC_COMPILED_SOURCES})
+  set_target_properties(vpc_compiled_alloc PROPERTIES UNITY_BUILD OFF)
+  target_compile_definitions(vpc_compiled_alloc PUBLIC VPC_COMPILED)
+  target_compile_options(vpc_compiled_alloc
+                         PUBLIC -include ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_alloc_config.hpp)
+  target_include_directories(vpc_compiled_alloc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vpc_compiled_alloc PUBLIC vpc::vpc PRIVATE vpc_warnings)
+endif()
 if(_sources AND VPC_UNITY_BUILD)
-  vpc_add_header_only_test(vpc_tests_alloc ${_sources})
+  vpc_add_alloc_test(vpc_tests_alloc ${_sources})
   set_target_properties(vpc_tests_alloc PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 else()
   foreach(_src ${_sources})
     get_filename_component(_name ${_src} NAME_WE)
-    vpc_add_header_only_test(${_name} ${_src})
+    vpc_add_alloc_test(${_name} ${_src})
   endforeach()
 endif()
 
@@ -111,8 +123,8 @@ endif()
 # alone fails the build and this test. Never unity-built, whatever CMAKE_UNITY_BUILD says: each
 # header needs a translation unit of its own.
 # The headers are compiled with VPC_COMPILED, declarations only (2 s a header instead of up to
-# 25 s): their definitions (.hxx) are compiled by vpc_compiled, and header-only, all of them
-# together, by install_consumer and vpc_tests_alloc.
+# 25 s): their definitions (.hxx) are compiled by vpc_compiled and vpc_compiled_alloc, and
+# header-only, all of them together, by install_consumer.
 file(GLOB_RECURSE _vpc_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/vpc/*.hpp)
 # The internal headers (vpc/detail/) are not part of the API: they are compiled through the

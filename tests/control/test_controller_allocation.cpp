@@ -25,6 +25,16 @@ using vpc::test::rate_options;
 using vpc::test::screened_options;
 using vpc::test::TwoPr2Arms;
 
+// The Eigen configuration reaches the library's own code (vpc_compiled_alloc): an Eigen heap
+// allocation in a function compiled there (paper_to_urdf() returns a new vector) is refused
+// while allocations are counted, as in this file's own code. A library compiled without it would
+// allocate through malloc, unseen.
+TEST(ControllerAllocation, EigenRefusesTheLibrarysAllocationsToo) {
+  const vpc::VecX q = vpc::pr2_paper_q_init();
+  EXPECT_THROW(count_allocations([&] { (void)vpc::paper_to_urdf(q); }), std::logic_error);
+  EXPECT_EQ(vpc::paper_to_urdf(q).size(), 14);  // allowed again after the count
+}
+
 // Every row given to the solver, and the §5.2-5.5 setting: screening, the box rows left out, the
 // arms solved one by one.
 TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {

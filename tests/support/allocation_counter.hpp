@@ -2,21 +2,17 @@
 /// @brief Makes heap allocations observable in one test executable: Eigen's own allocations
 /// (EIGEN_RUNTIME_NO_MALLOC, with eigen_assert throwing) and every global operator new while
 /// g_count_news is set, and count_allocations(), which counts them over one call. Include it first,
-/// before any Eigen header, in exactly one file of a test.
+/// before any Eigen header, in exactly one file of a test; the Eigen configuration
+/// (support/eigen_alloc_config.hpp) reaches the library through vpc_compiled_alloc.
 #pragma once
-
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <stdexcept>
-#define eigen_assert(x)                                              \
-  do {                                                               \
-    if (!(x)) throw std::logic_error("Eigen assertion failed: " #x); \
-  } while (false)
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
 #include <Eigen/Core>
+
+#include "support/eigen_alloc_config.hpp"  // also force-included by tests/CMakeLists.txt
 
 namespace {
 std::atomic<bool> g_count_news{false};  ///< count operator new calls while true.
