@@ -157,10 +157,10 @@ if(TARGET vpc_run)
                "" ${_ur5}-srdf/self_collision_west.srdf)
   set_tests_properties(vpc_run_reads_self_collision PROPERTIES FIXTURES_REQUIRED run_two_ur5
                                                                FIXTURES_SETUP run_two_ur5_srdf)
-  # The shipped UR5 scenarios converge with no ground-truth violation on the URDF's shapes (exit
-  # code 0). The deadline of 1 s per step lets the evaluation cap end every solve, so the verdict
-  # does not depend on the machine's load.
-  foreach(_ur5_file ur5-harvest-two-arms ur5-crossing)
+  # The shipped UR5 scenarios and the three-arm one converge with no ground-truth violation on
+  # the URDF's shapes (exit code 0). The deadline of 1 s per step lets the evaluation cap end
+  # every solve, so the verdict does not depend on the machine's load.
+  foreach(_ur5_file ur5-harvest-two-arms ur5-crossing three-arms)
     set(_ur5_out ${CMAKE_CURRENT_BINARY_DIR}/run-${_ur5_file})
     vpc_run_test(${_ur5_file} 0
                  "${PROJECT_SOURCE_DIR}/examples/scenarios/${_ur5_file}.yaml;--out;${_ur5_out};--quiet;--no-plots;--set;solver.max_time_s=1.0"
