@@ -22,7 +22,6 @@
 
 namespace vpc::campaign {
 
-inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr int kArms = 2;  ///< arm 0 = right arm (the paper's arm 1), arm 1 = left arm.
 
 /// @brief The random stream of one scenario: std::mt19937_64 seeded (std::seed_seq) from the

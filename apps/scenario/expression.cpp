@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <limits>
 
+#include <vpc/core/types.hpp>
+
 namespace vpc::app {
 
 namespace {
@@ -110,7 +112,7 @@ class ExpressionParser {
         ++pos_;
       }
       const std::string name = text_.substr(start, pos_ - start);
-      if (name == "pi" || name == "PI") return 3.14159265358979323846;
+      if (name == "pi" || name == "PI") return kPi;
       pos_ = start;
       fail("unknown name '" + name + "' (only 'pi' is known)");
     }

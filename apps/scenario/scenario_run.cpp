@@ -186,7 +186,7 @@ GoalOffsets goal_offsets(const vpc::app::Scenario& sc, const vpc::LoopRecord& la
     g.offset_m.push_back((now.base_T_tip.translation() - goal.base_T_tip.translation()).norm());
     g.angle_deg.push_back(
         Eigen::AngleAxisd(goal.base_T_tip.linear().transpose() * now.base_T_tip.linear()).angle() *
-        180.0 / 3.14159265358979323846);
+        180.0 / kPi);
   }
   return g;
 }

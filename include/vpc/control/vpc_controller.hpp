@@ -207,7 +207,6 @@ class VpcController {
   // Label of a violated row (building it allocates; called only for a violation that matters).
   std::string label(Index row) const;
 
-  static constexpr double kMinRetryS = 1e-4;  // no terminal-free solve with less time left
   static constexpr double kNoCost = std::numeric_limits<double>::infinity();
 
   std::unique_ptr<VpcProblem> problem_;  // on the heap: the solvers refer to it

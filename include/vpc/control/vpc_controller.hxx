@@ -151,7 +151,8 @@ VPC_INLINE bool VpcController::accept(const std::vector<ArmMeasurement>& m,
     return false;
   }
   const double dt = problem_->options().dt;
-  const bool follows = expected_valid_ && std::abs(t - expected_t_ - dt) <= 0.5 * dt;
+  const bool follows =
+      expected_valid_ && std::abs(t - expected_t_ - dt) <= detail::kNextStepPeriods * dt;
   for (std::size_t a = 0; a < m.size(); ++a) {
     const ArmTask& task = problem_->task(static_cast<Index>(a));
     q_[a] = m[a].q;
@@ -197,7 +198,7 @@ VPC_INLINE bool VpcController::bring_forward(const std::vector<ArmMeasurement>& 
     const double tc = *m[a].captured_at;
     late_[a] = m[a].s;
     if (std::isfinite(tc) && tc <= t &&
-        (tc >= t - 1e-9 * dt ||
+        (tc >= t - detail::kSameInstantPeriods * dt ||
          history_[a]->advance(late_[a], m[a].seen, z_[a], task.s_star, tc, t, dt))) {
       continue;
     }
@@ -214,7 +215,8 @@ VPC_INLINE bool VpcController::bring_forward(const std::vector<ArmMeasurement>& 
 VPC_INLINE void VpcController::estimate_target_motion(double t) {
   if (!options_.target_motion) return;
   const double dt = problem_->options().dt;
-  const bool follows = expected_valid_ && std::abs(t - expected_t_ - dt) <= 0.5 * dt;
+  const bool follows =
+      expected_valid_ && std::abs(t - expected_t_ - dt) <= detail::kNextStepPeriods * dt;
   for (Index a = 0; a < problem_->arms(); ++a) {
     const std::size_t k = static_cast<std::size_t>(a);
     drift_[k] = problem_->feature_drift(a);
@@ -287,7 +289,7 @@ VPC_INLINE VpcController::Candidate VpcController::solve(bool warm, detail::Step
   c.check = detail::recheck(*problem_, x_);
   if (!problem_->options().terminal || detail::is_broken(c.attempt.outcome.status) ||
       (c.check.violation.value <= tol && c.check.terminal <= tol) || budget.evaluations < 1 ||
-      budget.deadline.left() <= kMinRetryS) {
+      budget.deadline.left() <= detail::kMinSolveLeftS) {
     return c;
   }
   problem_->set_terminal_active(false);

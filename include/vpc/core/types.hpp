@@ -21,6 +21,9 @@
 
 namespace vpc {
 
+/// π, to the precision of a double.
+inline constexpr double kPi = 3.14159265358979323846;
+
 template <typename Scalar>
 using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
 template <typename Scalar>

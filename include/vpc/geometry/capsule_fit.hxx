@@ -8,7 +8,7 @@
 namespace vpc {
 
 VPC_INLINE double capsule_volume(const Capsule& c) {
-  const double pi = 3.14159265358979323846;
+  const double pi = kPi;
   const double r = c.radius;
   return pi * r * r * (c.b - c.a).norm() + 4.0 / 3.0 * pi * r * r * r;
 }
@@ -73,7 +73,7 @@ VPC_INLINE CapsuleCandidate line_capsule(const PointSet& set, const Vec3& c, con
     *s0 = lo;
     *s1 = hi;
   };
-  const double pi = 3.14159265358979323846;
+  const double pi = kPi;
   const auto volume = [&](double r) {
     double s0 = 0.0, s1 = 0.0;
     ends(r, &s0, &s1);

@@ -26,7 +26,7 @@ struct SelfCollisionSampling {
   int samples = 2000;  ///< configurations drawn uniformly inside the joint limits, >= 1.
   unsigned seed = 1;   ///< seed of the draw (the list is the same for the same model and seed).
   /// Range of a continuous joint (no limits), drawn in [-this, this], rad.
-  double continuous_range = 3.14159265358979323846;
+  double continuous_range = kPi;
 };
 
 /// @brief The URDF link pairs of one arm that the self-collision rows leave out.

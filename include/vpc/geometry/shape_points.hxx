@@ -193,7 +193,7 @@ VPC_INLINE void append_shape_points(const CollisionShape& shape,
       break;
     case ShapeKind::Cylinder: {
       const int n = options.cylinder_sides;
-      const double pi = 3.14159265358979323846;
+      const double pi = kPi;
       const double vertex_radius = shape.radius / std::cos(pi / n);
       for (const double z : {-0.5 * shape.length, 0.5 * shape.length}) {
         for (int k = 0; k < n; ++k) {

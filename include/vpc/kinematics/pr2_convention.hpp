@@ -81,7 +81,7 @@ VPC_INLINE Eigen::VectorXd urdf_to_paper(const Eigen::Ref<const Eigen::VectorXd>
 
 namespace detail {
 
-inline constexpr double kPr2Pi = 3.14159265358979323846;
+inline constexpr double kPr2Pi = kPi;
 
 /// Builds the 14-vector [arm 1 (right) | arm 2 (left)].
 inline Eigen::VectorXd pr2_two_arms(const std::array<double, 14>& values) {

@@ -15,6 +15,14 @@
 
 namespace vpc::detail {
 
+/// Times within this fraction of a period of each other are one instant (rounding of t += dt).
+inline constexpr double kSameInstantPeriods = 1e-9;
+/// A step follows the last one when it comes one period after it, within this fraction of a
+/// period.
+inline constexpr double kNextStepPeriods = 0.5;
+/// A gap of more than this many periods between two recorded commands means one is missing.
+inline constexpr double kMissingPeriods = 1.5;
+
 /// @brief One arm's last commands, each with the time and joints it started from, and the
 /// forward prediction of a late measurement. Sized at construction: record() and advance()
 /// allocate nothing. The model must outlive the object.

@@ -33,8 +33,8 @@ VPC_INLINE bool CommandHistory::advance(VecX& s,
                                         double dt) {
   if (size_ == 0) return false;
   const int oldest = (head_ - size_ + 1 + kPeriods) % kPeriods;
-  if (t_[static_cast<std::size_t>(oldest)] > tc + 1e-9 * dt) return false;
-  if (t_[static_cast<std::size_t>(head_)] + 1.5 * dt < t) return false;  // a period missing
+  if (t_[static_cast<std::size_t>(oldest)] > tc + kSameInstantPeriods * dt) return false;
+  if (t_[static_cast<std::size_t>(head_)] + kMissingPeriods * dt < t) return false;
   const auto unseen = [&](Index p) { return !seen.empty() && !seen[static_cast<std::size_t>(p)]; };
   w_ = s;
   for (Index p = 0; p < w_.size() / 2; ++p) {

@@ -34,6 +34,12 @@ inline double steady_seconds() {
 /// the machine gave to other work while it waited.
 VPC_INLINE double thread_cpu_seconds();
 
+namespace detail {
+/// No further solve (a screening round, a solve without the terminal rows) is started with less
+/// than this left before the step's deadline, seconds: it could not finish one iteration.
+inline constexpr double kMinSolveLeftS = 1e-4;
+}  // namespace detail
+
 /// @brief A deadline on a StepClock: the clock's time it ends at, and the clock (null or empty:
 /// steady_seconds()); and the clock an iteration's cost is measured on (null or empty:
 /// thread_cpu_seconds(), so that the time the thread waited for its core is not taken for the

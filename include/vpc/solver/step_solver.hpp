@@ -113,7 +113,6 @@ class StepSolver {
  private:
   static constexpr int kScreeningRounds = 3;
   static constexpr double kGuardSlack = 0.1;  // guard within 10 % of the margin (or 1e-6): binds
-  static constexpr double kMinRunS = 1e-4;    // no screening round with less time left
 
   // One iteration of the whole problem estimated from the arms' solvers: the longest of their
   // measured iterations scaled by the cube of the variables (SLSQP's dense algebra); 0 before

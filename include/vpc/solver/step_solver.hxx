@@ -221,7 +221,7 @@ VPC_INLINE SolverOutcome StepSolver::solve_rounds(NloptSolver& solver,
     x = xv_;
     make_admissible(p_, x);
     if (!o_.strategy.screening || is_broken(out.status) || round + 1 >= kScreeningRounds ||
-        evaluations_left < 1 || deadline.left() <= kMinRunS) {
+        evaluations_left < 1 || deadline.left() <= kMinSolveLeftS) {
       break;
     }
     const double margin = o_.strategy.screening->margin;
