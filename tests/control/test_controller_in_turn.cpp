@@ -96,9 +96,11 @@ TEST(ControllerInTurn, ArmsNearEachOtherTakeTurnsAndEveryJoinedPlanMeetsEveryRow
   EXPECT_GT(turns, near / 2);
 }
 
-// StepResult::stalled is set exactly when the plan costs not less than 99 % of the last step's,
-// or is coupled with one arm's cost under 1 % of the other's; the next step then solves the whole
-// problem where the arms are near each other (a coupled hold), and takes turns there otherwise. A
+// StepResult::stalled is set exactly when the arms took turns (or each solved alone) and the plan
+// costs not less than 99 % of the last step's, or the whole problem was solved near the other arm
+// (a coupled hold) and the plan costs less than 99 % of it, or the plan is coupled with one arm's
+// cost under 1 % of the other's; the next step then solves the whole problem where the arms are
+// near each other, and takes turns there otherwise. A
 // controller given each plan with its two flags (set_warm_start) replays every step. Steps of
 // section 5.3 to convergence.
 TEST(ControllerInTurn, AStalledPlanSendsTheNextStepNearTheOtherArmToTheWholeProblem) {
@@ -122,11 +124,11 @@ TEST(ControllerInTurn, AStalledPlanSendsTheNextStepNearTheOtherArmToTheWholeProb
     const vpc::StepResult r = c.step(m, sim.time());
     ASSERT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
     expect_safe_command(r, o);
-    const bool idle = r.coupled && one_arm_idle(c, r.plan);
-    EXPECT_EQ(r.stalled, (k > 0 && !(r.cost < 0.99 * last.cost)) || idle)
-        << r.cost << " " << last.cost;
     const bool held = c.counters().coupled_holds > holds;
     const bool took_turns = c.counters().in_turn_solves > in_turn;
+    const bool idle = r.coupled && one_arm_idle(c, r.plan);
+    const bool fell = k > 0 && r.cost < 0.99 * last.cost;
+    EXPECT_EQ(r.stalled, (held ? fell : k > 0 && !fell) || idle) << r.cost << " " << last.cost;
     EXPECT_FALSE(held && took_turns);
     if (k > 0) {
       EXPECT_FALSE(last.stalled ? took_turns : held);
@@ -166,7 +168,7 @@ TEST(ControllerInTurn, SectionFiveThreeConvergesAsWithTheWholeProblemNearTheOthe
 // arms in turn alone leave the right arm short of its target after 25 s; the idle rule sends
 // those steps to the whole problem, which moves the left arm out of the way and back. The loop
 // converges, safely, within a second of the whole problem solved at every step near the other arm,
-// with turns taken where no arm is idle.
+// having taken turns too.
 TEST(ControllerInTurn, AnArmIdleAtItsGoalGivesWayToTheOther) {
   vpc::VecX q_init = vpc::pr2_paper_q_init();
   q_init.tail(7) = vpc::pr2_paper_q_star_5_3().tail(7);  // the left arm, in the paper's order
@@ -180,7 +182,7 @@ TEST(ControllerInTurn, AnArmIdleAtItsGoalGivesWayToTheOther) {
   EXPECT_TRUE(in_turn.converged) << "final feature error " << in_turn.final_feature_error;
   EXPECT_LE(in_turn.time_to_converge, whole.time_to_converge + 1.0);
   EXPECT_GT(stalled, 0);
-  EXPECT_GT(turns, stalled);
+  EXPECT_GT(turns, 0);
 }
 
 }  // namespace

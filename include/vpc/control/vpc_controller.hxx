@@ -331,7 +331,10 @@ VPC_INLINE void VpcController::choose_command(const Candidate& c, StepResult& re
       out.status == SolverStatus::MaxTime || out.status == SolverStatus::MaxEvaluations;
   const bool feasible =
       c.check.violation.value <= tol && !detail::is_broken(out.status) && std::isfinite(cost);
-  hint_ = {};
+  // A step the clock cut (SolverStatus::MaxTime) does not judge the route: how far its cost
+  // fell says how much time it had, not whether the arms in turn still progress.
+  const bool cut = out.status == SolverStatus::MaxTime;
+  const detail::RouteHint judged = std::exchange(hint_, {});
   const double last_cost = std::exchange(last_cost_, kNoCost);
   if (feasible) {
     res.source = CommandSource::Solution;
@@ -347,12 +350,20 @@ VPC_INLINE void VpcController::choose_command(const Candidate& c, StepResult& re
         detail::coupling_near_active(*problem_, problem_->evaluate(x_, false),
                                      options_.strategy.screening->margin);
     // With the arms in turn, a plan whose cost barely fell, or one near the other arm with an
-    // arm idle at its goal (which its own solve never moves out of the way), stalled.
+    // arm idle at its goal (which its own solve never moves out of the way), stalled. A whole
+    // solve is kept while its cost falls as fast as taking turns would have to, and hands back
+    // to the arms in turn where it falls less (or there is no last cost to compare with).
+    const bool fell = cost < (1.0 - detail::kInTurnMinDecrease) * last_cost;
+    const bool whole = c.attempt.route == detail::SolveRoute::Whole;
     res.stalled = hint_.stalled =
         solver_->in_turn() &&
-        (!(cost < (1.0 - detail::kInTurnMinDecrease) * last_cost) ||
+        ((whole ? fell && std::isfinite(last_cost) : !fell) ||
          (res.coupled && detail::one_arm_idle(problem_->evaluate(x_, false))));
     last_cost_ = cost;
+    if (cut) {  // the route stays as the last uncut step judged it, against that step's cost
+      res.stalled = hint_.stalled = judged.stalled;
+      last_cost_ = last_cost;
+    }
     if (capped) {
       res.status = StepStatus::TimeBudgetHit;
       res.message.append("solver stopped by ")
@@ -380,6 +391,10 @@ VPC_INLINE void VpcController::choose_command(const Candidate& c, StepResult& re
     res.message.append("; largest violation ").append(detail::to_text(c.check.violation.value));
     if (!res.worst_constraint.empty()) res.message.append(" at ").append(res.worst_constraint);
     res.source = fallback();
+    if (cut) {  // nor does a cut step whose point is infeasible
+      hint_ = judged;
+      last_cost_ = last_cost;
+    }
   }
   if (res.source == CommandSource::Zero) return;
   for (Index a = 0; a < problem_->arms(); ++a) {

@@ -74,10 +74,12 @@ struct StepResult {
   bool coupled = false;  ///< the plan is a solution with a row coupling two arms within the
                          ///< screening margin of active: the next step makes no attempt with
                          ///< each arm alone on its own rows (ArmSplit::WhileApart, InTurn).
-  bool stalled = false;  ///< the plan costs less than 1 % below the last step's, or it is
-                         ///< `coupled` with one arm's cost under 1 % of another's (an arm idle
-                         ///< at its goal): the next step solves the whole problem, not the arms
-                         ///< in turn (ArmSplit::InTurn).
+  bool stalled = false;  ///< the arms in turn made a plan that costs less than 1 % below the
+                         ///< last step's, or the whole problem one that costs 1 % below it or
+                         ///< more, or the plan is `coupled` with one arm's cost under 1 % of
+                         ///< another's (an arm idle at its goal): the next step solves the
+                         ///< whole problem, not the arms in turn (ArmSplit::InTurn). A step the
+                         ///< deadline cut keeps the last uncut step's value.
   bool stuck = false;    ///< the loop has stalled pressed against d_min or a joint limit, or is
                          ///< escaping such a stall (ControllerOptions::stall_escape): the next
                          ///< step solves with the escape's term in the cost.

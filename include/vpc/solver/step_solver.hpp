@@ -81,7 +81,8 @@ struct StepSolverOptions {
 /// options it was built with and the counters. With two arms or more the route is: Apart while
 /// no arm-arm row is near active; else, or where the joined point breaks one, InTurn
 /// (ArmSplit::InTurn) unless the last plan stalled; else Whole. The route never depends on the
-/// time: a step cut by its deadline leaves the next step's route as it would have been.
+/// time: a step cut by its deadline does not judge the stall (VpcController keeps the last uncut
+/// step's verdict and cost), so it leaves the next step's route as it would have been.
 ///
 /// Invariant: `p` outlives the solver and stays at its address (VpcController holds it on the
 /// heap). The view keeps a reference to the working set beside it, so a StepSolver is neither

@@ -53,9 +53,10 @@ enum class ArmSplit {
   InTurn,      ///< WhileApart, and where an arm-arm row is near active (or the joined point
                ///< breaks one), the arms in turn: each on its own rows and the arm-arm rows, the
                ///< other arms held at their latest inputs, so that the joined point meets every
-               ///< row. A step whose plan stalled (StepResult::stalled: it costs less than 1 %
-               ///< below the last step's, or, near the other arm, one arm's cost is under 1 % of
-               ///< another's) has the next one solve the whole problem instead: arms pressed
+               ///< row. A step whose plan stalled (StepResult::stalled: in turn, it costs less than
+               ///< 1 % below the last step's; whole, it costs 1 % below it or more; or, near
+               ///< the other arm, one arm's cost is under 1 % of another's) has the next one
+               ///< solve the whole problem instead: arms pressed
                ///< against each other may each be unable to progress alone, and an arm at its
                ///< goal has no reason of its own to give way. The default: faster where the
                ///< arms stay near each other (section 5.3), as fast elsewhere (docs/design.md).
@@ -72,7 +73,9 @@ struct SolverStrategy {
 
 namespace detail {
 
-/// ArmSplit::InTurn: a plan whose cost is not below (1 - this) times the last step's has stalled.
+/// ArmSplit::InTurn: a plan of the arms in turn whose cost is not below (1 - this) times the last
+/// step's has stalled; a plan of the whole problem whose cost is below it is kept (stalled too),
+/// and one whose cost fell less hands back to the arms in turn.
 inline constexpr double kInTurnMinDecrease = 0.01;
 /// ArmSplit::InTurn: near an arm-arm row, an arm whose cost is below this times another arm's is
 /// idle (at or near its goal): its own solve gives it no reason to move out of the other's way,
