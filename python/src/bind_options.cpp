@@ -111,6 +111,8 @@ void bind_controller_options(py::module_& m) {
       .field("max_periods", &StallEscape::max_periods, ">= 1")
       .field("push_weight", &StallEscape::push_weight, "> 0")
       .field("push_margin", &StallEscape::push_margin, "rad or m, > 0")
+      .field("yield_periods", &StallEscape::yield_periods, "periods, >= 0")
+      .field("yield_weight", &StallEscape::yield_weight, "(0, 1]")
       .finish();
   py::class_<SolverOptions> so(m, "SolverOptions", "NLopt's algorithm and stopping criteria.");
   Fields<SolverOptions>(so, "SolverOptions")

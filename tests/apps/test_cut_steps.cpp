@@ -82,7 +82,8 @@ class CutSteps : public ::testing::TestWithParam<CutCase> {};
 
 // Every k-th step cut, at its start (read 2: no NLopt run starts) or in its solve: the loop
 // converges within the file's duration stretched by k/(k-1) (the uncut steps of the file's
-// duration), safely, each cut step reported as a budget hit.
+// duration), safely, each cut step reported as a budget hit, and no later than the uncut loop's
+// time stretched so, plus 3 s (kSlackS): a loop that a cut pattern led into a stall escapes it.
 TEST_P(CutSteps, TheLoopStillConvergesSafely) {
   const CutCase c = GetParam();
   const CutRun cut = run_cut(c.file, c.every, c.reads);
@@ -94,6 +95,11 @@ TEST_P(CutSteps, TheLoopStillConvergesSafely) {
   EXPECT_TRUE(cut.loop.converged) << c.file << " with every " << c.every << "th step cut at read "
                                   << c.reads << ": final error " << cut.loop.final_feature_error
                                   << " (" << cut.cuts << " cuts, " << cut.stuck << " steps stuck)";
+  const double stretch = c.every >= 2 ? static_cast<double>(c.every) / (c.every - 1) : 1.0;
+  constexpr double kSlackS = 3.0;
+  EXPECT_LE(cut.loop.time_to_converge, uncut.loop.time_to_converge * stretch + kSlackS)
+      << c.file << " with every " << c.every << "th step cut at read " << c.reads << " ("
+      << cut.stuck << " steps stuck)";
   RecordProperty("time_to_converge_uncut_s", std::to_string(uncut.loop.time_to_converge));
   RecordProperty("time_to_converge_cut_s", std::to_string(cut.loop.time_to_converge));
 }
@@ -107,7 +113,9 @@ INSTANTIATE_TEST_SUITE_P(Scenarios,
                                            CutCase{"5.5-auto-external-collision.yaml", 2, 2},
                                            CutCase{"5.5-auto-external-collision.yaml", 5, 12},
                                            CutCase{"harvest-two-arms.yaml", 2, 2},
+                                           CutCase{"harvest-two-arms.yaml", 4, 3},
                                            CutCase{"harvest-two-arms.yaml", 4, 12},
+                                           CutCase{"harvest-two-arms.yaml", 7, 3},
                                            CutCase{"harvest-one-arm.yaml", 2, 2},
                                            CutCase{"harvest-one-arm.yaml", 4, 12}),
                          [](const ::testing::TestParamInfo<CutCase>& param_info) {

@@ -253,6 +253,12 @@ TEST(ControllerFaults, BadOptionsThrowNamingTheField) {
   bad_co.stall_escape->push_margin = std::numeric_limits<double>::infinity();
   expect_throw(o, bad_co, "stall_escape.push_margin = inf; expected a finite margin > 0");
   bad_co = co;
+  bad_co.stall_escape->yield_periods = -1;
+  expect_throw(o, bad_co, "stall_escape.yield_periods = -1; expected >= 0 periods");
+  bad_co = co;
+  bad_co.stall_escape->yield_weight = 1.5;
+  expect_throw(o, bad_co, "stall_escape.yield_weight = 1.5; expected a weight in (0, 1]");
+  bad_co = co;
   bad_co.feasibility_tolerance = -1e-6;
   expect_throw(o, bad_co, "feasibility_tolerance = -1e-06");
   // Combinations in which one lever has no effect, or cannot work, are refused too.

@@ -34,10 +34,13 @@ TEST(StallWatch, AStallIsAWindowOfPressedStepsWithoutProgressAndItsEscapeEnds) {
   o.max_periods = 5;
   StallWatch w(o.window);
   for (const double e : {1.0, 0.99, 0.98}) EXPECT_FALSE(w.update(e, true, o));
+  EXPECT_EQ(w.escape_periods(), 0);
   EXPECT_TRUE(w.update(0.97, true, o));  // 0.97 > 0.9 x 1.0, three steps later
   EXPECT_TRUE(w.escaping());
+  EXPECT_EQ(w.escape_periods(), 0);
   EXPECT_FALSE(w.update(0.6, true, o));
   EXPECT_TRUE(w.escaping());
+  EXPECT_EQ(w.escape_periods(), 1);
   EXPECT_FALSE(w.update(0.4, true, o));  // below 0.5 x 0.97: the escape ends
   EXPECT_FALSE(w.escaping());
   for (const double e : {0.4, 0.4, 0.4}) EXPECT_FALSE(w.update(e, true, o));  // a new window
@@ -111,6 +114,16 @@ TEST_P(StallEscapeNc, SectionFiveThreeWithABlockedHorizonStallsEscapesAndConverg
 }
 
 INSTANTIATE_TEST_SUITE_P(ControlHorizons, StallEscapeNc, ::testing::Values(1, 2, 3, 4));
+
+// The paper's literal problem (its cost alone, every row, the paper's segments) ends in the same
+// stall; the escape frees it too.
+TEST(StallEscape, ThePapersLiteralProblemStallsEscapesAndConverges) {
+  const StallRun r = run_5_3(vpc::paper_exact(), 40.0);
+  expect_safe_loop(r.loop, vpc::paper_exact().problem);
+  EXPECT_GE(r.counters.stalls, 1);
+  EXPECT_TRUE(r.loop.converged) << "final error " << r.loop.final_feature_error << " after "
+                                << r.stuck << " steps stuck";
+}
 
 // Without the escape the same loop stays stuck: what the escape is for.
 TEST(StallEscape, WithoutTheEscapeABlockedHorizonStaysStuck) {

@@ -539,3 +539,51 @@ TEST(VpcProblem, TheLimitPushTermHasExactDerivativesAndVanishesOutsideItsMargin)
     EXPECT_THROW(p.set_limit_push(1.0, std::nan("")), vpc::InvalidArgument);
   }
 }
+
+// An arm's image weight (set_image_weight, the stall escape's yielding arm) multiplies its image
+// term of eq. (11) and nothing else: with no input terms its share is w times the unweighted
+// one, the other arm's is unchanged; the gradient against finite differences, its block of the
+// Gauss-Newton Hessian w times the unweighted one; a weight not > 0, or an arm out of range,
+// is refused with the function and the value.
+TEST(VpcProblem, AnArmsImageWeightScalesItsImageTermWithExactDerivatives) {
+  vpc::test::Random rng, same;
+  vpc::VpcOptions o;
+  o.input_weight = 0.0;
+  o.input_rate_weight = 0.0;
+  vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
+  vpc::VpcProblem q(two_arm_tasks(), paper_obstacle(), o);
+  set_state(p, rng);
+  set_state(q, same);
+  const vpc::VecX x = rng.vector(p.variables(), -0.15, 0.15);
+  EXPECT_EQ(p.image_weight(0), 1.0);
+  p.set_image_weight(0, 0.1);
+  EXPECT_EQ(p.image_weight(0), 0.1);
+  const vpc::Evaluation e = p.evaluate(x, true);
+  const vpc::Evaluation& base = q.evaluate(x, true);
+  ASSERT_GT(base.arm_cost(0), 0.0);
+  EXPECT_NEAR(e.arm_cost(0), 0.1 * base.arm_cost(0), 1e-12 * base.arm_cost(0));
+  EXPECT_EQ(e.arm_cost(1), base.arm_cost(1));
+  const Eigen::MatrixXd g_num = vpc::test::numerical_jacobian(
+      [&p](const Eigen::VectorXd& v) {
+        return Eigen::VectorXd::Constant(1, p.evaluate(v, false).cost);
+      },
+      x, 1e-7);
+  EXPECT_MATRIX_NEAR_REL(e.cost_gradient.transpose(), g_num, 1e-6);
+  Eigen::MatrixXd Hp, Hq;
+  p.gauss_newton_hessian(x, Hp);
+  q.gauss_newton_hessian(x, Hq);
+  const vpc::Index n0 = p.arm_variables(0), n1 = p.arm_variables(1);
+  EXPECT_MATRIX_NEAR_REL(Hp.topLeftCorner(n0, n0), 0.1 * Hq.topLeftCorner(n0, n0), 1e-12);
+  EXPECT_MATRIX_NEAR_REL(Hp.bottomRightCorner(n1, n1), Hq.bottomRightCorner(n1, n1), 1e-12);
+  for (const double bad : {0.0, -1.0, std::nan("")}) {
+    try {
+      p.set_image_weight(1, bad);
+      ADD_FAILURE() << "w = " << bad << " accepted";
+    } catch (const vpc::InvalidArgument& error) {
+      EXPECT_NE(std::string(error.what()).find("set_image_weight"), std::string::npos);
+      EXPECT_NE(std::string(error.what()).find("expected a finite value > 0"), std::string::npos);
+    }
+  }
+  EXPECT_THROW(p.set_image_weight(2, 1.0), vpc::InvalidArgument);
+  EXPECT_EQ(p.image_weight(1), 1.0);
+}

@@ -32,11 +32,14 @@ struct TargetMotion {
 /// A loop has stalled where, over `window` consecutive steps, each plan held a joint-limit or
 /// distance row active (eq. 14, 16) and the measured image error (the sum over the arms of
 /// |s - s*|^2) fell by less than `min_decrease`: the arms are held in a configuration from which
-/// no plan of the horizon improves on standing still (StepResult::stuck). The escape adds the
-/// limit-push term (VpcProblem::set_limit_push()) to the cost, which moves the joints pressed at
-/// their limits `push_margin` back inside them, so that the arms reach their goals through their
-/// redundancy; it lasts until the error is below `release` times its value at the stall, or
-/// for `max_periods`.
+/// no plan of the horizon improves on standing still (StepResult::stuck). With two arms or more
+/// and an arm-arm row pressed at the stall, the escape first has the arm nearest its goal (the
+/// smallest |s - s*|^2) give way for `yield_periods`: its image weight
+/// (VpcProblem::set_image_weight()) is `yield_weight`, so that the other passes. Then, or at once
+/// otherwise, it adds the limit-push term (VpcProblem::set_limit_push()) to the cost, which moves
+/// the joints pressed at their limits `push_margin` back inside them, so that the arms reach
+/// their goals through their redundancy. The escape lasts until the error is below `release`
+/// times its value at the stall, or for `max_periods` in all.
 struct StallEscape {
   int window = 20;             ///< periods over which the error must fall, >= 1.
   double min_decrease = 0.05;  ///< the fraction by which it must fall, in (0, 1).
@@ -44,6 +47,9 @@ struct StallEscape {
   int max_periods = 600;       ///< the escape's longest duration, periods, >= 1.
   double push_weight = 1e-5;   ///< w of the limit-push term while escaping, > 0.
   double push_margin = 0.5;    ///< its margin inside the joint limits (rad or m), > 0.
+  int yield_periods = 40;      ///< periods the arm nearest its goal gives way first, >= 0 (0: no
+                               ///< yield, the limit push at once).
+  double yield_weight = 0.1;   ///< its image weight while it gives way, in (0, 1].
 };
 
 /// Options of VpcController beyond the problem's.

@@ -57,6 +57,12 @@ VPC_INLINE void validate(const ControllerOptions& o) {
     VPC_CHECK(std::isfinite(e.push_margin) && e.push_margin > 0, w,
               "stall_escape.push_margin = " + to_text(e.push_margin) +
                   "; expected a finite margin > 0 (rad or m, 0.5 by default)");
+    VPC_CHECK(e.yield_periods >= 0, w,
+              "stall_escape.yield_periods = " + std::to_string(e.yield_periods) +
+                  "; expected >= 0 periods (40 by default; 0: no yield)");
+    VPC_CHECK(e.yield_weight > 0 && e.yield_weight <= 1, w,
+              "stall_escape.yield_weight = " + to_text(e.yield_weight) +
+                  "; expected a weight in (0, 1] (0.1 by default)");
   }
   VPC_CHECK(!o.target_motion || (o.target_motion->gain > 0 && o.target_motion->gain <= 1), w,
             "target_motion.gain = " + to_text(o.target_motion ? o.target_motion->gain : 0.0) +

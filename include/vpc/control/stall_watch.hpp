@@ -28,6 +28,13 @@ VPC_INLINE bool pressed(const VpcProblem& p, const Evaluation& e);
 /// The image error of the measured features s (one vector per arm): sum_a |s_a - s*_a|^2.
 VPC_INLINE double image_error(const VpcProblem& p, const std::vector<VecX>& s);
 
+/// The arm that gives way in a stall (StallEscape::yield_periods): with two arms or more and an
+/// arm-arm distance row of e pressed (kPressedTolerance), the arm whose measured features s are
+/// nearest its goal (the smallest |s_a - s*_a|^2, the first of equals); -1 otherwise.
+VPC_INLINE Index nearest_goal_arm(const VpcProblem& p,
+                                  const std::vector<VecX>& s,
+                                  const Evaluation& e);
+
 /// @brief Watches the image error of the loop's steps and says when it has stalled and for how
 /// long the escape lasts. State: the errors of the last `window` + 1 consecutive pressed steps (a
 /// ring sized at construction: no allocation after it), and the escape (its error at the stall,
@@ -49,6 +56,8 @@ class StallWatch {
   }
   /// Whether the next step escapes.
   bool escaping() const { return escaping_; }
+  /// The periods the escape has lasted so far (0 at the stall).
+  int escape_periods() const { return escaping_ ? periods_ : 0; }
 
   /// @brief After a step: its measured image error (sum of squares over the arms) and whether its
   /// plan is pressed. Returns true when this step detects a stall (escaping() becomes true).

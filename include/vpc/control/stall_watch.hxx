@@ -3,6 +3,8 @@
 /// VPC_COMPILED is defined (vpc/core/compiled.hpp).
 #pragma once
 
+#include <limits>
+
 #include <vpc/control/stall_watch.hpp>
 
 namespace vpc::detail {
@@ -47,6 +49,28 @@ VPC_INLINE double image_error(const VpcProblem& p, const std::vector<VecX>& s) {
     error += (s[static_cast<std::size_t>(a)] - p.task(a).s_star).squaredNorm();
   }
   return error;
+}
+
+VPC_INLINE Index nearest_goal_arm(const VpcProblem& p,
+                                  const std::vector<VecX>& s,
+                                  const Evaluation& e) {
+  bool arms_pressed = false;
+  for (Index r = 0; r < p.rows() && !arms_pressed; ++r) {
+    const RowInfo& info = p.row(r);
+    arms_pressed = info.kind == RowKind::Distance && info.arm < 0 &&
+                   !(info.scale * e.c(r) < -kPressedTolerance);
+  }
+  if (p.arms() < 2 || !arms_pressed) return -1;
+  Index nearest = 0;
+  double least = std::numeric_limits<double>::infinity();
+  for (Index a = 0; a < p.arms(); ++a) {
+    const double error = (s[static_cast<std::size_t>(a)] - p.task(a).s_star).squaredNorm();
+    if (error < least) {
+      least = error;
+      nearest = a;
+    }
+  }
+  return nearest;
 }
 
 }  // namespace vpc::detail

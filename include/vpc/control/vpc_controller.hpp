@@ -52,7 +52,8 @@ inline StepSolverOptions solver_options(const ControllerOptions& o) {
 /// since it was made (they start cold), the strategy's counters, the features the model predicts
 /// for the next period (for unseen points and the target-motion estimate), each target's periods
 /// without a usable point and the last commands (for late measurements), the stall watch
-/// (control/stall_watch.hpp) and the clock the deadline is read on. Everything else is work
+/// (control/stall_watch.hpp) and the arm that gives way in its escape, and the clock the deadline
+/// is read on. Everything else is work
 /// space, sized at construction, so that a step after the first allocates nothing in vpc.
 ///
 /// Movable, not copyable: the problem, which the solvers refer to, lives on the heap, so that a
@@ -231,6 +232,7 @@ class VpcController {
   double expected_t_ = 0.0;
   bool expected_valid_ = false;
   detail::StallWatch stall_;  // ControllerOptions::stall_escape
+  Index yielding_ = -1;       // the arm that gives way while escaping (-1: none; escape())
   StepClock clock_, work_;    // empty: steady_seconds(), thread_cpu_seconds()
 };
 

@@ -422,9 +422,17 @@ VPC_INLINE CommandSource VpcController::fallback() {
 
 VPC_INLINE void VpcController::escape() {
   const bool on = options_.stall_escape && stall_.escaping();
+  if (!on) yielding_ = -1;
   if (on) ++solver_->counters().escape_steps;
-  problem_->set_limit_push(on ? options_.stall_escape->push_weight : 0.0,
-                           on ? options_.stall_escape->push_margin : 0.0);
+  const bool yield =
+      on && yielding_ >= 0 && stall_.escape_periods() < options_.stall_escape->yield_periods;
+  const bool push = on && !yield;
+  problem_->set_limit_push(push ? options_.stall_escape->push_weight : 0.0,
+                           push ? options_.stall_escape->push_margin : 0.0);
+  for (Index a = 0; a < problem_->arms(); ++a) {
+    problem_->set_image_weight(a,
+                               yield && a == yielding_ ? options_.stall_escape->yield_weight : 1.0);
+  }
 }
 
 VPC_INLINE void VpcController::watch_stall(StepResult& res) {
@@ -433,6 +441,7 @@ VPC_INLINE void VpcController::watch_stall(StepResult& res) {
                        detail::pressed(*problem_, problem_->evaluate(res.plan, false));
   if (stall_.update(detail::image_error(*problem_, s_), pressed, *options_.stall_escape)) {
     ++solver_->counters().stalls;
+    yielding_ = detail::nearest_goal_arm(*problem_, s_, problem_->evaluate(res.plan, false));
   }
   res.stuck = stall_.escaping();
 }

@@ -89,8 +89,9 @@ struct ProblemArm {
   // The last prediction: its free inputs, whether it has sensitivities, its status; invalid
   // after set_state() and set_target().
   VecX predicted_x;
-  MatX J_free;  // sensitivities in the free inputs (Nc < Np only)
-  VecX drift;   // the target's image velocity (set_feature_drift())
+  MatX J_free;                // sensitivities in the free inputs (Nc < Np only)
+  VecX drift;                 // the target's image velocity (set_feature_drift())
+  double image_weight = 1.0;  // of the image term of eq. (11) (VpcProblem::set_image_weight())
   bool blocked, moving = false;
   bool predicted = false, predicted_gradients = false;
   PredictionStatus status = PredictionStatus::Ok;

@@ -130,6 +130,14 @@ class VpcProblem {
   /// The weight of the limit-push term (set_limit_push(); 0: off).
   double limit_push() const { return limit_push_; }
 
+  /// @brief Multiplies arm a's image term of eq. (11), sum_j |s_j - s*|^2, by w (1, the paper's
+  /// cost, by default): an arm of lower weight gives way where the arms' goals compete, as the
+  /// stall escape of VpcController has the arm nearest its goal do. Invalidates the cache.
+  /// @throws vpc::InvalidArgument for an arm out of range or w not finite and > 0.
+  void set_image_weight(Index a, double w);
+  /// Arm a's image weight (set_image_weight()).
+  double image_weight(Index a) const { return slot("VpcProblem::image_weight", a).image_weight; }
+
   /// @brief Replaces the obstacles; the distance rows follow (rows() may change). Allocates.
   /// @throws vpc::InvalidArgument as DistanceSet.
   void set_obstacles(std::vector<Obstacle> obstacles);

@@ -119,6 +119,15 @@ VPC_INLINE void VpcProblem::set_limit_push(double w, double margin) {
   invalidate();
 }
 
+VPC_INLINE void VpcProblem::set_image_weight(Index a, double w) {
+  Slot& s = *slots_[checked_arm("VpcProblem::set_image_weight", a)];
+  VPC_CHECK(std::isfinite(w) && w > 0.0, "VpcProblem::set_image_weight",
+            "arm " + std::to_string(a) + ": w = " + detail::to_text(w) +
+                "; expected a finite value > 0 (1: the paper's cost)");
+  s.image_weight = w;
+  invalidate();
+}
+
 VPC_INLINE void VpcProblem::set_obstacles(std::vector<Obstacle> obstacles) {
   std::vector<const ArmModel<double>*> models;
   for (const auto& s : slots_) models.push_back(&s->task.model);
@@ -198,7 +207,7 @@ VPC_INLINE void VpcProblem::gauss_newton_hessian(const Eigen::Ref<const VecX>& x
   for (const auto& sp : slots_) {
     const Index n = sp->task.model.dof() * blocking_.control_horizon();
     H.block(sp->x_offset, sp->x_offset, n, n).noalias() =
-        2.0 * sp->jacobian().transpose() * sp->jacobian();
+        2.0 * sp->image_weight * sp->jacobian().transpose() * sp->jacobian();
   }
   H.diagonal().array() += 2.0 * options_.input_weight;
   for (const auto& sp : slots_) {
@@ -310,10 +319,13 @@ VPC_INLINE void VpcProblem::evaluate_at(const Eigen::Ref<const VecX>& x, bool wi
     if (s.status != PredictionStatus::Ok) ev.valid = false;
     double& share = ev.arm_cost(static_cast<Index>(a));
     auto g = ev.cost_gradient.segment(s.x_offset, n * nc);
+    const double w = s.image_weight;
     for (Index j = 0; j < np; ++j) {  // eq. (11)
       s.e = s.predictor.features().segment(j * m, m) - s.task.s_star;
-      share += s.e.squaredNorm();
-      if (with_gradients) g.noalias() += 2.0 * s.jacobian().middleRows(j * m, m).transpose() * s.e;
+      share += w * s.e.squaredNorm();
+      if (with_gradients) {
+        g.noalias() += (2.0 * w) * s.jacobian().middleRows(j * m, m).transpose() * s.e;
+      }
     }
     share += options_.input_weight * xa.squaredNorm();
     if (with_gradients) g += 2.0 * options_.input_weight * xa;
