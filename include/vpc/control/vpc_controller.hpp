@@ -53,8 +53,8 @@ inline StepSolverOptions solver_options(const ControllerOptions& o) {
 /// for the next period (for unseen points and the target-motion estimate), each target's periods
 /// without a usable point and the last commands (for late measurements), the stall watch
 /// (control/stall_watch.hpp) and the arm that gives way in its escape, and the clock the deadline
-/// is read on. Everything else is work
-/// space, sized at construction, so that a step after the first allocates nothing in vpc.
+/// is read on. Everything else is work space, sized at construction, so that a step after the
+/// first allocates nothing in vpc.
 ///
 /// Movable, not copyable: the problem, which the solvers refer to, lives on the heap, so that a
 /// controller moved into an optional, a growing vector or by assignment steps exactly as the
