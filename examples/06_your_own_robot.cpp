@@ -14,7 +14,8 @@
 //
 // Usage: 06_your_own_robot [URDF BASE_LINK CAMERA_LINK] [--package NAME=FOLDER]...
 //          [--camera-axes auto|optical|x-forward] [--separation M] [--pairs N] [--seed S]
-//          [--deadline S] [--min-converged N]
+//          [--deadline S] [--min-converged N] [--depth desired|real]
+//          [--collision-model capsules|mixed|paper-segments]
 // Without arguments: the project's models/ur5.urdf, base_link to camera_optical_frame.
 // Example, the public ROS description (its meshes named package://ur_description/...):
 //   06_your_own_robot ur5_robot.urdf base_link ee_link --package ur_description=/opt/ur_description
@@ -22,6 +23,10 @@
 // --deadline replaces the step's 20 ms deadline (ControllerOptions::max_time_s) and reads it on the
 // thread's CPU time (vpc::thread_cpu_seconds): a long one (1 s) makes every solve end on its
 // evaluation cap, so that the results do not depend on the machine or its load.
+// --depth real gives the controller the measured depth of each point (VpcOptions::depth =
+// DepthPolicy::Real; the simulator measures it exactly) instead of the target's desired depth.
+// --collision-model replaces the distance rows' shapes (VpcOptions::collision_model); the ground
+// truth stays the URDF's shapes.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -45,14 +50,18 @@ struct Arguments {
   int pairs = 8, min_converged = -1;
   unsigned seed = 1;
   double deadline = 0.0;  // 0: the default
-  bool paper_segments = false, verbose = false;
+  // The library's defaults unless the command line says otherwise.
+  vpc::CollisionModel collision_model = vpc::VpcOptions{}.collision_model;
+  vpc::DepthPolicy depth = vpc::VpcOptions{}.depth;
+  bool verbose = false;
 };
 
 [[noreturn]] void usage(const std::string& error) {
   std::fprintf(stderr,
                "%s\nusage: 06_your_own_robot [URDF BASE_LINK CAMERA_LINK] [--package NAME=FOLDER]"
                "... [--camera-axes auto|optical|x-forward] [--separation M] [--pairs N] "
-               "[--seed S] [--deadline S] [--min-converged N]\n",
+               "[--seed S] [--deadline S] [--min-converged N] [--depth desired|real] "
+               "[--collision-model capsules|mixed|paper-segments]\n",
                error.c_str());
   std::exit(64);
 }
@@ -104,10 +113,21 @@ Arguments parse(int argc, char** argv) {
       if (a.deadline <= 0) usage("--deadline: expected a time > 0 s");
     } else if (flag == "--collision-model") {
       const std::string model = value;
-      if (model != "capsules" && model != "paper-segments") {
-        usage("--collision-model: expected capsules or paper-segments, got " + model);
+      if (model == "capsules") {
+        a.collision_model = vpc::CollisionModel::Capsules;
+      } else if (model == "mixed") {
+        a.collision_model = vpc::CollisionModel::Mixed;
+      } else if (model == "paper-segments") {
+        a.collision_model = vpc::CollisionModel::PaperSegments;
+      } else {
+        usage("--collision-model: expected capsules, mixed or paper-segments, got " + model);
       }
-      a.paper_segments = model == "paper-segments";
+    } else if (flag == "--depth") {
+      const std::string depth = value;
+      if (depth != "desired" && depth != "real") {
+        usage("--depth: expected desired or real, got " + depth);
+      }
+      a.depth = depth == "real" ? vpc::DepthPolicy::Real : vpc::DepthPolicy::Desired;
     } else if (flag == "--verbose") {
       a.verbose = std::string(value) == "1";
     } else if (flag == "--min-converged") {
@@ -319,7 +339,8 @@ int main(int argc, char** argv) {
                               Eigen::AngleAxisd(M_PI, vpc::Vec3::UnitZ());
   Cell cell(args, {arm.placed(world_T_a), arm.placed(world_T_b)}, vpc::VpcOptions{});
   vpc::VpcOptions options;  // the defaults: fitted capsules, d_min 0.1 m, self-collision
-  if (args.paper_segments) options.collision_model = vpc::CollisionModel::PaperSegments;
+  options.collision_model = args.collision_model;
+  options.depth = args.depth;
   vpc::ControllerOptions controller_options;
   if (args.deadline > 0) controller_options.max_time_s = args.deadline;
 
