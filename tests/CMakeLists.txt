@@ -152,9 +152,17 @@ vpc_header_objects(vpc_headers_cxx17 VPC_COMPILED ${_vpc_headers})
 vpc_header_objects(vpc_headers_without_nlopt NLOPT_H vpc/solver/solver_types.hpp
                    vpc/solver/step_result.hpp vpc/control/controller_options.hpp
                    vpc/problem/vpc_options.hpp vpc/solver/strategy.hpp)
+# The URDF reader's declarations, the kinematics and the controller compile without urdfdom,
+# tinyxml2 and assimp (their include guards defined), as the library's own targets compile them
+# (VPC_COMPILED): only the definitions that read robot files include them.
+vpc_header_objects(
+  vpc_headers_without_urdfdom
+  "VPC_COMPILED;URDF_PARSER_URDF_PARSER_H;URDF_INTERFACE_MODEL_H;TINYXML2_INCLUDED;AI_ASSIMP_HPP_INC"
+  vpc/parsers/urdf.hpp vpc/kinematics/camera_axes.hpp vpc/kinematics/arm_kinematics.hpp
+  vpc/problem/vpc_problem.hpp vpc/control/vpc_controller.hpp)
 add_test(NAME headers_compile_alone
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --parallel 2 --target
-                 vpc_headers_cxx17 vpc_headers_without_nlopt)
+                 vpc_headers_cxx17 vpc_headers_without_nlopt vpc_headers_without_urdfdom)
 # Serial (ctest runs it last, alone): it may re-run CMake and compile on both cores.
 set_tests_properties(headers_compile_alone PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 

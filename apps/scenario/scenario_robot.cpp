@@ -8,9 +8,10 @@
 
 #include <vpc/core/error.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
+#include <vpc/kinematics/camera_axes.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
-#include <vpc/kinematics/urdf_chain.hpp>
 #include <vpc/parsers/srdf.hpp>
+#include <vpc/parsers/urdf.hpp>
 
 #include "report_format.hpp"
 #include "yaml_reader.hpp"

@@ -17,8 +17,9 @@
 #include <vpc/core/types.hpp>
 #include <vpc/geometry/obstacle.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
-#include <vpc/kinematics/urdf_chain.hpp>
+#include <vpc/kinematics/camera_axes.hpp>
 #include <vpc/parsers/mesh_file.hpp>
+#include <vpc/parsers/urdf.hpp>
 #include <vpc/problem/vpc_options.hpp>
 #include <vpc/simulation/closed_loop_types.hpp>
 

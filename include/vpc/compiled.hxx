@@ -35,13 +35,14 @@
 #include <vpc/geometry/polytope_penetration.hxx>
 #include <vpc/geometry/self_collision.hxx>
 #include <vpc/geometry/shape_points.hxx>
+#include <vpc/kinematics/camera_axes.hxx>
 #include <vpc/kinematics/pr2_convention.hxx>
-#include <vpc/kinematics/urdf_chain.hxx>
 #include <vpc/parsers/collada_check.hxx>
 #include <vpc/parsers/file_read.hxx>
 #include <vpc/parsers/mesh_file.hxx>
 #include <vpc/parsers/mesh_weld.hxx>
 #include <vpc/parsers/srdf.hxx>
+#include <vpc/parsers/urdf.hxx>
 #include <vpc/parsers/urdf_collision.hxx>
 #include <vpc/perception/latency.hxx>
 #include <vpc/perception/measurement_check.hxx>

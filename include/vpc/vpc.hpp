@@ -23,10 +23,11 @@
 #include <vpc/geometry/segment_distance.hpp>
 #include <vpc/geometry/shape_points.hpp>
 #include <vpc/kinematics/arm_kinematics.hpp>
+#include <vpc/kinematics/camera_axes.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
-#include <vpc/kinematics/urdf_chain.hpp>
 #include <vpc/parsers/mesh_file.hpp>
 #include <vpc/parsers/srdf.hpp>
+#include <vpc/parsers/urdf.hpp>
 #include <vpc/parsers/urdf_collision.hpp>
 #include <vpc/prediction/feature_predictor.hpp>
 #include <vpc/prediction/resolved_rate.hpp>

@@ -142,7 +142,7 @@ TEST(PixelIntrinsics, ToNormalizedRefusesZeroFocalLengths) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// kinematics/urdf_chain.hpp
+// parsers/urdf.hpp, kinematics/camera_axes.hpp
 
 std::string one_joint_robot(const std::string& joint_body) {
   return R"(<robot name="r"><link name="base"/><link name="tip"/>

@@ -1,4 +1,4 @@
-// libFuzzer target of the URDF reader with its collision shapes (kinematics/urdf_chain.hpp,
+// libFuzzer target of the URDF reader with its collision shapes (parsers/urdf.hpp,
 // parsers/urdf_collision.hpp, parsers/mesh_file.hpp): the input bytes are a URDF, read as the
 // chain base -> tip with its shapes, relative mesh names resolved in tests/fuzz/seeds_mesh and the
 // package `meshes` mapped to it; then built into an ArmModel with CameraAxes::XForward.
@@ -20,7 +20,8 @@
 #include <console_bridge/console.h>
 
 #include <vpc/kinematics/arm_kinematics.hpp>
-#include <vpc/kinematics/urdf_chain.hpp>
+#include <vpc/kinematics/camera_axes.hpp>
+#include <vpc/parsers/urdf.hpp>
 
 namespace {
 

@@ -7,7 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <vpc/kinematics/arm_kinematics.hpp>
-#include <vpc/kinematics/urdf_chain.hpp>
+#include <vpc/kinematics/camera_axes.hpp>
+#include <vpc/parsers/urdf.hpp>
 
 #include "support/matrix_compare.hpp"
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The include folders of vpc are layers: a header or definition file of a folder includes only
 files of its own folder and of the folders below it, and a third-party library only from the
-folder that owns it (NLopt in solver/, FCL in geometry/fcl_*, assimp in parsers/).
+folder that owns it (NLopt in solver/, FCL in geometry/fcl_*, assimp and tinyxml2 in parsers/,
+urdfdom in parsers/urdf.hxx and parsers/urdf_collision.*).
 
 Usage: check_layers.py INCLUDE_DIR   (ctest include_layers)
 Prints every include that breaks a rule, with its file and line, and exits 1 if there is one.
@@ -18,6 +19,9 @@ OWNERS = {
     "nlopt": re.compile(r"^solver/nlopt_solver\.h(pp|xx)$"),
     "fcl/": re.compile(r"^geometry/fcl_[a-z_]+\.h(pp|xx)$"),
     "assimp/": re.compile(r"^parsers/"),
+    "tinyxml2": re.compile(r"^parsers/"),
+    # urdfdom: the URDF reader's definitions, never its declarations (parsers/urdf.hpp).
+    "urdf_": re.compile(r"^parsers/(urdf\.hxx|urdf_collision\.h(pp|xx))$"),
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]')
 

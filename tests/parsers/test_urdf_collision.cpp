@@ -1,4 +1,4 @@
-// The collision geometry of a URDF chain (parsers/urdf_collision.hpp through urdf_chain.hpp):
+// The collision geometry of a URDF chain (parsers/urdf_collision.hpp through parsers/urdf.hpp):
 // which links move with the chain and on which body, each shape kind with its origin, meshes
 // resolved and scaled, and the errors that name the URDF, the link and the element.
 #include <cmath>
@@ -11,7 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <vpc/kinematics/arm_kinematics.hpp>
-#include <vpc/kinematics/urdf_chain.hpp>
+#include <vpc/kinematics/camera_axes.hpp>
+#include <vpc/parsers/urdf.hpp>
 
 #include "support/matrix_compare.hpp"
 #include "support/mesh_files.hpp"

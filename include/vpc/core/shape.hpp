@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +19,9 @@
 #include <vpc/core/types.hpp>
 
 namespace vpc {
+
+/// ROS package name -> its folder, to resolve `package://NAME/path` mesh names.
+using PackageMap = std::map<std::string, std::string>;
 
 /// Kind of a CollisionShape, as the URDF's `<geometry>` names it.
 enum class ShapeKind {

@@ -14,7 +14,8 @@
 
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
-#include <vpc/kinematics/urdf_chain.hpp>
+#include <vpc/kinematics/camera_axes.hpp>
+#include <vpc/parsers/urdf.hpp>
 
 namespace vpc {
 

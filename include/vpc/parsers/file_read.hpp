@@ -29,6 +29,9 @@ VPC_INLINE std::string read_file_bounded(const std::string& path,
                                          const std::string& what,
                                          std::uintmax_t max_bytes = kMaxModelFileBytes);
 
+/// "URDF 'source'": how the URDF readers name the file (or string) in their messages.
+inline std::string where_in(const std::string& source) { return "URDF '" + source + "'"; }
+
 }  // namespace vpc::detail
 
 #ifndef VPC_COMPILED

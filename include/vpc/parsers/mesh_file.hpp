@@ -38,9 +38,6 @@
 
 namespace vpc {
 
-/// ROS package name -> its folder, to resolve `package://NAME/path` mesh names.
-using PackageMap = std::map<std::string, std::string>;
-
 /// Largest mesh file read_mesh_file() reads: 64 MiB.
 inline constexpr std::uintmax_t kMaxMeshFileBytes = detail::kMaxModelFileBytes;
 /// Most triangles read_mesh_file() takes from one file, over every mesh and node instance (a

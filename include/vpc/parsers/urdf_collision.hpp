@@ -4,7 +4,7 @@
 /// parsers/mesh_file.hpp. tinyxml2 reads the same text for what urdfdom lets through: joints that
 /// do not form a tree, and `<collision>` elements it drops.
 ///
-/// parse_urdf_chain_file() and parse_urdf_chain_string() (kinematics/urdf_chain.hpp) call these to
+/// parse_urdf_chain_file() and parse_urdf_chain_string() (parsers/urdf.hpp) call these to
 /// fill ChainDescription::links; a user calls read_link_collision() only to read the shapes of a
 /// urdfdom model of their own.
 #pragma once
@@ -24,6 +24,7 @@
 #include <vpc/core/error.hpp>
 #include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
+#include <vpc/parsers/file_read.hpp>
 #include <vpc/parsers/mesh_file.hpp>
 
 namespace vpc {
@@ -31,8 +32,6 @@ namespace vpc {
 namespace detail {
 
 VPC_INLINE Pose to_pose(const urdf::Pose& p);
-
-inline std::string where_in(const std::string& source) { return "URDF '" + source + "'"; }
 
 /// The message of a vpc::Error without its "[vpc] where: " prefix, to wrap it in a context.
 VPC_INLINE std::string without_vpc_prefix(const std::string& what);

@@ -1,31 +1,26 @@
 /// @file
-/// @brief Reads a serial kinematic chain from a URDF file or string with urdfdom: the joints
-/// between a base link and a tip link, fixed joints folded into their neighbours, and the
-/// collision shapes of the links that move with it.
+/// @brief Reads a serial kinematic chain from a URDF file or string: the joints between a base
+/// link and a tip link, fixed joints folded into their neighbours, and the collision shapes of
+/// the links that move with it.
 ///
-/// urdfdom is included here and in parsers/urdf_collision.hpp, which reads the `<collision>`
-/// elements (meshes through parsers/mesh_file.hpp, assimp) and checks with tinyxml2 what urdfdom
-/// lets through (joints that form a cycle, a `<collision>` it drops). The result, ChainDescription,
-/// is plain data (Eigen and the standard library); ArmModel (arm_kinematics.hpp) is built from it,
-/// and checks there that its tip is a camera's optical frame (CameraAxes).
+/// The declarations here are plain data (Eigen and the standard library). urdfdom, tinyxml2 and
+/// assimp are included only by the definitions (urdf.hxx, through parsers/urdf_collision.hpp and
+/// parsers/mesh_file.hpp): built with VPC_COMPILED, a file that includes this header or
+/// kinematics/arm_kinematics.hpp sees none of them; header-only, the definitions and the
+/// libraries come with the header. ArmModel (kinematics/arm_kinematics.hpp) is built from a
+/// ChainDescription, and checks that its tip is a camera's optical frame
+/// (kinematics/camera_axes.hpp).
 #pragma once
 
-#include <cmath>
-#include <filesystem>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
-
-#include <urdf_parser/urdf_parser.h>
 
 #include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/shape.hpp>
 #include <vpc/core/types.hpp>
 #include <vpc/parsers/file_read.hpp>
-#include <vpc/parsers/mesh_file.hpp>
-#include <vpc/parsers/urdf_collision.hpp>
 
 namespace vpc {
 
@@ -90,32 +85,6 @@ struct UrdfOptions {
                                               ///< (the chain parsers read a chain to any link).
 };
 
-/// True if `link` is named as an optical frame: it ends in "optical_frame" or "_optical".
-VPC_INLINE bool is_optical_frame_name(const std::string& link);
-
-/// The optical frame of an x-forward, z-up camera link: tip_T_optical = rpy(-pi/2, 0, -pi/2), i.e.
-/// the optical z, x, y axes are the tip's x, -y, -z axes (written exactly).
-VPC_INLINE Pose xforward_T_optical();
-
-/// @brief Makes the chain's tip the camera's optical frame, as `axes` states its convention.
-/// ArmModel::from_urdf_file() and from_urdf_string() call it; call it yourself before ArmModel's
-/// constructor for a chain read with parse_urdf_chain_*().
-/// @return the chain, with last_T_tip followed by xforward_T_optical() for CameraAxes::XForward,
-///         unchanged otherwise.
-/// @throws vpc::ModelError for CameraAxes::Auto when the tip is not named as an optical frame
-///         (is_optical_frame_name()), naming the tip link and what to do.
-VPC_INLINE ChainDescription apply_camera_axes(ChainDescription chain, CameraAxes axes);
-
-namespace detail {
-
-VPC_INLINE ChainDescription chain_from_model(const urdf::ModelInterface& model,
-                                             const std::string& source,
-                                             const std::string& base_link,
-                                             const std::string& tip_link,
-                                             const CollisionSource& shapes);
-
-}  // namespace detail
-
 /// @brief Reads the chain base_link -> tip_link of a URDF held in memory, and the collision
 /// shapes of the links that move with it (ChainDescription::links).
 /// @param[in] xml          URDF text.
@@ -156,5 +125,5 @@ VPC_INLINE ChainDescription parse_urdf_chain_file(const std::string& path,
 }  // namespace vpc
 
 #ifndef VPC_COMPILED
-#include <vpc/kinematics/urdf_chain.hxx>
+#include <vpc/parsers/urdf.hxx>
 #endif
