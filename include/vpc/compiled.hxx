@@ -46,6 +46,7 @@
 #include <vpc/parsers/urdf_collision.hxx>
 #include <vpc/perception/latency.hxx>
 #include <vpc/perception/measurement_check.hxx>
+#include <vpc/perception/tracker.hxx>
 #include <vpc/perception/vision_faults.hxx>
 #include <vpc/prediction/feature_predictor.hxx>
 #include <vpc/prediction/resolved_rate.hxx>

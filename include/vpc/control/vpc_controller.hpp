@@ -6,7 +6,7 @@
 /// state, a solver fault or the deadline each give a StepStatus and a safe command. Targets and
 /// obstacles may change between any two steps (set_target(), set_obstacles()). Points the camera
 /// does not see (ArmMeasurement::seen) or gated out as outliers are taken from the model's
-/// prediction (perception/vision_faults.hpp).
+/// prediction; perception/tracker.hpp holds what the controller knows of its targets between steps.
 #pragma once
 
 #include <algorithm>
@@ -22,9 +22,7 @@
 #include <vpc/core/compiled.hpp>
 #include <vpc/core/error.hpp>
 #include <vpc/core/types.hpp>
-#include <vpc/perception/latency.hpp>
-#include <vpc/perception/measurement_check.hpp>
-#include <vpc/perception/vision_faults.hpp>
+#include <vpc/perception/tracker.hpp>
 #include <vpc/prediction/resolved_rate.hpp>
 #include <vpc/problem/vpc_problem.hpp>
 #include <vpc/solver/admissible.hpp>
@@ -155,21 +153,6 @@ class VpcController {
   // no plan kept) if the step cannot solve.
   bool accept(const std::vector<ArmMeasurement>& m, double t, StepResult& res);
 
-  // The depths the problem uses, then each late measurement's features brought forward to t with
-  // the commands applied since its capture (into late_); false, with why, for a capture time
-  // after t or not covered by the commands kept.
-  bool bring_forward(const std::vector<ArmMeasurement>& m, double t, std::string& why);
-
-  // ControllerOptions::target_motion: each arm's drift estimate corrected by the measurement's
-  // difference from the features predicted one period ago (restarted at zero for a new target or
-  // after a step that did not predict this one).
-  void estimate_target_motion(double t);
-
-  // The features the model predicts at the next period under the applied plan: the next step's
-  // unseen points and target-motion correction. A held arm keeps its last prediction (it does
-  // not move).
-  void expect_next(const StepResult& res, double t);
-
   // The start point x: per arm, the previous plan shifted (or unshifted, WarmStart::
   // ShiftedOrUnshifted) where it is usable, else the cold start; admissible. Returns whether
   // every arm starts warm.
@@ -181,7 +164,7 @@ class VpcController {
 
   // Whether arm k starts from the previous plan.
   bool warm_arm(std::size_t k) const {
-    return have_plan_ && options_.strategy.warm_start != WarmStart::None && fresh_[k] == 0;
+    return have_plan_ && options_.strategy.warm_start != WarmStart::None && !tracker_.fresh(k);
   }
 
   // Solves from x0_ into x_ and re-checks; where the terminal constraint may be out of reach of
@@ -201,8 +184,8 @@ class VpcController {
   void escape();
 
   // After a step that solved: its measured image error and whether its plan is pressed, into the
-  // stall watch. Steps with a held arm or without a plan are not pressed; expect_next() has
-  // evaluated the plan (expected_valid_), so that this evaluation is the cached one.
+  // stall watch. Steps with a held arm or without a plan are not pressed; Tracker::observe() has
+  // evaluated the plan (Tracker::expected_valid()), so that this evaluation is the cached one.
   void watch_stall(StepResult& res);
 
   // Label of a violated row (building it allocates; called only for a violation that matters).
@@ -218,19 +201,11 @@ class VpcController {
   VecX plan_;         // the last feasible plan
   VecX candidate_;    // the unshifted start, the cold start, the fallback (work space)
   bool have_plan_ = false;
-  detail::RouteHint hint_;       // what the last plan's step found: coupled, stalled
-  double last_cost_ = kNoCost;   // the last plan's cost (kNoCost: none comparable)
-  std::vector<char> fresh_;      // 1 for an arm whose target changed since the plan was made
-  std::vector<char> trusted_;    // 1 for an arm whose expected_ predicts its current target
-  std::vector<char> cold_;       // 1 for an arm that starts cold (work space)
-  detail::VisionFaults vision_;  // unseen points, outliers, lost targets
-  std::vector<std::unique_ptr<ResolvedRate>> rates_;              // the cold start of each arm
-  std::vector<std::unique_ptr<detail::CommandHistory>> history_;  // each arm's last commands
-  std::vector<VecX> late_;              // late measurements brought forward (work space)
-  std::vector<VecX> q_, s_, z_;         // the measured state, as the problem uses it
-  std::vector<VecX> expected_, drift_;  // the features predicted for expected_t_ + T_s, drifts
-  double expected_t_ = 0.0;
-  bool expected_valid_ = false;
+  detail::RouteHint hint_;      // what the last plan's step found: coupled, stalled
+  double last_cost_ = kNoCost;  // the last plan's cost (kNoCost: none comparable)
+  std::vector<char> cold_;      // 1 for an arm that starts cold (work space)
+  std::vector<std::unique_ptr<ResolvedRate>> rates_;  // the cold start of each arm
+  detail::Tracker tracker_;   // the measured state, the expected features, the vision faults
   detail::StallWatch stall_;  // ControllerOptions::stall_escape
   Index yielding_ = -1;       // the arm that gives way while escaping (-1: none; escape())
   StepClock clock_, work_;    // empty: steady_seconds(), thread_cpu_seconds()

@@ -19,22 +19,17 @@ VPC_INLINE VpcController::VpcController(std::vector<ArmTask> tasks,
       x2_(VecX::Zero(n_)),
       plan_(VecX::Zero(n_)),
       candidate_(VecX::Zero(n_)),
-      fresh_(static_cast<std::size_t>(problem_->arms()), 1),
-      trusted_(static_cast<std::size_t>(problem_->arms()), 0),
       cold_(static_cast<std::size_t>(problem_->arms()), 0),
-      vision_(problem_->arms()),
+      tracker_(
+          *problem_,
+          {options_.outlier_gate, options_.outlier_reacquire_periods, options_.max_lost_periods,
+           options_.target_motion ? std::optional<double>(options_.target_motion->gain)
+                                  : std::nullopt}),
       stall_(options_.stall_escape ? options_.stall_escape->window : 0) {
   solver_ = std::make_unique<detail::StepSolver>(*problem_, detail::solver_options(options_));
   for (Index a = 0; a < problem_->arms(); ++a) {
     const ArmTask& t = problem_->task(a);
     rates_.push_back(std::make_unique<ResolvedRate>(t.model, t.s_star.size() / 2));
-    history_.push_back(std::make_unique<detail::CommandHistory>(t.model, t.s_star.size() / 2));
-    late_.push_back(t.s_star);
-    q_.push_back(VecX::Zero(t.model.dof()));
-    s_.push_back(t.s_star);
-    z_.push_back(t.z_star);
-    expected_.push_back(t.s_star);
-    drift_.push_back(VecX::Zero(t.s_star.size()));
   }
 }
 
@@ -47,10 +42,9 @@ VPC_INLINE void VpcController::reset() {
 
 VPC_INLINE void VpcController::set_target(Index a, const VecX& s_star, const VecX& z_star) {
   problem_->set_target(a, s_star, z_star);
-  fresh_[static_cast<std::size_t>(a)] = 1;    // a new fruit: its motion is estimated afresh
-  trusted_[static_cast<std::size_t>(a)] = 0;  // and its points were never predicted
-  last_cost_ = kNoCost;                       // and the plan's cost is not comparable
-  stall_.clear();                             // nor its image error
+  tracker_.new_target(a);  // a new fruit: its motion is estimated afresh, never predicted
+  last_cost_ = kNoCost;    // and the plan's cost is not comparable
+  stall_.clear();          // nor its image error
 }
 
 VPC_INLINE void VpcController::set_obstacles(std::vector<Obstacle> obstacles) {
@@ -71,7 +65,7 @@ VPC_INLINE void VpcController::set_warm_start(const Eigen::Ref<const VecX>& plan
   have_plan_ = true;
   hint_ = {coupled, stalled};
   last_cost_ = kNoCost;
-  std::fill(fresh_.begin(), fresh_.end(), 0);
+  tracker_.plan_made();
 }
 
 VPC_INLINE StepResult VpcController::step(const std::vector<ArmMeasurement>& measurements,
@@ -92,28 +86,20 @@ VPC_INLINE void VpcController::step(const std::vector<ArmMeasurement>& measureme
   if (accept(measurements, t, res)) {
     escape();
     const bool warm = start_point(x0_);
-    if (res.held_arms > 0) vision_.hold(*problem_, x0_);
+    if (res.held_arms > 0) tracker_.vision().hold(*problem_, x0_);
     Candidate c = solve(warm, budget);
     if (res.held_arms > 0) {
-      vision_.hold(*problem_, x_);
+      tracker_.vision().hold(*problem_, x_);
       c.check = detail::recheck(*problem_, x_);
     }
     choose_command(c, res);
-    if (res.held_arms > 0) vision_.report(options_.max_lost_periods, res);
-    expect_next(res, t);
+    if (res.held_arms > 0) tracker_.vision().report(options_.max_lost_periods, res);
+    tracker_.observe(*problem_, res, t);
     watch_stall(res);
   } else {
     stall_.clear();
   }
-  for (std::size_t a = 0; a < history_.size(); ++a) {  // the commands, for late measurements
-    if (!std::isfinite(t)) {
-      history_[a]->clear();
-    } else if (res.status == StepStatus::InvalidInput) {  // the command was zero
-      history_[a]->record_stop(t, dt());
-    } else {
-      history_[a]->record(t, q_[a], res.command[a]);
-    }
-  }
+  tracker_.record(t, dt(), res);  // the commands, for late measurements
   res.solve_time_s = clock.now() - start;
 }
 
@@ -139,37 +125,15 @@ VPC_INLINE void VpcController::clear(StepResult& res) const {
 VPC_INLINE bool VpcController::accept(const std::vector<ArmMeasurement>& m,
                                       double t,
                                       StepResult& res) {
-  const auto task_of = [this](Index a) -> const ArmTask& { return problem_->task(a); };
-  const bool real = problem_->options().depth == DepthPolicy::Real;
-  if (!detail::measurement_valid("[vpc] VpcController::step: ", problem_->arms(), task_of, real, m,
-                                 t, &res.message, true) ||
-      !bring_forward(m, t, res.message)) {
+  if (!tracker_.prepare(*problem_, m, t, res)) {
     res.status = StepStatus::InvalidInput;
     have_plan_ = false;
-    expected_valid_ = false;
-    vision_.clear_holds();
     return false;
   }
-  const double dt = problem_->options().dt;
-  const bool follows =
-      expected_valid_ && std::abs(t - expected_t_ - dt) <= detail::kNextStepPeriods * dt;
-  for (std::size_t a = 0; a < m.size(); ++a) {
-    const ArmTask& task = problem_->task(static_cast<Index>(a));
-    q_[a] = m[a].q;
-    const VecX* predicted = follows && trusted_[a] != 0 ? &expected_[a] : nullptr;
-    const detail::Sight sight =
-        vision_.fill(a, m[a], m[a].captured_at ? late_[a] : m[a].s, predicted,
-                     options_.outlier_gate, options_.outlier_reacquire_periods,
-                     options_.max_lost_periods, s_[a], res.predicted_points, res.outliers);
-    if (sight != detail::Sight::Held) continue;
-    ++res.held_arms;
-    res.held[a] = true;
-    s_[a] = task.s_star;  // no image error: the solver leaves the arm where it is
-  }
-  if (res.held_arms > 0 && have_plan_) vision_.hold(*problem_, plan_);
-  problem_->set_state(q_, s_, z_, t);
+  if (res.held_arms > 0 && have_plan_) tracker_.vision().hold(*problem_, plan_);
+  problem_->set_state(tracker_.q(), tracker_.s(), tracker_.z(), t);
   problem_->set_terminal_active(true);
-  estimate_target_motion(t);
+  tracker_.estimate_motion(*problem_, t);
   try {
     if (problem_->state_inside(options_.feasibility_tolerance, &res.message)) return true;
     res.status = StepStatus::StateInfeasible;
@@ -180,70 +144,8 @@ VPC_INLINE bool VpcController::accept(const std::vector<ArmMeasurement>& m,
         .append(e.what());
   }
   have_plan_ = false;
-  expected_valid_ = false;
+  tracker_.forget_expected();
   return false;
-}
-
-VPC_INLINE bool VpcController::bring_forward(const std::vector<ArmMeasurement>& m,
-                                             double t,
-                                             std::string& why) {
-  const bool real = problem_->options().depth == DepthPolicy::Real;
-  const double dt = problem_->options().dt;
-  for (std::size_t a = 0; a < m.size(); ++a) {
-    const ArmTask& task = problem_->task(static_cast<Index>(a));
-    for (Index i = 0; i < z_[a].size(); ++i) {
-      z_[a](i) = !real ? task.z_star(i) : detail::point_seen(m[a], i) ? m[a].z(i) : z_[a](i);
-    }
-    if (!m[a].captured_at) continue;
-    const double tc = *m[a].captured_at;
-    late_[a] = m[a].s;
-    if (std::isfinite(tc) && tc <= t &&
-        (tc >= t - detail::kSameInstantPeriods * dt ||
-         history_[a]->advance(late_[a], m[a].seen, z_[a], task.s_star, tc, t, dt))) {
-      continue;
-    }
-    why = "[vpc] VpcController::step: arm " + std::to_string(a + 1) +
-          ": captured_at = " + detail::to_text(tc) +
-          " s; expected a finite time <= t = " + detail::to_text(t) + " s, within the " +
-          std::to_string(detail::CommandHistory::kPeriods) +
-          " periods of commands kept since the last invalid step";
-    return false;
-  }
-  return true;
-}
-
-VPC_INLINE void VpcController::estimate_target_motion(double t) {
-  if (!options_.target_motion) return;
-  const double dt = problem_->options().dt;
-  const bool follows =
-      expected_valid_ && std::abs(t - expected_t_ - dt) <= detail::kNextStepPeriods * dt;
-  for (Index a = 0; a < problem_->arms(); ++a) {
-    const std::size_t k = static_cast<std::size_t>(a);
-    drift_[k] = problem_->feature_drift(a);
-    if (follows && fresh_[k] == 0 && !vision_.held(k)) {
-      drift_[k] += (options_.target_motion->gain / dt) * (s_[k] - expected_[k]);
-    } else {
-      drift_[k].setZero();
-    }
-    problem_->set_feature_drift(a, drift_[k]);
-  }
-  expected_valid_ = false;
-}
-
-VPC_INLINE void VpcController::expect_next(const StepResult& res, double t) {
-  try {
-    problem_->evaluate(res.plan, false);
-    for (Index a = 0; a < problem_->arms(); ++a) {
-      const std::size_t k = static_cast<std::size_t>(a);
-      if (vision_.held(k)) continue;
-      expected_[k] = problem_->predicted_features(a).head(problem_->task(a).s_star.size());
-      trusted_[k] = 1;
-    }
-    expected_t_ = t;
-    expected_valid_ = true;
-  } catch (const std::exception&) {
-    expected_valid_ = false;
-  }
 }
 
 VPC_INLINE bool VpcController::start_point(VecX& x) {
@@ -277,8 +179,9 @@ VPC_INLINE bool VpcController::start_point(VecX& x) {
 VPC_INLINE void VpcController::cold_start(VecX& x) {
   if (options_.strategy.cold_start != ColdStart::ResolvedRate) return;
   for (std::size_t k = 0; k < cold_.size(); ++k) cold_[k] = warm_arm(k) ? 0 : 1;
-  solver_->counters().resolved_rate_starts += detail::resolved_rate_start(
-      *problem_, rates_, q_, s_, z_, cold_, options_.feasibility_tolerance, candidate_, x);
+  solver_->counters().resolved_rate_starts +=
+      detail::resolved_rate_start(*problem_, rates_, tracker_.q(), tracker_.s(), tracker_.z(),
+                                  cold_, options_.feasibility_tolerance, candidate_, x);
 }
 
 VPC_INLINE VpcController::Candidate VpcController::solve(bool warm, detail::StepBudget& budget) {
@@ -340,7 +243,7 @@ VPC_INLINE void VpcController::choose_command(const Candidate& c, StepResult& re
     res.source = CommandSource::Solution;
     plan_ = x_;
     have_plan_ = true;
-    std::fill(fresh_.begin(), fresh_.end(), 0);
+    tracker_.plan_made();
     // Where a solve with the arm-arm rows ends with one near active, the arms solved alone at
     // the next step would cross it; a split solution may have one near active and the next
     // split solve still succeed: no hold then.
@@ -437,11 +340,14 @@ VPC_INLINE void VpcController::escape() {
 
 VPC_INLINE void VpcController::watch_stall(StepResult& res) {
   if (!options_.stall_escape) return;
-  const bool pressed = res.held_arms == 0 && res.source != CommandSource::Zero && expected_valid_ &&
+  const bool pressed = res.held_arms == 0 && res.source != CommandSource::Zero &&
+                       tracker_.expected_valid() &&
                        detail::pressed(*problem_, problem_->evaluate(res.plan, false));
-  if (stall_.update(detail::image_error(*problem_, s_), pressed, *options_.stall_escape)) {
+  if (stall_.update(detail::image_error(*problem_, tracker_.s()), pressed,
+                    *options_.stall_escape)) {
     ++solver_->counters().stalls;
-    yielding_ = detail::nearest_goal_arm(*problem_, s_, problem_->evaluate(res.plan, false));
+    yielding_ =
+        detail::nearest_goal_arm(*problem_, tracker_.s(), problem_->evaluate(res.plan, false));
   }
   res.stuck = stall_.escaping();
 }
