@@ -139,9 +139,10 @@ class VpcController {
   void step(const std::vector<ArmMeasurement>& measurements, double t, StepResult& res);
 
  private:
-  // A solved point (x_) re-checked, whether the terminal rows were dropped to reach it, and what
-  // the solver said.
+  // A solved point, re-checked, whether the terminal rows were dropped to reach it, and what the
+  // solver said.
   struct Candidate {
+    VecX* x = nullptr;  // the point: x_, or x2_ for the solve without the terminal rows
     detail::SolveAttempt attempt;
     detail::Recheck check;
     bool terminal_dropped = false;
@@ -167,11 +168,12 @@ class VpcController {
     return have_plan_ && options_.strategy.warm_start != WarmStart::None && !tracker_.fresh(k);
   }
 
-  // Solves from x0_ into x_ and re-checks; where the terminal constraint may be out of reach of
-  // the horizon, solves again without it, so that the arms still make safe progress.
+  // Solves from x0_ (into x_) and re-checks; where the terminal constraint may be out of reach of
+  // the horizon, solves again without it (into x2_), so that the arms still make safe progress.
+  // The candidate returned carries the point it chose.
   Candidate solve(bool warm, detail::StepBudget& budget);
 
-  // The status and command of the step from the candidate at x_: the solution if it meets every
+  // The status and command of the step from the candidate at c.x: the solution if it meets every
   // row, else the rest of the last feasible plan if that still does, else zero.
   void choose_command(const Candidate& c, StepResult& res);
 
@@ -197,7 +199,8 @@ class VpcController {
   ControllerOptions options_;
   std::unique_ptr<detail::StepSolver> solver_;
   Index n_;
-  VecX x_, x0_, x2_;  // the solver's point, the start, the start of the terminal-free solve
+  VecX x_, x0_, x2_;  // the solvers' points (work space): the solve, its start, the solve without
+                      // the terminal rows (Candidate::x)
   VecX plan_;         // the last feasible plan
   VecX candidate_;    // the unshifted start, the cold start, the fallback (work space)
   bool have_plan_ = false;

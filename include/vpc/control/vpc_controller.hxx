@@ -89,8 +89,8 @@ VPC_INLINE void VpcController::step(const std::vector<ArmMeasurement>& measureme
     if (res.held_arms > 0) tracker_.vision().hold(*problem_, x0_);
     Candidate c = solve(warm, budget);
     if (res.held_arms > 0) {
-      tracker_.vision().hold(*problem_, x_);
-      c.check = detail::recheck(*problem_, x_);
+      tracker_.vision().hold(*problem_, *c.x);
+      c.check = detail::recheck(*problem_, *c.x);
     }
     choose_command(c, res);
     if (res.held_arms > 0) tracker_.vision().report(options_.max_lost_periods, res);
@@ -187,6 +187,7 @@ VPC_INLINE void VpcController::cold_start(VecX& x) {
 VPC_INLINE VpcController::Candidate VpcController::solve(bool warm, detail::StepBudget& budget) {
   const double tol = options_.feasibility_tolerance;
   Candidate c;
+  c.x = &x_;
   x_ = x0_;
   c.attempt = solver_->solve(x_, warm, hint_, budget);
   c.check = detail::recheck(*problem_, x_);
@@ -197,6 +198,7 @@ VPC_INLINE VpcController::Candidate VpcController::solve(bool warm, detail::Step
   }
   problem_->set_terminal_active(false);
   Candidate d;
+  d.x = &x2_;
   d.terminal_dropped = true;
   x2_ = c.check.violation.value <= tol ? x_ : x0_;
   d.attempt = solver_->solve(x2_, warm, hint_, budget);
@@ -204,10 +206,7 @@ VPC_INLINE VpcController::Candidate VpcController::solve(bool warm, detail::Step
   problem_->set_terminal_active(true);
   d.attempt.outcome.evaluations += c.attempt.outcome.evaluations;
   if (d.check.violation.value <= tol || d.check.violation.value < c.check.violation.value) {
-    x_ = x2_;
-    d.check =
-        detail::recheck(*problem_, x_);  // the terminal violation, with the terminal rows back on
-    d.terminal_dropped = true;
+    d.check = detail::recheck(*problem_, x2_);  // the terminal violation, its rows back on
     return d;
   }
   c.terminal_dropped = true;
@@ -225,7 +224,7 @@ VPC_INLINE void VpcController::choose_command(const Candidate& c, StepResult& re
   res.terminal_violation = c.check.terminal;
   double cost = std::numeric_limits<double>::infinity();
   try {
-    cost = problem_->evaluate(x_, false).cost;
+    cost = problem_->evaluate(*c.x, false).cost;
   } catch (const std::exception&) {
   }
   res.cost = cost;
@@ -241,7 +240,7 @@ VPC_INLINE void VpcController::choose_command(const Candidate& c, StepResult& re
   const double last_cost = std::exchange(last_cost_, kNoCost);
   if (feasible) {
     res.source = CommandSource::Solution;
-    plan_ = x_;
+    plan_ = *c.x;
     have_plan_ = true;
     tracker_.plan_made();
     // Where a solve with the arm-arm rows ends with one near active, the arms solved alone at
@@ -250,7 +249,7 @@ VPC_INLINE void VpcController::choose_command(const Candidate& c, StepResult& re
     res.coupled = hint_.coupled =
         solver_->splittable() && c.attempt.route != detail::SolveRoute::Apart &&
         options_.strategy.screening &&
-        detail::coupling_near_active(*problem_, problem_->evaluate(x_, false),
+        detail::coupling_near_active(*problem_, problem_->evaluate(*c.x, false),
                                      options_.strategy.screening->margin);
     // With the arms in turn, a plan whose cost barely fell, or one near the other arm with an
     // arm idle at its goal (which its own solve never moves out of the way), stalled. A whole
@@ -261,7 +260,7 @@ VPC_INLINE void VpcController::choose_command(const Candidate& c, StepResult& re
     res.stalled = hint_.stalled =
         solver_->in_turn() &&
         ((whole ? fell && std::isfinite(last_cost) : !fell) ||
-         (res.coupled && detail::one_arm_idle(problem_->evaluate(x_, false))));
+         (res.coupled && detail::one_arm_idle(problem_->evaluate(*c.x, false))));
     last_cost_ = cost;
     if (cut) {  // the route stays as the last uncut step judged it, against that step's cost
       res.stalled = hint_.stalled = judged.stalled;
