@@ -22,6 +22,12 @@ inline constexpr double kPressedTolerance = 1e-3;
 /// error no longer falls only because it is at rounding level.
 inline constexpr double kStallFloor = 1e-14;
 
+/// Whether row r of e is pressed: its scaled value is at least -kPressedTolerance.
+VPC_INLINE bool row_pressed(const VpcProblem& p, const Evaluation& e, Index r);
+
+/// Arm a's image error in the measured features s: |s_a - s*_a|^2.
+VPC_INLINE double arm_image_error(const VpcProblem& p, const std::vector<VecX>& s, Index a);
+
 /// Whether a joint-limit or distance row of e (eq. 14, 16) is pressed (kPressedTolerance).
 VPC_INLINE bool pressed(const VpcProblem& p, const Evaluation& e);
 

@@ -33,21 +33,27 @@ VPC_INLINE bool StallWatch::update(double error, bool is_pressed, const StallEsc
   return true;
 }
 
+VPC_INLINE bool row_pressed(const VpcProblem& p, const Evaluation& e, Index r) {
+  return !(p.row(r).scale * e.c(r) < -kPressedTolerance);
+}
+
+VPC_INLINE double arm_image_error(const VpcProblem& p, const std::vector<VecX>& s, Index a) {
+  return (s[static_cast<std::size_t>(a)] - p.task(a).s_star).squaredNorm();
+}
+
 VPC_INLINE bool pressed(const VpcProblem& p, const Evaluation& e) {
   for (Index r = 0; r < p.rows(); ++r) {
     const RowInfo& info = p.row(r);
     const bool bounding = info.kind == RowKind::JointUpper || info.kind == RowKind::JointLower ||
                           info.kind == RowKind::Distance;
-    if (bounding && !(info.scale * e.c(r) < -kPressedTolerance)) return true;
+    if (bounding && row_pressed(p, e, r)) return true;
   }
   return false;
 }
 
 VPC_INLINE double image_error(const VpcProblem& p, const std::vector<VecX>& s) {
   double error = 0.0;
-  for (Index a = 0; a < p.arms(); ++a) {
-    error += (s[static_cast<std::size_t>(a)] - p.task(a).s_star).squaredNorm();
-  }
+  for (Index a = 0; a < p.arms(); ++a) error += arm_image_error(p, s, a);
   return error;
 }
 
@@ -57,14 +63,13 @@ VPC_INLINE Index nearest_goal_arm(const VpcProblem& p,
   bool arms_pressed = false;
   for (Index r = 0; r < p.rows() && !arms_pressed; ++r) {
     const RowInfo& info = p.row(r);
-    arms_pressed = info.kind == RowKind::Distance && info.arm < 0 &&
-                   !(info.scale * e.c(r) < -kPressedTolerance);
+    arms_pressed = info.kind == RowKind::Distance && info.arm < 0 && row_pressed(p, e, r);
   }
   if (p.arms() < 2 || !arms_pressed) return -1;
   Index nearest = 0;
   double least = std::numeric_limits<double>::infinity();
   for (Index a = 0; a < p.arms(); ++a) {
-    const double error = (s[static_cast<std::size_t>(a)] - p.task(a).s_star).squaredNorm();
+    const double error = arm_image_error(p, s, a);
     if (error < least) {
       least = error;
       nearest = a;
