@@ -15,7 +15,18 @@ option(VPC_UNITY_BUILD "One translation unit each for vpc_tests, vpc_tests_alloc
 # build on all cores at once.
 set(VPC_UNITY_BATCH_SIZE 8 CACHE STRING "Files per unity batch of vpc_tests (0: all in one)")
 # vpc_tests_alloc counts the heap allocations of a step (tests/support/allocation_counter.hpp).
-option(VPC_ALLOCATION_TESTS "Build and run the allocation-counting tests (vpc_tests_alloc)" ON)
+# Its counter interposes malloc, as a sanitizer's runtime does: not in a sanitizer build.
+if(VPC_SANITIZE)
+  set(_vpc_alloc_default OFF)
+else()
+  set(_vpc_alloc_default ON)
+endif()
+option(VPC_ALLOCATION_TESTS "Build and run the allocation-counting tests (vpc_tests_alloc)"
+       ${_vpc_alloc_default})
+if(VPC_SANITIZE AND VPC_ALLOCATION_TESTS)
+  message(FATAL_ERROR "VPC_ALLOCATION_TESTS = ON with VPC_SANITIZE = ON; expected OFF: the "
+                      "allocation counter and the sanitizer's runtime both interpose malloc")
+endif()
 
 if(PROJECT_IS_TOP_LEVEL)
   set(CMAKE_EXPORT_COMPILE_COMMANDS ON)

@@ -9,8 +9,9 @@ include(GoogleTest)
 # vpc_add_tests(<files...>) puts each file into one of two shared GoogleTest executables:
 #   vpc_tests        the files that do not count heap allocations;
 #   vpc_tests_alloc  the files that include "support/allocation_counter.hpp" (CMake reads the
-#                    file when it configures): that header replaces the global operator new and
-#                    configures Eigen, so these files never share an executable with the others.
+#                    file when it configures): they link support/allocation_counter.cpp, which
+#                    interposes the C allocator to count every heap allocation, so these files
+#                    never share an executable with the others.
 # With VPC_UNITY_BUILD=ON (the default) they are unity-built: vpc_tests in batches of
 # VPC_UNITY_BATCH_SIZE files, vpc_tests_alloc as one translation unit. Why: GCC spends 3-4 s on
 # the headers of Eigen, FCL and the vpc declarations in every translation unit; a batch pays
@@ -28,15 +29,19 @@ include(GoogleTest)
 # a file that needs other libraries or must not share the scope of the others.
 #
 # The executables link vpc::compiled (cmake/vpc_compiled.cmake): the library's definitions are
-# compiled once, not in every test's translation unit. The allocation-counting files link
-# vpc_compiled_alloc instead: the same definitions compiled with their Eigen configuration
-# (support/eigen_alloc_config.hpp, force-included in both), which must be the same in every unit.
-# The header-only build is under test in install_consumer (tests/install/).
+# compiled once, not in every test's translation unit. The header-only build is under test in
+# install_consumer (tests/install/).
+#
+# The tests' own code is compiled at -O1 in a Release build: the library under test is
+# vpc_compiled, at the build's -O3, and the tests' assertions and set-up need no more; it saves a
+# fifth of their compile time. At -O1, GCC 12 reports a maybe-uninitialized value inside Eigen's
+# DenseStorage that -O2 and -O3 do not: a false positive, so the warning is off in these units.
 #
 # Either way every TEST is one ctest test named Suite.Name (gtest_discover_tests); select them
 # with `ctest -R <regex>`.
 function(vpc_test_target name library)
   target_link_libraries(${name} PRIVATE ${library} vpc_warnings GTest::gtest_main)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1 -Wno-maybe-uninitialized>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE VPC_MODELS_DIR="${VPC_MODELS_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
@@ -47,10 +52,12 @@ function(vpc_add_test name)
   vpc_test_target(${name} vpc::compiled)
 endfunction()
 
-# The same for the allocation-counting files, on vpc_compiled_alloc.
+# The same for the allocation-counting files, with the counter.
 function(vpc_add_alloc_test name)
-  add_executable(${name} ${ARGN})
-  vpc_test_target(${name} vpc_compiled_alloc)
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  vpc_test_target(${name} vpc::compiled)
 endfunction()
 
 function(vpc_add_tests)
@@ -89,17 +96,6 @@ get_property(_sources GLOBAL PROPERTY VPC_ALLOC_TEST_SOURCES)
 if(NOT VPC_ALLOCATION_TESTS)
   set(_sources)
 endif()
-if(_sources)
-  # The library's definitions with the allocation tests' Eigen configuration, in the units of
-  # vpc_compiled (cmake/vpc_compiled.cmake).
-  add_library(vpc_compiled_alloc STATIC EXCLUDE_FROM_ALL ${VPC_COMPILED_SOURCES})
-  set_target_properties(vpc_compiled_alloc PROPERTIES UNITY_BUILD OFF)
-  target_compile_definitions(vpc_compiled_alloc PUBLIC VPC_COMPILED)
-  target_compile_options(vpc_compiled_alloc
-                         PUBLIC -include ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_alloc_config.hpp)
-  target_include_directories(vpc_compiled_alloc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vpc_compiled_alloc PUBLIC vpc::vpc PRIVATE vpc_warnings)
-endif()
 if(_sources AND VPC_UNITY_BUILD)
   vpc_add_alloc_test(vpc_tests_alloc ${_sources})
   set_target_properties(vpc_tests_alloc PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
@@ -123,7 +119,7 @@ endif()
 # alone fails the build and this test. Never unity-built, whatever CMAKE_UNITY_BUILD says: each
 # header needs a translation unit of its own.
 # The headers are compiled with VPC_COMPILED, declarations only (2 s a header instead of up to
-# 25 s): their definitions (.hxx) are compiled by vpc_compiled and vpc_compiled_alloc, and
+# 25 s): their definitions (.hxx) are compiled by vpc_compiled, and
 # header-only, all of them together, by install_consumer.
 file(GLOB_RECURSE _vpc_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/vpc/*.hpp)

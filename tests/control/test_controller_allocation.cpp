@@ -1,38 +1,56 @@
-// After the first step, a step writes into the caller's StepResult without any allocation in
-// vpc: no operator new, no Eigen heap allocation (EIGEN_RUNTIME_NO_MALLOC makes one throw inside
-// the callbacks, which would show as a callback error). NLopt's C core allocates its own work
-// arrays with malloc, which this counter does not see (docs/benchmarks.md). The counter,
-// support/allocation_counter.hpp, puts this file into vpc_tests_alloc (tests/CMakeLists.txt).
-
-// clang-format off
-#include "support/allocation_counter.hpp"  // first: it configures Eigen
-// clang-format on
+// After the first step, a step writes into the caller's StepResult without any heap allocation:
+// none in vpc, in Eigen, in FCL or in the C++ library. NLopt's C core allocates its own work
+// arrays per run; the counter (support/allocation_counter.hpp, which puts this file into
+// vpc_tests_alloc) counts those apart.
 
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlopt.h>
 
 #include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
+#include "support/allocation_counter.hpp"
 #include "support/controller_setup.hpp"
 #include "support/pr2_setup.hpp"
 
 namespace {
 
 using vpc::test::capped;
+using vpc::test::count_allocations;
+using vpc::test::nlopt_allocations;
 using vpc::test::rate_options;
 using vpc::test::screened_options;
 using vpc::test::TwoPr2Arms;
 
-// The Eigen configuration reaches the library's own code (vpc_compiled_alloc): an Eigen heap
-// allocation in a function compiled there (paper_to_urdf() returns a new vector) is refused
-// while allocations are counted, as in this file's own code. A library compiled without it would
-// allocate through malloc, unseen.
-TEST(ControllerAllocation, EigenRefusesTheLibrarysAllocationsToo) {
+std::vector<double> g_kept;  // filled inside a count: an allocation no optimiser removes
+
+// The counter sees an allocation in the library's compiled code (paper_to_urdf() returns a new
+// vector), and one of the C++ library.
+TEST(ControllerAllocation, TheCounterSeesTheLibrarysAllocations) {
   const vpc::VecX q = vpc::pr2_paper_q_init();
-  EXPECT_THROW(count_allocations([&] { (void)vpc::paper_to_urdf(q); }), std::logic_error);
-  EXPECT_EQ(vpc::paper_to_urdf(q).size(), 14);  // allowed again after the count
+  EXPECT_EQ(count_allocations([&] { (void)vpc::paper_to_urdf(q); }), 1);
+  EXPECT_EQ(count_allocations([] { g_kept.assign(5, 1.0); }), 1);
+  EXPECT_EQ(count_allocations([] {}), 0);
+}
+
+// NLopt's own allocations, made by its SLSQP for every run, are counted apart: a run of
+// min (x - 1)^2 allocates in NLopt only.
+TEST(ControllerAllocation, NLoptsOwnAllocationsAreCountedApart) {
+  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, 1);
+  ASSERT_NE(opt, nullptr);
+  const auto f = [](unsigned, const double* x, double* g, void*) {
+    if (g != nullptr) g[0] = 2 * (x[0] - 1);
+    return (x[0] - 1) * (x[0] - 1);
+  };
+  ASSERT_EQ(nlopt_set_min_objective(opt, f, nullptr), NLOPT_SUCCESS);
+  ASSERT_EQ(nlopt_set_maxeval(opt, 20), NLOPT_SUCCESS);
+  double x = 3, value = 0;
+  EXPECT_EQ(count_allocations([&] { (void)nlopt_optimize(opt, &x, &value); }), 0);
+  EXPECT_GT(nlopt_allocations(), 0);
+  EXPECT_NEAR(x, 1, 1e-6);  // it ran
+  nlopt_destroy(opt);
 }
 
 // Every row given to the solver, and the §5.2-5.5 setting: screening, the box rows left out, the

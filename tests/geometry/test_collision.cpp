@@ -2,16 +2,10 @@
 // against finite differences of FK + distance (random, nearly parallel and nearly touching links,
 // every obstacle shape, moving obstacles), several arms, and no allocation in compute().
 
-// clang-format off
-#include "support/allocation_counter.hpp"  // first: it configures Eigen
-// clang-format on
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -20,6 +14,7 @@
 #include <vpc/constraints/collision.hpp>
 #include <vpc/kinematics/pr2_convention.hpp>
 
+#include "support/allocation_counter.hpp"
 #include "support/matrix_compare.hpp"
 #include "support/num_diff.hpp"
 #include "support/pr2_setup.hpp"
@@ -330,13 +325,7 @@ TEST(DistanceSet, ComputeDoesNotAllocate) {
   MatX J(set.size(), set.total_dof());
   const double* d_before = d.data();
   const double* J_before = J.data();
-  g_news = 0;
-  g_count_news = true;
-  Eigen::internal::set_is_malloc_allowed(false);
-  EXPECT_NO_THROW(set.compute(data, 0.3, d, J));
-  Eigen::internal::set_is_malloc_allowed(true);
-  g_count_news = false;
-  EXPECT_EQ(g_news.load(), 0);
+  EXPECT_EQ(vpc::test::count_allocations([&] { set.compute(data, 0.3, d, J); }), 0);
   EXPECT_EQ(d.data(), d_before);
   EXPECT_EQ(J.data(), J_before);
   EXPECT_TRUE(d.allFinite());

@@ -2,16 +2,10 @@
 // ground-truth simulator, order of accuracy of the local models, exact sensitivities against
 // central differences, error handling, and no allocation in predict().
 
-// clang-format off
-#include "support/allocation_counter.hpp"  // first: it configures Eigen
-// clang-format on
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -21,6 +15,7 @@
 #include <vpc/prediction/feature_predictor.hpp>
 #include <vpc/simulation/simulator.hpp>
 
+#include "support/allocation_counter.hpp"
 #include "support/matrix_compare.hpp"
 #include "support/num_diff.hpp"
 #include "support/pr2_setup.hpp"
@@ -502,13 +497,9 @@ TEST(FeaturePredictor, PredictDoesNotAllocate) {
       for (bool sens : {false, true}) {
         SCOPED_TRACE(name(m, d) + (sens ? " with sensitivities" : ""));
         const auto* data_before = pred.jacobian().data();
-        g_news = 0;
-        g_count_news = true;
-        Eigen::internal::set_is_malloc_allowed(false);
-        EXPECT_NO_THROW(pred.predict(m, d, sc.s0, sc.z0, sc.z_star, sc.q0, sc.dq, 0.05, sens));
-        Eigen::internal::set_is_malloc_allowed(true);
-        g_count_news = false;
-        EXPECT_EQ(g_news.load(), 0);
+        const long allocations = vpc::test::count_allocations(
+            [&] { (void)pred.predict(m, d, sc.s0, sc.z0, sc.z_star, sc.q0, sc.dq, 0.05, sens); });
+        EXPECT_EQ(allocations, 0);
         EXPECT_EQ(pred.jacobian().data(), data_before);
       }
     }

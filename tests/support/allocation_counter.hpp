@@ -1,51 +1,34 @@
 /// @file
-/// @brief Makes heap allocations observable in one test executable: Eigen's own allocations
-/// (EIGEN_RUNTIME_NO_MALLOC, with eigen_assert throwing) and every global operator new while
-/// g_count_news is set, and count_allocations(), which counts them over one call. Include it first,
-/// before any Eigen header, in exactly one file of a test; the Eigen configuration
-/// (support/eigen_alloc_config.hpp) reaches the library through vpc_compiled_alloc.
+/// @brief Counts the heap allocations made during one call: count_allocations(f). The test
+/// executable that links support/allocation_counter.cpp (vpc_tests_alloc, tests/CMakeLists.txt)
+/// interposes the C allocator (malloc, calloc, realloc and the aligned ones), which every heap
+/// allocation of the program reaches: operator new, Eigen's aligned_malloc, the C libraries. Each
+/// call is counted while counting is on, except those made by NLopt's own code, which allocates
+/// its work arrays per run (docs/design.md); those are counted apart, in nlopt_allocations().
 #pragma once
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+namespace vpc::test {
 
-#include <Eigen/Core>
+/// Starts counting, from zero. Allocations made by NLopt's shared library are counted apart.
+void start_counting_allocations();
 
-#include "support/eigen_alloc_config.hpp"  // also force-included by tests/CMakeLists.txt
+/// Stops counting. @return the allocations counted since start_counting_allocations(), NLopt's
+/// own left out.
+long stop_counting_allocations();
 
-namespace {
-std::atomic<bool> g_count_news{false};  ///< count operator new calls while true.
-std::atomic<long> g_news{0};            ///< operator new calls counted.
+/// @return the allocations made by NLopt's own code during the last count (not in its result).
+long nlopt_allocations();
 
-/// @brief Calls f() with every operator new counted and Eigen's heap allocations refused (one
-/// throws std::logic_error through eigen_assert); both end when f returns or throws.
-/// @return the operator new calls made during f().
+/// @brief Calls f() with every heap allocation counted; counting ends when f returns or throws.
+/// @return the allocations made during f(), NLopt's own left out.
 template <typename F>
 long count_allocations(F&& f) {
-  struct Counting {
-    Counting() {
-      g_news = 0;
-      Eigen::internal::set_is_malloc_allowed(false);
-      g_count_news = true;
-    }
-    ~Counting() {
-      g_count_news = false;
-      Eigen::internal::set_is_malloc_allowed(true);
-    }
-    Counting(const Counting&) = delete;
-    Counting& operator=(const Counting&) = delete;
-  } counting;
+  struct StopOnExit {  // also when f throws; stopping twice gives the same count
+    ~StopOnExit() { (void)stop_counting_allocations(); }
+  } stop;
+  start_counting_allocations();
   f();
-  return g_news.load();
+  return stop_counting_allocations();
 }
-}  // namespace
 
-void* operator new(std::size_t size) {
-  if (g_count_news.load(std::memory_order_relaxed)) g_news.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-// Out of line, so that GCC does not see free() meet a new-expression (-Wmismatched-new-delete).
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+}  // namespace vpc::test
