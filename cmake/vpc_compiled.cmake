@@ -46,9 +46,6 @@ else()
     endif()
   endforeach()
 endif()
-# VPC_COMPILED_SOURCES: the units, for a variant compiled with other flags (tests/CMakeLists.txt:
-# the allocation tests' Eigen configuration).
-set(VPC_COMPILED_SOURCES ${_vpc_units})
 add_library(vpc_compiled STATIC EXCLUDE_FROM_ALL ${_vpc_units})
 set_target_properties(vpc_compiled PROPERTIES UNITY_BUILD OFF)
 add_library(vpc::compiled ALIAS vpc_compiled)

@@ -141,7 +141,13 @@ function(vpc_header_objects target definition)
   set_target_properties(${target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                                              CXX_EXTENSIONS OFF UNITY_BUILD OFF)
 endfunction()
-vpc_header_objects(vpc_headers_cxx17 VPC_COMPILED ${_vpc_headers})
+# The headers of vpc_headers_without_urdfdom (below) are compiled there only, the stronger check.
+set(_vpc_headers_without_urdfdom
+    vpc/parsers/urdf.hpp vpc/kinematics/camera_axes.hpp vpc/kinematics/arm_kinematics.hpp
+    vpc/problem/vpc_problem.hpp vpc/control/vpc_controller.hpp)
+set(_vpc_headers_cxx17 ${_vpc_headers})
+list(REMOVE_ITEM _vpc_headers_cxx17 ${_vpc_headers_without_urdfdom})
+vpc_header_objects(vpc_headers_cxx17 VPC_COMPILED ${_vpc_headers_cxx17})
 # The controller's options, StepResult and the solver's types compile without NLopt: nlopt.h's
 # include guard is defined, so that an #include <nlopt.h> brings nothing and any use of it fails.
 # Header-only, as a user includes them.
@@ -154,8 +160,7 @@ vpc_header_objects(vpc_headers_without_nlopt NLOPT_H vpc/solver/solver_types.hpp
 vpc_header_objects(
   vpc_headers_without_urdfdom
   "VPC_COMPILED;URDF_PARSER_URDF_PARSER_H;URDF_INTERFACE_MODEL_H;TINYXML2_INCLUDED;AI_ASSIMP_HPP_INC"
-  vpc/parsers/urdf.hpp vpc/kinematics/camera_axes.hpp vpc/kinematics/arm_kinematics.hpp
-  vpc/problem/vpc_problem.hpp vpc/control/vpc_controller.hpp)
+  ${_vpc_headers_without_urdfdom})
 add_test(NAME headers_compile_alone
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --parallel 2 --target
                  vpc_headers_cxx17 vpc_headers_without_nlopt vpc_headers_without_urdfdom)
