@@ -35,6 +35,8 @@ struct CodeRange {
 };
 CodeRange g_nlopt_code;
 
+/// dl_iterate_phdr()'s callback: if an executable segment of this object holds the address in
+/// data->begin, writes that segment into *data and ends the walk (1; -1 for the executable itself).
 int find_segment(dl_phdr_info* info, std::size_t, void* data) {
   auto* range = static_cast<CodeRange*>(data);
   const auto target = range->begin;  // the address looked for, on entry
