@@ -6,6 +6,7 @@
 // Usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] [--duration T]
 //                     [--deadline S] [--faults] [--set faults.KEY=VALUE ...] [--only I]
 //                     [--model URDF] [--target-motion | --static-model] [--arms MODE]
+//                     [--depth desired|real] [--control-horizon N]
 //                     [--wall-clock] [--quiet]
 //        vpc_campaign --merge DIR1 DIR2 ... [--out DIR] [--quiet]
 // Writes DIR/campaign.json, DIR/runs.csv and DIR/targets.csv for scenarios 0 .. N-1 (or A .. B-1).
@@ -58,7 +59,8 @@ struct CliOptions : vc::CampaignCommand {
 constexpr const char* kUsage =
     "usage: vpc_campaign [--n N] [--seed-range A:B] [--seed S] [--jobs J] [--out DIR] "
     "[--duration T] [--deadline S] [--faults] [--set faults.KEY=VALUE] [--only I] "
-    "[--model URDF] [--target-motion | --static-model] [--arms MODE] [--wall-clock] [--quiet]; or: "
+    "[--model URDF] [--target-motion | --static-model] [--arms MODE] [--depth desired|real] "
+    "[--control-horizon N] [--wall-clock] [--quiet]; or: "
     "vpc_campaign "
     "--merge DIR... [--out DIR] [--quiet]";
 
@@ -79,6 +81,8 @@ constexpr const char* kHelp =
     "  --target-motion    the controller estimates each target's own motion\n"
     "  --static-model     the controller takes every target as static (the default)\n"
     "  --arms MODE        how the arms are split: in_turn (the default), while_apart or never\n"
+    "  --depth D          the predictor's depth: real (measured, the default) or desired (z*)\n"
+    "  --control-horizon N  the free inputs, 0 (every input) .. 5 (3)\n"
     "  --wall-clock       the deadline on the steady clock, as on a robot (default: the thread's\n"
     "                     CPU time, so that the machine's load cuts no step)\n"
     "  --quiet            no line per run\n"
@@ -167,7 +171,7 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
     const bool takes_value = a == "--n" || a == "--seed" || a == "--jobs" || a == "--out" ||
                              a == "--duration" || a == "--only" || a == "--model" ||
                              a == "--deadline" || a == "--seed-range" || a == "--set" ||
-                             a == "--arms";
+                             a == "--arms" || a == "--depth" || a == "--control-horizon";
     if (!takes_value) return fail("unknown option '" + a + "'");
     if (i + 1 >= args.size()) return fail(a + " needs a value");
     const std::string& v = args[++i];
@@ -203,6 +207,18 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
       const std::optional<vpc::ArmSplit> split = vpc::app::arms_from_name(v);
       if (!split) return fail("--arms: expected in_turn, while_apart or never, got '" + v + "'");
       o->run.controller.strategy.arms = *split;
+    } else if (a == "--depth") {
+      if (v != "real" && v != "desired") {
+        return fail("--depth: expected real or desired, got '" + v + "'");
+      }
+      o->run.vpc.depth = v == "real" ? vpc::DepthPolicy::Real : vpc::DepthPolicy::Desired;
+    } else if (a == "--control-horizon") {
+      const std::optional<long long> k = parse_integer(v, 0, o->run.vpc.horizon);
+      if (!k) {
+        return fail("--control-horizon: expected an integer in [0, " +
+                    std::to_string(o->run.vpc.horizon) + "], got '" + v + "'");
+      }
+      o->run.vpc.control_horizon = static_cast<int>(*k);
     } else if (a == "--deadline") {
       const std::optional<double> d = parse_real(v);
       if (!d || !(*d > 0.0 && *d <= 60.0)) {

@@ -4,10 +4,13 @@
 // target to where a reference image has them (the paper's section 5.2, 5.3, 5.4 or 5.5 setup),
 // while the arms keep d >= 0.1 m from each other and from a branch, and every joint stays inside
 // its limits. Each period your robot gives its joint angles, your camera gives the corners in
-// pixels; they are converted to normalised coordinates through the camera intrinsics, vpc returns
-// joint velocities, and every status is handled. No vpc simulator is used: "your robot" and "your
-// camera" are the two small structs below (joints integrated from the commands, the corners
-// projected through pinhole intrinsics); replace them by your drivers.
+// pixels and their depths; the pixels are converted to normalised coordinates through the camera
+// intrinsics, vpc returns joint velocities, and every status is handled. (A camera that measures
+// no depth sets VpcOptions::depth = vpc::DepthPolicy::Desired: the target's z* stands in.) No vpc
+// simulator is used: "your robot" and "your camera" are the two small structs below (joints
+// integrated from the commands, the corners projected through pinhole intrinsics); replace them by
+// your drivers.
+//
 // Usage: 05_embed_in_your_loop [5.2|5.3|5.4|5.5] [models_dir] [--reproducible]
 // Prints the convergence time, the step times (median, slowest) and the constraint checks.
 // With --reproducible (as ctest runs it) the deadline is out of reach, so that the step budget
@@ -50,6 +53,16 @@ struct YourCamera {  // a 0.1 m square 1 m in front of the camera at the goal, s
       kCamera.project_to_pixels(now.base_T_tip.inverse() * corners[i], &px[i]);
     }
     return px;
+  }
+  // The depth of each corner: a depth camera's, or an estimate from the square's known side.
+  vpc::VecX depths(const vpc::VecX& q) const {
+    vpc::ArmData<double> now(arm);
+    vpc::forward_kinematics(arm, q, now);
+    vpc::VecX z(static_cast<vpc::Index>(corners.size()));
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      z(static_cast<vpc::Index>(i)) = (now.base_T_tip.inverse() * corners[i]).z();
+    }
+    return z;
   }
 };
 
@@ -121,6 +134,7 @@ int main(int argc, char** argv) {
     for (std::size_t a = 0; a < 2; ++a) {
       m[a].q = robot.q[a];
       m[a].s = normalised(cameras[a].pixels(robot.q[a]));
+      m[a].z = cameras[a].depths(robot.q[a]);
       error = std::max(error, (m[a].s - tasks[a].s_star).cwiseAbs().maxCoeff());
     }
     if (error <= 1e-4) {

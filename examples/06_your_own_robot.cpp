@@ -14,7 +14,7 @@
 //
 // Usage: 06_your_own_robot [URDF BASE_LINK CAMERA_LINK] [--package NAME=FOLDER]...
 //          [--camera-axes auto|optical|x-forward] [--separation M] [--pairs N] [--seed S]
-//          [--deadline S] [--min-converged N] [--depth desired|real]
+//          [--deadline S] [--min-converged N] [--depth desired|real] [--control-horizon N]
 //          [--collision-model capsules|mixed|paper-segments]
 // Without arguments: the project's models/ur5.urdf, base_link to camera_optical_frame.
 // Example, the public ROS description (its meshes named package://ur_description/...):
@@ -23,8 +23,10 @@
 // --deadline replaces the step's 20 ms deadline (ControllerOptions::max_time_s) and reads it on the
 // thread's CPU time (vpc::thread_cpu_seconds): a long one (1 s) makes every solve end on its
 // evaluation cap, so that the results do not depend on the machine or its load.
-// --depth real gives the controller the measured depth of each point (VpcOptions::depth =
-// DepthPolicy::Real; the simulator measures it exactly) instead of the target's desired depth.
+// --depth desired gives the controller the target's desired depth z* (VpcOptions::depth =
+// DepthPolicy::Desired) instead of each point's measured depth (the default; the simulator
+// measures it exactly). --control-horizon sets the free inputs (VpcOptions::control_horizon, 0 ..
+// 5, 0: every input; 3 by default).
 // --collision-model replaces the distance rows' shapes (VpcOptions::collision_model); the ground
 // truth stays the URDF's shapes.
 #include <algorithm>
@@ -53,6 +55,7 @@ struct Arguments {
   // The library's defaults unless the command line says otherwise.
   vpc::CollisionModel collision_model = vpc::VpcOptions{}.collision_model;
   vpc::DepthPolicy depth = vpc::VpcOptions{}.depth;
+  int control_horizon = vpc::VpcOptions{}.control_horizon;
   bool verbose = false;
 };
 
@@ -61,7 +64,7 @@ struct Arguments {
                "%s\nusage: 06_your_own_robot [URDF BASE_LINK CAMERA_LINK] [--package NAME=FOLDER]"
                "... [--camera-axes auto|optical|x-forward] [--separation M] [--pairs N] "
                "[--seed S] [--deadline S] [--min-converged N] [--depth desired|real] "
-               "[--collision-model capsules|mixed|paper-segments]\n",
+               "[--control-horizon N] [--collision-model capsules|mixed|paper-segments]\n",
                error.c_str());
   std::exit(64);
 }
@@ -128,6 +131,14 @@ Arguments parse(int argc, char** argv) {
         usage("--depth: expected desired or real, got " + depth);
       }
       a.depth = depth == "real" ? vpc::DepthPolicy::Real : vpc::DepthPolicy::Desired;
+    } else if (flag == "--control-horizon") {
+      const double nc = number(flag, value);
+      const int horizon = vpc::VpcOptions{}.horizon;
+      if (!(nc >= 0 && nc <= horizon) || nc != std::floor(nc)) {
+        usage("--control-horizon: expected an integer in [0, " + std::to_string(horizon) +
+              "], got " + value);
+      }
+      a.control_horizon = static_cast<int>(nc);
     } else if (flag == "--verbose") {
       a.verbose = std::string(value) == "1";
     } else if (flag == "--min-converged") {
@@ -341,6 +352,7 @@ int main(int argc, char** argv) {
   vpc::VpcOptions options;  // the defaults: fitted capsules, d_min 0.1 m, self-collision
   options.collision_model = args.collision_model;
   options.depth = args.depth;
+  options.control_horizon = args.control_horizon;
   vpc::ControllerOptions controller_options;
   if (args.deadline > 0) controller_options.max_time_s = args.deadline;
 

@@ -137,6 +137,11 @@ void read_config(const JsonDoc& d, CampaignConfig& c) {
   const std::optional<ArmSplit> split = app::arms_from_name(arms);
   if (!split) d.fail("arms", "'" + arms + "'; expected in_turn, while_apart or never");
   ro.controller.strategy.arms = *split;
+  const std::string depth = d.as<std::string>("depth", "real or desired");
+  if (depth != "real" && depth != "desired")
+    d.fail("depth", "'" + depth + "'; expected real or desired");
+  ro.vpc.depth = depth == "real" ? DepthPolicy::Real : DepthPolicy::Desired;
+  ro.vpc.control_horizon = static_cast<int>(d.integer("control_horizon"));
   ro.controller.max_time_s = d.real("deadline_s");
   const std::string clock = d.as<std::string>("deadline_clock", "thread_cpu or steady");
   if (clock != "thread_cpu" && clock != "steady") {
@@ -304,6 +309,14 @@ std::string config_difference(const CampaignConfig& a, const CampaignConfig& b) 
   if (a.run.controller.strategy.arms != b.run.controller.strategy.arms) {
     return differs("arms", app::arms_name(a.run.controller.strategy.arms),
                    app::arms_name(b.run.controller.strategy.arms));
+  }
+  if (a.run.vpc.depth != b.run.vpc.depth) {
+    return differs("depth", a.run.vpc.depth == DepthPolicy::Real ? "real" : "desired",
+                   b.run.vpc.depth == DepthPolicy::Real ? "real" : "desired");
+  }
+  if (a.run.vpc.control_horizon != b.run.vpc.control_horizon) {
+    return differs("control_horizon", std::to_string(a.run.vpc.control_horizon),
+                   std::to_string(b.run.vpc.control_horizon));
   }
   if (a.run.wall_clock != b.run.wall_clock) {
     return differs("deadline_clock", deadline_clock_name(a.run), deadline_clock_name(b.run));

@@ -47,11 +47,18 @@ class YourCamera:
         T = vpc.forward_kinematics(arm, q_goal).base_T_tip
         self.corners = SQUARE @ T[:3, :3].T + T[:3, 3]  # in the robot's base frame
 
-    def pixels(self, q):
+    def in_camera(self, q):
         T = vpc.forward_kinematics(self.arm, q).base_T_tip
-        p = (self.corners - T[:3, 3]) @ T[:3, :3]  # in the camera frame
+        return (self.corners - T[:3, 3]) @ T[:3, :3]  # the corners in the camera frame
+
+    def pixels(self, q):
+        p = self.in_camera(q)
         return np.column_stack([CAMERA.fx * p[:, 0] / p[:, 2] + CAMERA.cx,
                                 CAMERA.fy * p[:, 1] / p[:, 2] + CAMERA.cy])
+
+    def depths(self, q):
+        """A depth camera's depths, or an estimate from the square's known side."""
+        return self.in_camera(q)[:, 2]
 
 
 def main(argv):
@@ -98,7 +105,8 @@ def main(argv):
     t, converged_at = 0.0, None
     result = vpc.StepResult()  # reused: its arrays are rewritten by each step
     while t < 25.0:
-        measurements = [vpc.ArmMeasurement(q=robot.q[a], s=CAMERA.features(cameras[a].pixels(robot.q[a])))
+        measurements = [vpc.ArmMeasurement(q=robot.q[a], s=CAMERA.features(cameras[a].pixels(robot.q[a])),
+                                           z=cameras[a].depths(robot.q[a]))
                         for a in range(2)]
         error = max(np.max(np.abs(m.s - task.s_star)) for m, task in zip(measurements, tasks))
         if error <= 1e-4:

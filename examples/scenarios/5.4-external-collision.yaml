@@ -39,14 +39,15 @@ obstacles:
 
 # Controller: the library's defaults, which are the paper's section 5 figures (Np = 5, T_s = 50 ms,
 # |dq| <= 0.2 rad/s on the first input and 5 rad/s on the later ones, image bounds +-4, D_min =
-# 0.1 m, the local RK4 model with the desired depth z*; delta_tc = 0.5, which the paper does not
-# give) with the library's fast, convergent strategy and a 20 ms deadline per step
-# (docs/design.md). A scenario sets only what differs; `preset: paper_exact` gives the paper's
-# literal problem (its cost alone, every row given to the solver).
-# The links are the paper's segments between the joint origins (Fig. 1), as in its figures: the
-# distance rows keep them D_min apart and the ground truth measures them, not the PR2's collision
-# shapes (docs/scenarios.md, "Collision models").
-controller: {collision_model: paper_segments}
+# 0.1 m, the local RK4 model; delta_tc = 0.5, which the paper does not give) with the library's
+# fast, convergent strategy and a 20 ms deadline per step (docs/design.md). A scenario sets only
+# what differs; `preset: paper_exact` gives the paper's literal problem (its cost alone, every row
+# given to the solver).
+# As in the paper's figures: the desired depth z* (the library's default is the measured depth)
+# and every input free (the default frees 3); the links are the paper's segments between the
+# joint origins (Fig. 1), which the distance rows keep D_min apart and the ground truth measures,
+# not the PR2's collision shapes (docs/scenarios.md, "Collision models").
+controller: {collision_model: paper_segments, depth: desired, control_horizon: 0}
 
 # About 4 s at |dq| <= 0.2 rad/s (largest joint move pi/4 = 0.785 rad): 15 s leaves room.
 simulation: {duration: 15, convergence_tolerance: 1e-4, stop_when_converged: true}

@@ -79,7 +79,7 @@ def test_options_defaults_keywords_and_repr():
     o = vpc.VpcOptions()
     assert (o.horizon, o.dt, o.d_min) == (5, 0.05, 0.1)
     assert o.model == vpc.PredictionModel.LocalRK4
-    assert o.depth == vpc.DepthPolicy.Desired
+    assert (o.depth, o.control_horizon) == (vpc.DepthPolicy.Real, 3)
     assert o.image_min.shape == (2,)
     o = vpc.VpcOptions(horizon=8, dt=0.02, model=vpc.PredictionModel.Global)
     assert (o.horizon, o.dt, o.model) == (8, 0.02, vpc.PredictionModel.Global)

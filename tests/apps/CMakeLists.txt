@@ -260,6 +260,10 @@ if(TARGET vpc_campaign)
                     "vpc_campaign: --deadline: expected seconds per controller step in (0, 60]")
   vpc_campaign_test(bad_arms 2 "--arms;in-turn"
                     "vpc_campaign: --arms: expected in_turn, while_apart or never, got 'in-turn'")
+  vpc_campaign_test(bad_depth 2 "--depth;measured"
+                    "vpc_campaign: --depth: expected real or desired, got 'measured'")
+  vpc_campaign_test(bad_control_horizon 2 "--control-horizon;6"
+                    "vpc_campaign: --control-horizon: expected an integer in [0, 5], got '6'")
   vpc_campaign_test(bad_fault_key 2 "--faults;--set;faults.occlusion=0.1"
                     "vpc_campaign: --set: unknown key 'faults.occlusion';occlusion_rate, occlusion_max_periods")
   vpc_campaign_test(bad_fault_value 2 "--set;faults.loss_rate=2"

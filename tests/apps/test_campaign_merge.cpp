@@ -1,8 +1,8 @@
-// Tests of vpc_campaign's faults and shards (apps/campaign/campaign_faults.hpp, campaign_summary.hpp,
-// campaign_merge.hpp): a faulted campaign run as one process and as two shards merged gives the
-// same figures, exactly; the step-time percentiles are those of the histograms; a merge refuses
-// shards of another campaign or with overlapping scenarios, naming the shard and the key; a
-// target lost for longer than the controller waits has its own failure cause.
+// Tests of vpc_campaign's faults and shards (apps/campaign/campaign_faults.hpp,
+// campaign_summary.hpp, campaign_merge.hpp): a faulted campaign run as one process and as two
+// shards merged gives the same figures, exactly; the step-time percentiles are those of the
+// histograms; a merge refuses shards of another campaign or with overlapping scenarios, naming the
+// shard and the key; a target lost for longer than the controller waits has its own failure cause.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -262,6 +262,17 @@ TEST(CampaignMerge, RefusesShardsOfAnotherCampaignOrOverlapping) {
   other.run.controller.strategy.arms = vpc::ArmSplit::WhileApart;
   expect_merge_error({a, fake_shard("arms", other, {{2, 4}})},
                      {"arms = while_apart differs from in_turn"});
+  other = c;
+  const bool real = c.run.vpc.depth == vpc::DepthPolicy::Real;
+  other.run.vpc.depth = real ? vpc::DepthPolicy::Desired : vpc::DepthPolicy::Real;
+  expect_merge_error(
+      {a, fake_shard("depth", other, {{2, 4}})},
+      {real ? "depth = desired differs from real" : "depth = real differs from desired"});
+  other = c;
+  other.run.vpc.control_horizon = c.run.vpc.control_horizon == 4 ? 2 : 4;
+  expect_merge_error({a, fake_shard("nc", other, {{2, 4}})},
+                     {"control_horizon = " + std::to_string(other.run.vpc.control_horizon) +
+                      " differs from " + std::to_string(c.run.vpc.control_horizon)});
   other = c;
   other.run.controller.target_motion = vpc::TargetMotion{};
   expect_merge_error({a, fake_shard("motion", other, {{2, 4}})},

@@ -1,6 +1,7 @@
-// Tests of the scenario reader (apps/scenario/scenario.hpp): the paper's scenario files, the expression
-// evaluator, the controller-size bound, the JSON dump and the JSON writer every output of the
-// apps shares (apps/common/json_writer.hpp). The errors of malformed files: test_scenario_errors.cpp.
+// Tests of the scenario reader (apps/scenario/scenario.hpp): the paper's scenario files, the
+// expression evaluator, the controller-size bound, the JSON dump and the JSON writer every output
+// of the apps shares (apps/common/json_writer.hpp). The errors of malformed files:
+// test_scenario_errors.cpp.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -61,13 +62,13 @@ TEST(Scenario, PaperFilesHaveThePapersValues) {
     EXPECT_TRUE(c.joint_limits && c.image_bounds && c.arm_distances && c.obstacle_distances &&
                 c.terminal);
     // Sections 5.2-5.5 take the library's defaults (with their two small cost terms, row
-    // screening and a 20 ms deadline); 5.1 the paper's literal problem, with a 1 s deadline so
-    // that the evaluation cap ends its solves.
+    // screening and a 20 ms deadline) but the paper's z* and every input free; 5.1 the paper's
+    // literal problem, with a 1 s deadline so that the evaluation cap ends its solves.
     const vpc::VpcOptions lib;
     EXPECT_EQ(sc.preset, f == 0 ? "paper_exact" : "");
     EXPECT_DOUBLE_EQ(c.input_weight, f == 0 ? 0.0 : lib.input_weight);
     EXPECT_DOUBLE_EQ(c.input_rate_weight, f == 0 ? 0.0 : lib.input_rate_weight);
-    EXPECT_EQ(c.control_horizon, lib.control_horizon);
+    EXPECT_EQ(c.control_horizon, 0);
     EXPECT_EQ(sc.solver.strategy.screening.has_value(), f != 0);
     EXPECT_DOUBLE_EQ(sc.simulation.loop.duration, durations[f]);
     EXPECT_EQ(sc.solver.solver.algorithm, vpc::SolverAlgorithm::Slsqp);

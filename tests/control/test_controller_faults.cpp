@@ -321,6 +321,12 @@ TEST(ControllerFaults, BadMeasurementsNameTheFieldTheValueAndTheRange) {
   m[0].z(1) = 0.0;
   expect_invalid(m, 0.0, "expected a finite depth > 0 m");
   m = good;
+  m[1].z.resize(0);  // a camera that measures no depth, with the default policy
+  expect_invalid(m, 0.0,
+                 "arm 2: z has 0 values; expected 4 depths, one per point (DepthPolicy::Real, "
+                 "the default; a camera that measures no depth sets VpcOptions::depth = "
+                 "DepthPolicy::Desired)");
+  m = good;
   m[1].s.resize(6);
   expect_invalid(m, 0.0, "arm 2: s has 6 values; expected 8");
   m = good;
@@ -328,7 +334,9 @@ TEST(ControllerFaults, BadMeasurementsNameTheFieldTheValueAndTheRange) {
   expect_invalid(m, 0.0, "expected one per arm (2), got 1");
   expect_invalid(good, std::nan(""), "t = nan; expected a finite time");
   // Depth at the desired policy is not read: a bad z is not an error there.
-  vpc::VpcController desired(s.tasks, {}, vpc::VpcOptions{}, capped(30));
+  vpc::VpcOptions desired_depth;
+  desired_depth.depth = vpc::DepthPolicy::Desired;
+  vpc::VpcController desired(s.tasks, {}, desired_depth, capped(30));
   m = good;
   m[0].z(1) = -0.2;
   EXPECT_NE(desired.step(m, 0.0).status, vpc::StepStatus::InvalidInput);

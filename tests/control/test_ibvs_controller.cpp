@@ -61,12 +61,13 @@ Outcome run(Controller& c,
   return o;
 }
 
-// Section 5.5: IBVS leaves the joint limits and passes the branch within d_min, and stalls;
-// VPC converges with every constraint held.
+// Section 5.5: IBVS (on the file's z*, as scripts/main.sh runs it) leaves the joint limits and
+// passes the branch within d_min, and stalls; VPC with the defaults converges with every
+// constraint held.
 TEST(IbvsController, HandlesNoConstraintWhereVpcHoldsThemAll) {
   const TwoPr2Arms s(vpc::pr2_paper_q_star_5_5(), vpc::pr2_paper_q_init_5_5());
   const vpc::Obstacle branch = vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0);
-  vpc::IbvsController ibvs(s.tasks);
+  vpc::IbvsController ibvs(s.tasks, vpc::test::section5_options());
   const Outcome i = run(ibvs, s, s.q0, branch, 20.0);
   EXPECT_LT(i.joint_margin, -0.1);
   EXPECT_LT(i.closest_obstacle, 0.1);
@@ -82,13 +83,14 @@ TEST(IbvsController, HandlesNoConstraintWhereVpcHoldsThemAll) {
   RecordProperty("ibvs_joint_margin_mrad", static_cast<int>(1e3 * i.joint_margin));
 }
 
-// Started near its goal, with nothing in the way, IBVS converges.
+// Started near its goal, with nothing in the way, IBVS on z* converges. (On the measured depth
+// it is slower here: the left arm's error falls from 0.29 to 0.17 in 15 s.)
 TEST(IbvsController, ConvergesNearItsGoal) {
   const vpc::VecX q_star = vpc::paper_to_urdf(vpc::pr2_paper_q_star_5_2());
   const TwoPr2Arms s;
   const std::vector<vpc::VecX> q0 = {q_star.head(7) + vpc::VecX::Constant(7, -0.05),
                                      q_star.tail(7) + vpc::VecX::Constant(7, -0.05)};
-  vpc::IbvsController ibvs(s.tasks);
+  vpc::IbvsController ibvs(s.tasks, vpc::test::section5_options());
   const Outcome i = run(ibvs, s, q0, vpc::Obstacle::sphere(vpc::Vec3(3, 0, 0), 0.0), 15.0);
   EXPECT_LE(i.error, 1e-4);
 }
@@ -97,14 +99,13 @@ TEST(IbvsController, ItsCommandIsTheResolvedRateAndABadMeasurementIsAStatus) {
   const TwoPr2Arms s;
   vpc::IbvsOptions io;
   io.gain = 2.0;
-  vpc::IbvsController ibvs(s.tasks, vpc::VpcOptions{}, io);
+  vpc::IbvsController ibvs(s.tasks, vpc::VpcOptions{}, io);  // the measured depth
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   std::vector<vpc::ArmMeasurement> m = s.measure(sim);
   const vpc::StepResult r = ibvs.step(m, 0.0);
   vpc::ResolvedRate rr(s.models[1], 4);
-  EXPECT_EQ(r.command[1],
-            rr.command(m[1].q, m[1].s, s.tasks[1].z_star, s.tasks[1].s_star, 2.0, 0.2));
+  EXPECT_EQ(r.command[1], rr.command(m[1].q, m[1].s, m[1].z, s.tasks[1].s_star, 2.0, 0.2));
   EXPECT_EQ(r.status, vpc::StepStatus::Solved);
   m[0].s(2) = NAN;
   const vpc::StepResult bad = ibvs.step(m, 0.0);

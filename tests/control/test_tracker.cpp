@@ -43,7 +43,7 @@ vpc::StepResult fresh_result(const vpc::VpcProblem& p) {
 }
 
 TEST(Tracker, PrepareGivesTheMeasuredStateAndTheDesiredDepth) {
-  TrackerScene t;
+  TrackerScene t(vpc::DepthPolicy::Desired);
   t.m[0].z *= 2.0;  // a measured depth the desired-depth policy must not use
   vpc::VpcProblem p(t.scene.tasks, {}, t.options);
   vpc::detail::Tracker tracker(p, {});

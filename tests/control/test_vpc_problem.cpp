@@ -54,8 +54,12 @@ void set_state(vpc::VpcProblem& p, vpc::test::Random& rng) {
 }
 
 TEST(VpcProblem, RowLayoutCountsEveryGroup) {
-  vpc::VpcOptions o;
+  // The defaults free 3 inputs per arm; the rows run over the 5 predicted states all the same.
+  const vpc::VpcProblem defaults(two_arm_tasks(), paper_obstacle(), vpc::VpcOptions{});
+  EXPECT_EQ(defaults.variables(), 2 * 7 * 3);
+  vpc::VpcOptions o = vpc::test::section5_options();
   vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), o);
+  EXPECT_EQ(defaults.rows(), p.rows());
   EXPECT_EQ(p.variables(), 2 * 7 * 5);
   // Joint limits: 5 limited joints x 2 sides x 5 steps x 2 arms; image: 8 x 2 x 5 x 2;
   // distances: (4 x 4 arm pairs + 2 x 4 obstacle pairs) x 5 steps; terminal: 2.
@@ -126,7 +130,7 @@ TEST(VpcProblem, GradientsMatchFiniteDifferences) {
 // gradients are the unblocked ones with the columns of each free input summed.
 TEST(VpcProblem, MoveBlockingIsTheUnblockedProblemAtTheAppliedInputs) {
   vpc::test::Random rng, same;
-  vpc::VpcOptions full, blocked;
+  vpc::VpcOptions full = vpc::test::section5_options(), blocked;
   full.input_weight = full.input_rate_weight = 0.0;
   blocked = full;
   blocked.control_horizon = 2;
@@ -377,7 +381,7 @@ TEST(VpcProblem, BadOptionsThrowNamingTheField) {
 }
 
 TEST(VpcProblem, IndicesOutOfRangeThrowNamingTheRange) {
-  const vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), vpc::VpcOptions{});
+  const vpc::VpcProblem p(two_arm_tasks(), paper_obstacle(), vpc::test::section5_options());
   EXPECT_NO_THROW((void)p.task(1));
   EXPECT_EQ(p.x_offset(1), 7 * p.options().horizon);
   EXPECT_EQ(p.arm_variables(0), 7 * p.options().horizon);

@@ -18,6 +18,15 @@ inline const std::string& models_dir() {
   return dir;
 }
 
+/// The problem of the section 5.2-5.5 files, the paper's figures: the defaults with the desired
+/// depth z* and every input free (Nc = Np = 5: 35 variables per PR2 arm).
+inline VpcOptions section5_options() {
+  VpcOptions o;
+  o.depth = DepthPolicy::Desired;
+  o.control_horizon = 0;
+  return o;
+}
+
 /// One PR2 arm of models/pr2_arms.urdf, kinematics only: the tests of the paper's problem model
 /// its links as the paper's segments (the default collision model on an arm without shapes).
 inline ArmModel<double> pr2_arm(const std::string& side) {

@@ -27,7 +27,7 @@ struct TwoArmsAtRest {
     return VpcProblem(TwoPr2Arms().tasks,
                       {Obstacle::sphere(Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")}, options);
   }
-  explicit TwoArmsAtRest(const VpcOptions& options = {})
+  explicit TwoArmsAtRest(const VpcOptions& options = section5_options())
       : problem(make(options)), ws(problem), pre(problem.variables()), view(problem, ws) {
     std::vector<VecX> q, s, z;
     for (Index a = 0; a < 2; ++a) {

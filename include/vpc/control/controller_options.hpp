@@ -90,10 +90,10 @@ struct VpcConfiguration {
 };
 
 /// @brief The paper's literal problem: its cost alone (no input terms), its link segments
-/// (CollisionModel::PaperSegments), every row given to the solver, every input free, static
-/// targets. Slower and less convergent than the defaults (docs/benchmarks.md measures it); the
-/// strategy's other levers do not change the problem, and the stall escape changes it only while
-/// the loop is stalled.
+/// (CollisionModel::PaperSegments), every row given to the solver, every input free, the desired
+/// depth z*, static targets. Slower and less convergent than the defaults (docs/benchmarks.md
+/// measures it); the strategy's other levers do not change the problem, and the stall escape
+/// changes it only while the loop is stalled.
 VPC_INLINE VpcConfiguration paper_exact();
 
 namespace detail {

@@ -10,6 +10,7 @@ namespace vpc {
 VPC_INLINE VpcConfiguration paper_exact() {
   VpcConfiguration c;
   c.problem.control_horizon = 0;
+  c.problem.depth = DepthPolicy::Desired;
   c.problem.input_weight = 0.0;
   c.problem.input_rate_weight = 0.0;
   c.problem.collision_model = CollisionModel::PaperSegments;

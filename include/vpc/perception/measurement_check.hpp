@@ -88,7 +88,8 @@ bool measurement_valid(const char* where,
     if (!real_depth) continue;
     if (m[a].z.size() != task.z_star.size()) {
       return bad_size("z", task.z_star.size(), m[a].z.size(),
-                      "depths, one per point (real-depth policy)");
+                      "depths, one per point (DepthPolicy::Real, the default; a camera that "
+                      "measures no depth sets VpcOptions::depth = DepthPolicy::Desired)");
     }
     for (Index i = 0; i < m[a].z.size(); ++i) {
       if (!is_seen(i)) continue;

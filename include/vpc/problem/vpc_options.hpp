@@ -2,10 +2,11 @@
 /// @brief The task of one control step: the arms and their targets (ArmTask) and the quantities
 /// of the optimal control problem of eq. (10)-(18) (VpcOptions), with their validation.
 ///
-/// VpcOptions{} is the configuration behind the project's section 5.2-5.5 results: the paper's
-/// figures (Np = 5, T_s = 50 ms, 0.2 / 5 rad/s, image bounds +-4, d_min = 0.1 m, local RK4 with
-/// z*, every input free) plus two small terms of the cost that make the receding-horizon solves
-/// converge in a few iterations. The paper's literal problem is vpc::paper_exact()
+/// VpcOptions{} is the library's controller: the paper's figures (Np = 5, T_s = 50 ms, 0.2 / 5
+/// rad/s, image bounds +-4, d_min = 0.1 m, local RK4) with the measured depth, 3 free inputs
+/// (the later two repeat the third) and two small terms of the cost that make the receding-horizon
+/// solves converge in a few iterations. The section 5.2-5.5 scenario files keep the paper's z* and
+/// every input free; the paper's literal problem is vpc::paper_exact()
 /// (control/controller_options.hpp).
 #pragma once
 
@@ -52,9 +53,10 @@ struct ArmTask {
 /// cost weights, then the model and which constraint groups are on.
 struct VpcOptions {
   int horizon = 5;          ///< Np >= 1: predicted states, over which cost and rows run.
-  int control_horizon = 0;  ///< Nc, 0 <= Nc <= Np: the free inputs; input j >= Nc repeats
+  int control_horizon = 3;  ///< Nc, 0 <= Nc <= Np: the free inputs; input j >= Nc repeats
                             ///< input Nc - 1 (move blocking). 0: every input free (Nc = Np),
-                            ///< the paper's problem.
+                            ///< the paper's problem. 3: 3/5 of the paper's variables, and a
+                            ///< step 0.7-0.8 times as long (docs/controller.md, "Defaults").
   double dt = 0.05;         ///< T_s, seconds, > 0.
   double velocity_bound_first = 0.2;  ///< |dq| bound on the first input, rad/s (eq. 13), > 0.
   double velocity_bound_later = 5.0;  ///< |dq| bound on the later inputs, rad/s (eq. 13), > 0.
@@ -68,9 +70,12 @@ struct VpcOptions {
                                       ///< to eq. (11), >= 0: ties the later inputs to the first;
                                       ///< zero on a constant plan, so the goal is unchanged.
   PredictionModel model = PredictionModel::LocalRK4;  ///< predictor (paper section 5: local RK4).
-  DepthPolicy depth = DepthPolicy::Desired;           ///< depth used by the predictor (z*).
-  bool joint_limits = true;                           ///< eq. (14) on every predicted state.
-  bool image_bounds = true;                           ///< eq. (15) on every predicted feature.
+  /// Depth used by the predictor: each point's measured depth (ArmMeasurement::z), which
+  /// predicts a camera's turn out of its image plane where z* does not; Desired: the target's z*,
+  /// the paper's section 5 model, for a camera that measures no depth.
+  DepthPolicy depth = DepthPolicy::Real;
+  bool joint_limits = true;        ///< eq. (14) on every predicted state.
+  bool image_bounds = true;        ///< eq. (15) on every predicted feature.
   bool arm_distances = true;       ///< eq. (16) between every link pair of different arms.
   bool obstacle_distances = true;  ///< eq. (16) between every link and every obstacle.
   bool terminal = true;            ///< eq. (17) on the last predicted state.

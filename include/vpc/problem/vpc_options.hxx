@@ -12,7 +12,7 @@ VPC_INLINE void validate(const VpcOptions& o) {
   VPC_CHECK(o.horizon >= 1, w, "horizon = " + std::to_string(o.horizon) + "; expected >= 1");
   VPC_CHECK(o.control_horizon >= 0 && o.control_horizon <= o.horizon, w,
             "control_horizon = " + std::to_string(o.control_horizon) + "; expected 1 .. horizon (" +
-                std::to_string(o.horizon) + "), or 0 for every input free");
+                std::to_string(o.horizon) + "), or 0 for every input free (3 by default)");
   VPC_CHECK(std::isfinite(o.dt) && o.dt > 0, w,
             "dt = " + to_text(o.dt) + "; expected a finite period > 0 s");
   VPC_CHECK(std::isfinite(o.velocity_bound_first) && o.velocity_bound_first > 0, w,

@@ -7,4 +7,4 @@ arms:
     q_init: [0, 0]
     q_star: [0.1, -0.1]
     target: {square: {side: 0.2, depth: 2}}
-controller: {horizon: 2, dt: 0.05}
+controller: {horizon: 2, control_horizon: 0, dt: 0.05}
