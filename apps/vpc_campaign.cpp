@@ -208,10 +208,9 @@ CommandLine parse_cli(const std::vector<std::string>& args, CliOptions defaults)
       if (!split) return fail("--arms: expected in_turn, while_apart or never, got '" + v + "'");
       o->run.controller.strategy.arms = *split;
     } else if (a == "--depth") {
-      if (v != "real" && v != "desired") {
-        return fail("--depth: expected real or desired, got '" + v + "'");
-      }
-      o->run.vpc.depth = v == "real" ? vpc::DepthPolicy::Real : vpc::DepthPolicy::Desired;
+      const std::optional<vpc::DepthPolicy> depth = vpc::app::depth_from_name(v);
+      if (!depth) return fail("--depth: expected real or desired, got '" + v + "'");
+      o->run.vpc.depth = *depth;
     } else if (a == "--control-horizon") {
       const std::optional<long long> k = parse_integer(v, 0, o->run.vpc.horizon);
       if (!k) {

@@ -138,9 +138,9 @@ void read_config(const JsonDoc& d, CampaignConfig& c) {
   if (!split) d.fail("arms", "'" + arms + "'; expected in_turn, while_apart or never");
   ro.controller.strategy.arms = *split;
   const std::string depth = d.as<std::string>("depth", "real or desired");
-  if (depth != "real" && depth != "desired")
-    d.fail("depth", "'" + depth + "'; expected real or desired");
-  ro.vpc.depth = depth == "real" ? DepthPolicy::Real : DepthPolicy::Desired;
+  const std::optional<DepthPolicy> policy = app::depth_from_name(depth);
+  if (!policy) d.fail("depth", "'" + depth + "'; expected real or desired");
+  ro.vpc.depth = *policy;
   ro.vpc.control_horizon = static_cast<int>(d.integer("control_horizon"));
   ro.controller.max_time_s = d.real("deadline_s");
   const std::string clock = d.as<std::string>("deadline_clock", "thread_cpu or steady");
@@ -311,8 +311,7 @@ std::string config_difference(const CampaignConfig& a, const CampaignConfig& b) 
                    app::arms_name(b.run.controller.strategy.arms));
   }
   if (a.run.vpc.depth != b.run.vpc.depth) {
-    return differs("depth", a.run.vpc.depth == DepthPolicy::Real ? "real" : "desired",
-                   b.run.vpc.depth == DepthPolicy::Real ? "real" : "desired");
+    return differs("depth", app::depth_name(a.run.vpc.depth), app::depth_name(b.run.vpc.depth));
   }
   if (a.run.vpc.control_horizon != b.run.vpc.control_horizon) {
     return differs("control_horizon", std::to_string(a.run.vpc.control_horizon),

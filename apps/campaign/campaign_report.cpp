@@ -163,7 +163,7 @@ std::string campaign_json(const Summary& s, const CampaignConfig& c, double wall
   w.member("tracking_tolerance", c.run.tracking_tolerance);
   w.member("target_motion", c.run.controller.target_motion.has_value());
   w.member("arms", app::arms_name(c.run.controller.strategy.arms));
-  w.member("depth", c.run.vpc.depth == DepthPolicy::Real ? "real" : "desired");
+  w.member("depth", app::depth_name(c.run.vpc.depth));
   w.member("control_horizon", c.run.vpc.control_horizon);
   w.member("deadline_s", c.run.controller.max_time_s);
   w.member("deadline_clock", deadline_clock_name(c.run));

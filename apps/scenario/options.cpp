@@ -93,9 +93,9 @@ VpcOptions read_controller(const detail::Reader& r, const YAML::Node& n, VpcOpti
                                    : PredictionModel::LocalRK4;
   }
   if (n["depth"].IsDefined()) {
-    c.depth = r.choice(n["depth"], child_path(p, "depth"), {"real", "desired"}) == "real"
-                  ? DepthPolicy::Real
-                  : DepthPolicy::Desired;
+    c.depth = *depth_from_name(
+        r.choice(n["depth"], child_path(p, "depth"),
+                 {depth_name(DepthPolicy::Real), depth_name(DepthPolicy::Desired)}));
   }
   if (n["horizon"].IsDefined()) {
     c.horizon = static_cast<int>(
@@ -322,7 +322,7 @@ void write_controller(JsonWriter& w, const std::string& key, const Scenario& sc)
   w.value(c.model == PredictionModel::Global       ? "global"
           : c.model == PredictionModel::LocalEuler ? "local_euler"
                                                    : "local_rk4");
-  w.member("depth", c.depth == DepthPolicy::Real ? "real" : "desired");
+  w.member("depth", depth_name(c.depth));
   w.member("horizon", c.horizon);
   w.member("control_horizon", c.control_horizon);
   w.member("dt", c.dt);
@@ -417,6 +417,15 @@ std::string arms_name(ArmSplit a) {
 std::optional<ArmSplit> arms_from_name(const std::string& name) {
   for (const ArmSplit a : {ArmSplit::InTurn, ArmSplit::WhileApart, ArmSplit::Never}) {
     if (name == arms_name(a)) return a;
+  }
+  return std::nullopt;
+}
+
+std::string depth_name(DepthPolicy d) { return d == DepthPolicy::Real ? "real" : "desired"; }
+
+std::optional<DepthPolicy> depth_from_name(const std::string& name) {
+  for (const DepthPolicy d : {DepthPolicy::Real, DepthPolicy::Desired}) {
+    if (name == depth_name(d)) return d;
   }
   return std::nullopt;
 }

@@ -60,6 +60,11 @@ std::string arms_name(ArmSplit a);
 /// The ArmSplit of a name arms_name() gives; nullopt for any other text.
 std::optional<ArmSplit> arms_from_name(const std::string& name);
 
+/// Name of a DepthPolicy as written in the files and on the command line: "real" or "desired".
+std::string depth_name(DepthPolicy d);
+/// The DepthPolicy of a name depth_name() gives; nullopt for any other text.
+std::optional<DepthPolicy> depth_from_name(const std::string& name);
+
 /// Name of the NLopt algorithm as written in the file ("slsqp", "mma", "ccsaq"), or its NLopt name.
 std::string algorithm_name(SolverAlgorithm a);
 

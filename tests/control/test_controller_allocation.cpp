@@ -20,8 +20,8 @@ namespace {
 using vpc::test::capped;
 using vpc::test::count_allocations;
 using vpc::test::nlopt_allocations;
-using vpc::test::rate_options;
 using vpc::test::screened_options;
+using vpc::test::section5_options;
 using vpc::test::TwoPr2Arms;
 
 std::vector<double> g_kept;  // filled inside a count: an allocation no optimiser removes
@@ -61,7 +61,7 @@ TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
       vpc::Obstacle::sphere(vpc::Vec3(0.79, -0.27, -0.08), 0.0, "obstacle")};
   for (const bool screened : {false, true}) {
     SCOPED_TRACE(screened ? "screened, arms separated" : "every row");
-    const vpc::VpcOptions o = screened ? rate_options() : vpc::VpcOptions{};
+    const vpc::VpcOptions o = screened ? section5_options() : vpc::VpcOptions{};
     const vpc::ControllerOptions co = screened ? screened_options(40) : capped(40);
     vpc::VpcController controller(s.tasks, obstacles, o, co);
     vpc::Simulator sim(s.models, s.targets);
@@ -98,7 +98,7 @@ TEST(ControllerAllocation, AStepOnPredictedPointsAllocatesNothing) {
   TwoPr2Arms s;
   vpc::ControllerOptions co = screened_options(40);
   co.outlier_gate = 0.05;
-  vpc::VpcController controller(s.tasks, {}, rate_options(), co);
+  vpc::VpcController controller(s.tasks, {}, section5_options(), co);
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   std::vector<vpc::ArmMeasurement> m = s.measure(sim);
@@ -121,7 +121,7 @@ TEST(ControllerAllocation, AStepOnPredictedPointsAllocatesNothing) {
       EXPECT_EQ(r.predicted_points, 1) << r.message;
       EXPECT_EQ(r.source, vpc::CommandSource::Solution) << r.message;
     }
-    sim.step(r.command, rate_options().dt);
+    sim.step(r.command, section5_options().dt);
   }
 }
 

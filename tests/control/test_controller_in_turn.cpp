@@ -21,8 +21,8 @@ namespace {
 
 using vpc::test::expect_safe_command;
 using vpc::test::expect_safe_loop;
-using vpc::test::rate_options;
 using vpc::test::screened_options;
+using vpc::test::section5_options;
 using vpc::test::TwoPr2Arms;
 
 // Section 5.3 from the paper's start: the arms meet within the first seconds and stay at d_min.
@@ -50,7 +50,7 @@ vpc::ClosedLoopResult run_5_3(vpc::ArmSplit arms,
   TwoPr2Arms s(vpc::pr2_paper_q_star_5_3(), q_init);
   vpc::ControllerOptions co = screened_options(60);
   co.strategy.arms = arms;
-  vpc::VpcController c(s.tasks, {}, rate_options(), co);
+  vpc::VpcController c(s.tasks, {}, section5_options(), co);
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   vpc::ClosedLoopOptions lo;
@@ -75,7 +75,7 @@ double arm_arm_largest(vpc::VpcController& c, const vpc::VecX& x) {
 // arm's solve kept them against the first arm's new inputs.
 TEST(ControllerInTurn, ArmsNearEachOtherTakeTurnsAndEveryJoinedPlanMeetsEveryRow) {
   TwoPr2Arms s = crossing_arms();
-  const vpc::VpcOptions o = rate_options();
+  const vpc::VpcOptions o = section5_options();
   vpc::VpcController c(s.tasks, {}, o, in_turn_options());
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
@@ -105,7 +105,7 @@ TEST(ControllerInTurn, ArmsNearEachOtherTakeTurnsAndEveryJoinedPlanMeetsEveryRow
 // section 5.3 to convergence.
 TEST(ControllerInTurn, AStalledPlanSendsTheNextStepNearTheOtherArmToTheWholeProblem) {
   TwoPr2Arms s = crossing_arms();
-  const vpc::VpcOptions o = rate_options();
+  const vpc::VpcOptions o = section5_options();
   const vpc::ControllerOptions co = in_turn_options();
   vpc::VpcController c(s.tasks, {}, o, co), replay(s.tasks, {}, o, co);
   vpc::Simulator sim(s.models, s.targets);
@@ -157,7 +157,7 @@ TEST(ControllerInTurn, AStalledPlanSendsTheNextStepNearTheOtherArmToTheWholeProb
 TEST(ControllerInTurn, SectionFiveThreeConvergesAsWithTheWholeProblemNearTheOtherArm) {
   const vpc::ClosedLoopResult in_turn = run_5_3(vpc::ArmSplit::InTurn, vpc::pr2_paper_q_init());
   const vpc::ClosedLoopResult whole = run_5_3(vpc::ArmSplit::WhileApart, vpc::pr2_paper_q_init());
-  expect_safe_loop(in_turn, rate_options());
+  expect_safe_loop(in_turn, section5_options());
   ASSERT_TRUE(whole.converged) << "final feature error " << whole.final_feature_error;
   EXPECT_TRUE(in_turn.converged) << "final feature error " << in_turn.final_feature_error;
   EXPECT_LE(in_turn.time_to_converge, whole.time_to_converge + 0.5);
@@ -175,7 +175,7 @@ TEST(ControllerInTurn, AnArmIdleAtItsGoalGivesWayToTheOther) {
   long turns = 0;
   const vpc::ClosedLoopResult in_turn = run_5_3(vpc::ArmSplit::InTurn, q_init, &turns);
   const vpc::ClosedLoopResult whole = run_5_3(vpc::ArmSplit::WhileApart, q_init);
-  expect_safe_loop(in_turn, rate_options());
+  expect_safe_loop(in_turn, section5_options());
   const long stalled = std::count_if(in_turn.records.begin(), in_turn.records.end(),
                                      [](const vpc::LoopRecord& r) { return r.stalled; });
   ASSERT_TRUE(whole.converged) << "final feature error " << whole.final_feature_error;

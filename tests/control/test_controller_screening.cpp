@@ -19,8 +19,8 @@ using vpc::test::capped;
 using vpc::test::expect_safe_command;
 using vpc::test::pr2_arm;
 using vpc::test::pr2_urdf;
-using vpc::test::rate_options;
 using vpc::test::screened_options;
+using vpc::test::section5_options;
 using vpc::test::target_at;
 using vpc::test::TwoPr2Arms;
 
@@ -118,7 +118,7 @@ TEST(ControllerScreening, GuardBindingAddsTheRowsNearActiveAndSolvesAgain) {
 // the plan are inside the box. Without screening_box the same step leaves nothing out.
 TEST(ControllerScreening, BoxRowsLeftOutAndCrossedJoinAndTheStepSolvesAgain) {
   TwoPr2Arms s;
-  const vpc::VpcOptions o = rate_options();
+  const vpc::VpcOptions o = section5_options();
   vpc::Simulator sim(s.models, s.targets);
   sim.reset(s.q0);
   const auto m = s.measure(sim);
@@ -147,7 +147,7 @@ TEST(ControllerScreening, BoxRowsLeftOutAndCrossedJoinAndTheStepSolvesAgain) {
 // same path (no QP of SLSQP makes a box row active), so the loop's evaluations are the same.
 TEST(ControllerScreening, BoxRowsLeftOutFarFromTheBoxChangeNothingButTheRows) {
   TwoPr2Arms s;
-  const vpc::VpcOptions o = rate_options();
+  const vpc::VpcOptions o = section5_options();
   long evaluations[2] = {0, 0}, screened[2] = {0, 0};
   vpc::VecX last[2];
   for (const int box : {0, 1}) {

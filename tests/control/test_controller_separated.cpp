@@ -18,8 +18,8 @@
 namespace {
 
 using vpc::test::expect_safe_command;
-using vpc::test::rate_options;
 using vpc::test::screened_options;
+using vpc::test::section5_options;
 using vpc::test::TwoPr2Arms;
 
 // Far from each other, the arms are solved one by one on their own rows (ArmSplit::WhileApart): the
@@ -28,7 +28,7 @@ using vpc::test::TwoPr2Arms;
 // feasible, and its cost that of the coupled solve.
 TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
   TwoPr2Arms s;
-  const vpc::VpcOptions o = rate_options();
+  const vpc::VpcOptions o = section5_options();
   vpc::ControllerOptions together = screened_options(60);
   const vpc::ControllerOptions apart = screened_options(60);
   together.strategy.arms = vpc::ArmSplit::Never;
@@ -64,7 +64,7 @@ TEST(ControllerSeparated, ArmsApartAreSolvedOneByOneAsWellAsTogether) {
 TEST(ControllerSeparated, ACouplingRowViolatedAtTheJoinedPointSendsTheStepToTheCoupledSolve) {
   TwoPr2Arms s(vpc::pr2_paper_q_star_5_3());
   s.without_velocity_limits();  // the later inputs at 5 rad/s take the arms across d_min
-  const vpc::VpcOptions o = rate_options();
+  const vpc::VpcOptions o = section5_options();
   vpc::ControllerOptions co = screened_options(60);
   co.strategy.arms = vpc::ArmSplit::WhileApart;
   vpc::VpcController c(s.tasks, {}, o, co);
@@ -112,7 +112,7 @@ double coupling_max_scaled(vpc::VpcController& c, const vpc::VecX& x) {
 TEST(ControllerSeparated, ACoupledSolutionNearACouplingRowHoldsTheNextStepCoupled) {
   TwoPr2Arms s(vpc::pr2_paper_q_star_5_3());
   s.without_velocity_limits();  // the later inputs at 5 rad/s take the arms across d_min
-  const vpc::VpcOptions o = rate_options();
+  const vpc::VpcOptions o = section5_options();
   vpc::ControllerOptions co = screened_options(60);
   co.strategy.arms = vpc::ArmSplit::WhileApart;
   vpc::VpcController c(s.tasks, {}, o, co), replay(s.tasks, {}, o, co),

@@ -9,8 +9,6 @@
 #include <vpc/simulation.hpp>
 #include <vpc/vpc.hpp>
 
-#include "pr2_setup.hpp"
-
 namespace vpc::test {
 
 /// The default strategy with an evaluation cap on each NLopt run and a deadline no step comes
@@ -35,10 +33,6 @@ inline ControllerOptions capped(int evaluations) {
   co.strategy.arms = ArmSplit::Never;
   return co;
 }
-
-/// The problem of the §5.2-5.5 files: the defaults' cost, with the input terms, on the paper's
-/// z* and every input free.
-inline VpcOptions rate_options() { return section5_options(); }
 
 /// The command is safe: within the first-step bound and, if it comes from a plan, re-checked
 /// feasible by the controller (max_violation within tolerance) or zero.
