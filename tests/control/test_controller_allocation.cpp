@@ -53,8 +53,8 @@ TEST(ControllerAllocation, NLoptsOwnAllocationsAreCountedApart) {
   nlopt_destroy(opt);
 }
 
-// Every row given to the solver, and the §5.2-5.5 setting: screening, the box rows left out, the
-// arms solved one by one.
+// Every row given to the solver on the library's default problem, and the §5.2-5.5 setting:
+// screening, the box rows left out, the arms solved one by one.
 TEST(ControllerAllocation, AStepAfterTheFirstAllocatesNothing) {
   TwoPr2Arms s;
   const std::vector<vpc::Obstacle> obstacles = {

@@ -82,8 +82,8 @@ StallRun run_5_3(const vpc::VpcConfiguration& c, double duration) {
   return r;
 }
 
-// The §5.3 file's problem (the paper's z*) with Nc free inputs. With the default measured depth
-// the same horizons reach the goal with no stall.
+// The §5.3 file's problem (the paper's z*) with Nc free inputs. (With the default measured depth,
+// Nc = 3 reaches the goal with no stall.)
 vpc::VpcConfiguration defaults_with(int control_horizon) {
   vpc::VpcConfiguration c;
   c.problem = vpc::test::section5_options();
